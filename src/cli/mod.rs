@@ -1,0 +1,84 @@
+//! Subcommands of the `skidpad` binary and their exit codes: 0 ok, 1 diverged, 2 bad input.
+
+mod progress;
+mod run;
+
+use clap::Args;
+
+pub use run::{RunArgs, run};
+
+use skidpad::scenario::{self, BUILTIN, Scenario};
+use skidpad::sim::Divergence;
+
+/// How a subcommand failed.
+#[derive(Debug)]
+pub enum CliError {
+    /// A bad scenario, override or path (exit code 2).
+    BadInput(anyhow::Error),
+    /// The simulation diverged (exit code 1).
+    Diverged(Divergence),
+}
+
+impl<E: Into<anyhow::Error>> From<E> for CliError {
+    fn from(e: E) -> Self {
+        Self::BadInput(e.into())
+    }
+}
+
+/// The scenario to load and its overrides.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// A scenario file, or the name of a built-in scenario (see `skidpad scenarios`).
+    pub scenario: String,
+    /// Override a scenario field by its dotted path, e.g. --set controller.k=[1,1,2]
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl ScenarioArgs {
+    /// Loads and validates the scenario, with `extra` overrides applied after `--set`.
+    pub fn load(&self, extra: &[String]) -> Result<Scenario, CliError> {
+        let overrides: Vec<String> = self.set.iter().chain(extra).cloned().collect();
+        let scenario = scenario::load(&self.scenario, &overrides)?;
+        for key in scenario.controller.unused_keys() {
+            eprintln!(
+                "warning: {key} is set but controller.kind = {} does not use it",
+                scenario.controller.kind.name()
+            );
+        }
+        Ok(scenario)
+    }
+}
+
+/// Arguments of `skidpad check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+/// `skidpad check`: validates and prints what the scenario sets up.
+pub fn check(args: &CheckArgs) -> Result<(), CliError> {
+    let s = args.scenario.load(&[])?;
+    println!(
+        "{}: ok — {} robot on the {:?} plant, {} controller, {} reference, {} s at dt = {} s",
+        s.name,
+        s.robot.kind_name(),
+        s.plant.kind,
+        s.controller.kind.name(),
+        s.reference.kind_name(),
+        s.duration,
+        s.dt
+    );
+    Ok(())
+}
+
+/// `skidpad scenarios`: the built-in scenarios with their descriptions.
+pub fn list_scenarios() {
+    for (name, _) in BUILTIN {
+        let description = scenario::load(name, &[])
+            .map(|s| s.description)
+            .unwrap_or_else(|e| format!("(invalid: {e})"));
+        println!("{name:<22} {description}");
+    }
+}

@@ -1,0 +1,156 @@
+//! GESO-based robust velocity tracking (A31)–(A39).
+
+use glam::{DMat2, DVec2};
+
+use super::kanayama::{KanayamaGains, tracking_command};
+use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
+use crate::robot::DiffDriveModel;
+
+/// Disturbance compensation gain of (A37):
+/// K_d = −[C_m (A − B K_x)⁻¹ B]⁻¹ C_m (A − B K_x)⁻¹ B_d.
+/// It makes the output y_m = C_m z vanish in steady state under a constant disturbance.
+pub fn disturbance_gain(a: DMat2, b: DMat2, kx: DMat2, c_m: DMat2, b_d: DMat2) -> DMat2 {
+    let closed_inv = (a - b * kx).inverse();
+    -(c_m * closed_inv * b).inverse() * c_m * closed_inv * b_d
+}
+
+/// Generalised extended state observer (A33)–(A35) with the composite law (A39).
+#[derive(Debug, Clone)]
+pub struct Geso {
+    model: DiffDriveModel,
+    gains: KanayamaGains,
+    input_inv: DMat2,
+    /// State feedback gain K_x = B⁻¹ Λ (A36).
+    kx: DMat2,
+    /// Disturbance compensation gain K_d (A37).
+    kd: DMat2,
+    omega_o: f64,
+    z_hat: DVec2,
+    f_hat: DVec2,
+}
+
+impl Geso {
+    /// A GESO controller on the nominal `model`, with poles Λ = diag(`lambda`) and observer
+    /// bandwidth `omega_o`; the observer starts at ẑ = y_m(0), f̂ = 0 (A35).
+    pub fn new(
+        model: DiffDriveModel,
+        gains: KanayamaGains,
+        lambda: [f64; 2],
+        omega_o: f64,
+        initial: &Measurement,
+    ) -> Self {
+        let input_inv = model.input_inverse();
+        let kx = input_inv * DMat2::from_diagonal(DVec2::from(lambda)); // (A36)
+        let kd = disturbance_gain(
+            DMat2::ZERO,
+            model.input,
+            kx,
+            DMat2::IDENTITY,
+            DMat2::IDENTITY,
+        ); // (A37), which reduces to −B⁻¹ here (A38)
+        Self {
+            model,
+            gains,
+            input_inv,
+            kx,
+            kd,
+            omega_o,
+            z_hat: DVec2::new(initial.v, initial.omega),
+            f_hat: DVec2::ZERO,
+        }
+    }
+
+    /// K_d as computed from the model by (A37).
+    pub fn kd(&self) -> DMat2 {
+        self.kd
+    }
+
+    /// Advances (A33) over `dt` with RK4, holding y_m and the known input u = B τ + g(y_m).
+    fn advance_observer(&mut self, y: DVec2, u: DVec2, dt: f64) {
+        let (l1, l2) = (2.0 * self.omega_o, self.omega_o * self.omega_o); // (A34)
+        let deriv = |z: DVec2, f: DVec2| (u + f + l1 * (y - z), l2 * (y - z));
+        let (z0, f0) = (self.z_hat, self.f_hat);
+        let (k1z, k1f) = deriv(z0, f0);
+        let (k2z, k2f) = deriv(z0 + 0.5 * dt * k1z, f0 + 0.5 * dt * k1f);
+        let (k3z, k3f) = deriv(z0 + 0.5 * dt * k2z, f0 + 0.5 * dt * k2f);
+        let (k4z, k4f) = deriv(z0 + dt * k3z, f0 + dt * k3f);
+        self.z_hat = z0 + dt / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z);
+        self.f_hat = f0 + dt / 6.0 * (k1f + 2.0 * k2f + 2.0 * k3f + k4f);
+    }
+}
+
+impl Controller for Geso {
+    fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput {
+        let track = tracking_command(m, r, self.gains);
+        let (z_c, z_c_dot) = (DVec2::from(track.z_c), DVec2::from(track.z_c_dot));
+        let y = DVec2::new(m.v, m.omega);
+        let g = self.model.coupling(y);
+        // (A39): τ = B⁻¹(ż_c − g(y_m)) − K_x(ẑ − z_c) + K_d f̂
+        let tau =
+            self.input_inv * (z_c_dot - g) - self.kx * (self.z_hat - z_c) + self.kd * self.f_hat;
+        let applied = self.model.saturate(tau); // (A15); the observer integrates τ_applied
+        let f_hat = self.f_hat;
+        self.advance_observer(y, self.model.input * applied + g, dt);
+        ControlOutput {
+            command: Command::Torque(applied.to_array()),
+            velocity_command: Some(track.z_c),
+            disturbance_estimate: Some(f_hat.to_array()),
+            gamma_used: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::DiffDriveConfig;
+
+    #[test]
+    fn kd_by_a37_equals_a38() {
+        let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
+        for lambda in [[20.0, 20.0], [5.0, 40.0], [1.0, 0.3]] {
+            let geso = Geso::new(
+                model.clone(),
+                KanayamaGains(KanayamaGains::RECOMMENDED),
+                lambda,
+                100.0,
+                &Measurement::default(),
+            );
+            let expected = -model.input_inverse(); // (A38): K_d = −B⁻¹, independent of Λ
+            let diff = geso.kd() - expected;
+            assert!(
+                diff.abs().to_cols_array().iter().all(|&e| e < 1e-9),
+                "Λ = {lambda:?}"
+            );
+        }
+        // And the SPEC's printed default values.
+        let kd = disturbance_gain(
+            DMat2::ZERO,
+            model.input,
+            model.input_inverse() * 20.0,
+            DMat2::IDENTITY,
+            DMat2::IDENTITY,
+        );
+        assert!((kd.x_axis.x + 2.43333).abs() < 1e-5 && (kd.y_axis.x + 7.93250).abs() < 1e-5);
+        assert!((kd.x_axis.y + 2.43333).abs() < 1e-5 && (kd.y_axis.y - 7.93250).abs() < 1e-5);
+    }
+
+    #[test]
+    fn observer_converges_to_a_constant_disturbance() {
+        // Plant ż = B τ + g(z) + f with constant f, open loop with τ = 0 and z held (y constant):
+        // feed the observer y and u, and check f̂ → ẏ − u = −u for a stationary y.
+        let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
+        let mut geso = Geso::new(
+            model,
+            KanayamaGains(KanayamaGains::RECOMMENDED),
+            [20.0, 20.0],
+            100.0,
+            &Measurement::default(),
+        );
+        let u = DVec2::new(0.5, -0.25);
+        for _ in 0..1000 {
+            geso.advance_observer(DVec2::ZERO, u, 1e-3);
+        }
+        assert!((geso.f_hat + u).length() < 1e-6, "f̂ = {:?}", geso.f_hat);
+    }
+}

@@ -1,0 +1,119 @@
+//! Kanayama-type kinematic tracking law (A27)–(A30), shared by the velocity-level controller and
+//! by the outer loop of the GESO and computed-torque controllers.
+
+use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
+use crate::scenario::ControllerConfig;
+
+/// Kinematic gains k1, k2, k3 of (A29).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KanayamaGains(pub [f64; 3]);
+
+impl KanayamaGains {
+    /// Recommended default (1, 1, 2): ω_n = v_r, ζ = 1 (SPEC A.7 [FIX]).
+    pub const RECOMMENDED: [f64; 3] = [1.0, 1.0, 2.0];
+
+    /// The gains a scenario sets, or the recommended ones.
+    pub fn from_config(c: &ControllerConfig) -> Self {
+        Self(c.k.unwrap_or(Self::RECOMMENDED))
+    }
+}
+
+/// The velocity command z_c of (A29) and its time derivative (A30).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingCommand {
+    /// z_c = [v_c, ω_c].
+    pub z_c: [f64; 2],
+    /// ż_c = [v̇_c, ω̇_c].
+    pub z_c_dot: [f64; 2],
+}
+
+/// Evaluates (A27)–(A30) with the measured velocities and μ = 0 (SPEC G.1.4).
+pub fn tracking_command(
+    m: &Measurement,
+    r: &ReferenceSample,
+    gains: KanayamaGains,
+) -> TrackingCommand {
+    let [k1, k2, k3] = gains.0;
+    let (s, c) = m.pose[2].sin_cos();
+    let (dx, dy) = (r.pose[0] - m.pose[0], r.pose[1] - m.pose[1]);
+    // (A27): E_p = T(φ)(q_r − q)
+    let e1 = c * dx + s * dy;
+    let e2 = -s * dx + c * dy;
+    let e3 = r.pose[2] - m.pose[2];
+    let (s3, c3) = e3.sin_cos();
+    // (A28) with μ = 0 and the measured z = (v, ω)
+    let e1_dot = m.omega * e2 - m.v + r.v * c3;
+    let e2_dot = -m.omega * e1 + r.v * s3;
+    let e3_dot = r.omega - m.omega;
+    // (A29)
+    let v_c = r.v * c3 + k1 * e1;
+    let w_c = r.omega + r.v * (k2 * e2 + k3 * s3);
+    // (A30)
+    let v_c_dot = r.v_dot * c3 - r.v * s3 * e3_dot + k1 * e1_dot;
+    let w_c_dot =
+        r.omega_dot + r.v_dot * (k2 * e2 + k3 * s3) + r.v * (k2 * e2_dot + k3 * c3 * e3_dot);
+    TrackingCommand {
+        z_c: [v_c, w_c],
+        z_c_dot: [v_c_dot, w_c_dot],
+    }
+}
+
+/// The kinematic law on its own: outputs z_c as a velocity command.
+#[derive(Debug, Clone)]
+pub struct Kanayama {
+    gains: KanayamaGains,
+}
+
+impl Kanayama {
+    /// A velocity-level tracking controller with the given gains.
+    pub fn new(gains: KanayamaGains) -> Self {
+        Self { gains }
+    }
+}
+
+impl Controller for Kanayama {
+    fn control(&mut self, m: &Measurement, r: &ReferenceSample, _dt: f64) -> ControlOutput {
+        let z_c = tracking_command(m, r, self.gains).z_c;
+        ControlOutput {
+            velocity_command: Some(z_c),
+            ..ControlOutput::command(Command::Velocity(z_c))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn on_the_reference_the_command_is_the_feed_forward() {
+        let r = ReferenceSample {
+            pose: [1.0, 2.0, 0.7],
+            v: 3.0,
+            omega: 0.4,
+            v_dot: 0.1,
+            omega_dot: -0.2,
+        };
+        let m = Measurement {
+            pose: r.pose,
+            v: r.v,
+            omega: r.omega,
+            ..Default::default()
+        };
+        let cmd = tracking_command(&m, &r, KanayamaGains([1.0, 100.0, 10.0]));
+        assert_eq!(cmd.z_c, [3.0, 0.4]);
+        assert!((cmd.z_c_dot[0] - 0.1).abs() < 1e-15 && (cmd.z_c_dot[1] + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_robot_behind_the_reference_speeds_up() {
+        let r = ReferenceSample {
+            pose: [1.0, 0.0, 0.0],
+            v: 1.0,
+            ..Default::default()
+        };
+        let m = Measurement::default();
+        let cmd = tracking_command(&m, &r, KanayamaGains([2.0, 1.0, 2.0]));
+        assert_eq!(cmd.z_c[0], 1.0 + 2.0 * 1.0, "v_c = v_r cos e3 + k1 e1");
+    }
+}

@@ -1,0 +1,12 @@
+//! skidpad: a simulator for wheeled mobile robots that skid and slip.
+//!
+//! A [`scenario::Scenario`] (TOML) becomes a deterministic fixed-step [`sim::Sim`]: a
+//! [`plant`] integrates the robot, a [`control`] law drives it, and every step yields one
+//! telemetry [`sim::Row`] (SPEC F). Equation numbers in comments, such as (A39), refer to
+//! `SPEC.md`.
+
+pub mod control;
+pub mod plant;
+pub mod robot;
+pub mod scenario;
+pub mod sim;

@@ -1,0 +1,205 @@
+//! The seed-000 reduced model (A3)–(A14) with the injection of A.6, integrated with RK4.
+//!
+//! State: [x, y, φ, v_w, ω_w]: the pose of P0 and the wheel-referred velocity z_w, which the
+//! torques drive (A12). The body moves at z = z_w − ζ_vw(t) (A7) plus the lateral skid μ(t) (A8).
+
+use glam::DVec2;
+
+use super::rk4::rk4;
+use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, YAW_RATE_BOUND};
+use crate::control::{Command, Measurement};
+use crate::robot::DiffDriveModel;
+use crate::scenario::{DiffDriveConfig, DisturbanceConfig, InitialConfig};
+
+/// The ideal differential-drive plant.
+#[derive(Debug, Clone)]
+pub struct IdealDiffDrive {
+    /// The true dynamics (S1: heavier platform).
+    true_model: DiffDriveModel,
+    /// The controllers' model, against which the lumped disturbance f is defined (A14).
+    nominal: DiffDriveModel,
+    /// Viscous wheel friction β [N m s/rad] (S1).
+    beta: f64,
+    injection: Option<SkidSlipInjection>,
+    state: [f64; 5],
+}
+
+impl IdealDiffDrive {
+    /// The plant of a scenario: nominal parameters from `robot`, the S1 model error and the
+    /// injection from `disturbance`, the start from `initial` (z_w(0) = [v, ω], (A26)).
+    pub fn new(robot: &DiffDriveConfig, d: &DisturbanceConfig, initial: &InitialConfig) -> Self {
+        let nominal = DiffDriveModel::nominal(robot);
+        let (true_model, beta) = if d.model_error {
+            (
+                DiffDriveModel::new(robot, d.true_mc, d.true_ic),
+                d.true_beta,
+            )
+        } else {
+            (nominal.clone(), 0.0)
+        };
+        let [x, y, phi] = initial.pose;
+        Self {
+            true_model,
+            nominal,
+            beta,
+            injection: d.enabled.then(|| SkidSlipInjection::new(d)),
+            state: [x, y, phi, initial.v, initial.omega],
+        }
+    }
+
+    fn torque(&self, command: &Command) -> DVec2 {
+        match command {
+            Command::Torque(tau) => self.true_model.saturate(DVec2::from(*tau)),
+            Command::Velocity(_) => {
+                debug_assert!(false, "validation pairs this plant with torque controllers");
+                DVec2::ZERO
+            }
+        }
+    }
+
+    /// [ζ_v, ζ_ω] and its time derivative (A6), (A25).
+    fn slip_velocity(&self, t: f64) -> (DVec2, DVec2) {
+        match &self.injection {
+            Some(inj) => {
+                let tm = self.true_model.slip_map();
+                (
+                    tm * DVec2::from(inj.slip(t)),
+                    tm * DVec2::from(inj.slip_rate(t)),
+                )
+            }
+            None => (DVec2::ZERO, DVec2::ZERO),
+        }
+    }
+
+    fn skid(&self, t: f64) -> f64 {
+        self.injection.as_ref().map_or(0.0, |inj| inj.skid(t))
+    }
+
+    /// ż_w = B τ_eff + g(z_w) with τ_eff,i = τ_i − β θ̇_i (A12, S1).
+    fn wheel_acceleration(&self, z_w: DVec2, tau: DVec2) -> DVec2 {
+        let rates = DVec2::from(self.true_model.wheel_rates(z_w));
+        self.true_model.input * (tau - self.beta * rates) + self.true_model.coupling(z_w)
+    }
+
+    /// Actual body velocity z = z_w − ζ_vw (A7).
+    fn body_velocity(&self, t: f64) -> DVec2 {
+        DVec2::new(self.state[3], self.state[4]) - self.slip_velocity(t).0
+    }
+}
+
+impl Plant for IdealDiffDrive {
+    fn measure(&self, t: f64) -> Measurement {
+        let z = self.body_velocity(t);
+        let z_w = DVec2::new(self.state[3], self.state[4]);
+        Measurement {
+            t,
+            pose: [self.state[0], self.state[1], self.state[2]],
+            v: z.x,
+            omega: z.y,
+            wheel_rates: self.true_model.wheel_rates(z_w),
+        }
+    }
+
+    fn truth(&self, t: f64, command: &Command) -> PlantTruth {
+        let tau = self.torque(command);
+        let z_w = DVec2::new(self.state[3], self.state[4]);
+        let z = self.body_velocity(t);
+        // (A14): f = ż − (B τ_applied + g(z)) in the nominal model.
+        let z_dot = self.wheel_acceleration(z_w, tau) - self.slip_velocity(t).1;
+        let f = z_dot - (self.nominal.input * tau + self.nominal.coupling(z));
+        // (D7): ζ_i = θ̇_i − v_body(p_i)_x / r with wheels at (0, ∓b).
+        let rates = self.true_model.wheel_rates(z_w);
+        let (r, b) = (self.true_model.r, self.true_model.b);
+        PlantTruth {
+            v_lat: self.skid(t),
+            applied_torque: Some(tau.to_array()),
+            lumped_disturbance: Some(f.to_array()),
+            slips: [
+                Some(rates[0] - (z.x + b * z.y) / r),
+                Some(rates[1] - (z.x - b * z.y) / r),
+                None,
+                None,
+            ],
+        }
+    }
+
+    fn step(&mut self, t: f64, dt: f64, command: &Command) {
+        let tau = self.torque(command);
+        self.state = rk4(self.state, t, dt, |t, s| {
+            let z_w = DVec2::new(s[3], s[4]);
+            let z = z_w - self.slip_velocity(t).0;
+            let mu = self.skid(t);
+            let (sin, cos) = s[2].sin_cos();
+            let acc = self.wheel_acceleration(z_w, tau);
+            // (A8)
+            [
+                z.x * cos - mu * sin,
+                z.x * sin + mu * cos,
+                z.y,
+                acc.x,
+                acc.y,
+            ]
+        });
+    }
+
+    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)> {
+        let [x, y, phi, v, w] = self.state;
+        vec![
+            ("x", x, POSITION_BOUND),
+            ("y", y, POSITION_BOUND),
+            ("theta", phi, POSITION_BOUND),
+            ("v", v, SPEED_BOUND),
+            ("omega", w, YAW_RATE_BOUND),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn still_robot(d: &DisturbanceConfig) -> IdealDiffDrive {
+        IdealDiffDrive::new(&DiffDriveConfig::default(), d, &InitialConfig::default())
+    }
+
+    #[test]
+    fn equal_torques_accelerate_straight_at_two_tau_over_r_mbar() {
+        let mut plant = still_robot(&DisturbanceConfig::default());
+        let tau = 10.0;
+        let dt = 1e-3;
+        for n in 0..1000 {
+            plant.step(n as f64 * dt, dt, &Command::Torque([tau, tau]));
+        }
+        let m = plant.measure(1.0);
+        let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
+        let a = 2.0 * tau / (model.r * model.mbar); // (A12) with ω = 0
+        assert!((m.v - a).abs() < 1e-9, "v = {} vs a t = {a}", m.v);
+        assert!((m.pose[0] - 0.5 * a).abs() < 1e-9 && m.pose[1] == 0.0 && m.omega == 0.0);
+    }
+
+    #[test]
+    fn exact_model_without_injection_has_no_disturbance() {
+        let mut plant = still_robot(&DisturbanceConfig::default());
+        let cmd = Command::Torque([30.0, -10.0]);
+        for n in 0..500 {
+            plant.step(n as f64 * 1e-3, 1e-3, &cmd);
+        }
+        let f = plant.truth(0.5, &cmd).lumped_disturbance.unwrap();
+        assert!(f[0].abs() < 1e-12 && f[1].abs() < 1e-12, "f = {f:?}");
+    }
+
+    #[test]
+    fn injected_slip_shows_up_as_wheel_slip_d7() {
+        let d = DisturbanceConfig {
+            enabled: true,
+            ..Default::default()
+        };
+        let plant = still_robot(&d);
+        let t = 0.37;
+        let truth = plant.truth(t, &Command::Torque([0.0, 0.0]));
+        let inj = SkidSlipInjection::new(&d);
+        assert!((truth.slips[0].unwrap() - inj.slip(t)[0]).abs() < 1e-12);
+        assert!((truth.slips[1].unwrap() - inj.slip(t)[1]).abs() < 1e-12);
+        assert_eq!(truth.v_lat, inj.skid(t));
+    }
+}

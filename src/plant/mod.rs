@@ -1,0 +1,61 @@
+//! Plants: what integrates the robot between controller samples.
+//!
+//! The ideal plants are the seed papers' own ODE models (SPEC A.4 and B.2), integrated with RK4
+//! at the scenario's step. A plant reports two things: the [`Measurement`] a controller may read,
+//! and the [`PlantTruth`] that only the telemetry sees.
+
+mod ideal_diff_drive;
+mod ideal_skid_steer;
+mod injection;
+mod rk4;
+
+pub use ideal_diff_drive::IdealDiffDrive;
+pub use ideal_skid_steer::IdealSkidSteer;
+pub use injection::SkidSlipInjection;
+
+use crate::control::{Command, Measurement};
+use crate::scenario::{RobotConfig, Scenario};
+
+/// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantTruth {
+    /// Lateral velocity of the reference point in the body frame [m/s] (the skid velocity μ).
+    pub v_lat: f64,
+    /// The torques the wheels actually receive [τ_right, τ_left] [N m].
+    pub applied_torque: Option<[f64; 2]>,
+    /// The lumped disturbance f seen by a velocity controller, (A14) [m/s², rad/s²].
+    pub lumped_disturbance: Option<[f64; 2]>,
+    /// Wheel slip rates ζ_i [rad/s] (D7).
+    pub slips: [Option<f64>; 4],
+}
+
+/// A simulated robot that a controller drives.
+pub trait Plant {
+    /// What the controller reads at time `t`.
+    fn measure(&self, t: f64) -> Measurement;
+    /// The truth at time `t` while `command` is applied.
+    fn truth(&self, t: f64, command: &Command) -> PlantTruth;
+    /// Integrates from `t` to `t + dt` with `command` held.
+    fn step(&mut self, t: f64, dt: f64, command: &Command);
+    /// Named state values with their sane bounds, for divergence detection.
+    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)>;
+}
+
+/// Builds the plant a validated scenario names.
+pub fn build(s: &Scenario) -> Box<dyn Plant> {
+    match &s.robot {
+        RobotConfig::DiffDrive(robot) => {
+            Box::new(IdealDiffDrive::new(robot, &s.disturbance, &s.initial))
+        }
+        RobotConfig::SkidSteer(robot) => {
+            Box::new(IdealSkidSteer::new(robot, &s.terrain, &s.initial))
+        }
+    }
+}
+
+/// Position bound beyond which a run counts as diverged [m].
+pub const POSITION_BOUND: f64 = 1e5;
+/// Speed bound beyond which a run counts as diverged [m/s].
+pub const SPEED_BOUND: f64 = 1e3;
+/// Yaw-rate bound beyond which a run counts as diverged [rad/s].
+pub const YAW_RATE_BOUND: f64 = 1e3;

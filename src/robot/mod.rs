@@ -1,0 +1,11 @@
+//! Robot parameters and the nominal models derived from them.
+//!
+//! Both the plants and the controllers read these models: a plant builds its *true* model (which
+//! may carry the S1 model error of SPEC A.6), a controller builds the *nominal* one from the same
+//! scenario fields. Nothing here integrates anything.
+
+mod diff_drive;
+mod skid_steer;
+
+pub use diff_drive::DiffDriveModel;
+pub use skid_steer::SkidSteerModel;

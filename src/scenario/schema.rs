@@ -1,0 +1,482 @@
+//! The scenario file format: one TOML table per section, every field named as in SPEC.
+//!
+//! Unknown keys are rejected (`deny_unknown_fields`). Every field has the seed papers' value as its
+//! default, so a scenario names only what it changes. Controller gains are optional: their
+//! defaults depend on the controller kind (see [`crate::control`]), and a scenario that switches
+//! `controller.kind` keeps the gains it set.
+
+use serde::{Deserialize, Serialize};
+
+/// A complete simulation setup: robot, plant, terrain, reference, controller, disturbance,
+/// initial state and timing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name shown in the window title and summaries.
+    #[serde(default)]
+    pub name: String,
+    /// One or two sentences on what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Fixed integration step [s].
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Simulated time [s].
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// The robot and its parameters.
+    #[serde(default)]
+    pub robot: RobotConfig,
+    /// Which plant model integrates the robot.
+    #[serde(default)]
+    pub plant: PlantConfig,
+    /// Ground friction and gravity.
+    #[serde(default)]
+    pub terrain: TerrainConfig,
+    /// The trajectory or target pose to follow.
+    #[serde(default)]
+    pub reference: ReferenceConfig,
+    /// The controller and its gains.
+    #[serde(default)]
+    pub controller: ControllerConfig,
+    /// Injected skid/slip (A.6) and model error (S1).
+    #[serde(default)]
+    pub disturbance: DisturbanceConfig,
+    /// Initial state of the robot.
+    #[serde(default)]
+    pub initial: InitialConfig,
+}
+
+fn default_dt() -> f64 {
+    1e-3
+}
+
+fn default_duration() -> f64 {
+    20.0
+}
+
+/// The robot: its kind selects the parameter set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RobotConfig {
+    /// Seed-000 differential-drive robot (SPEC A.1).
+    DiffDrive(DiffDriveConfig),
+    /// Seed-001 four-wheel skid-steering robot (SPEC B.2, D).
+    SkidSteer(SkidSteerConfig),
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        Self::DiffDrive(DiffDriveConfig::default())
+    }
+}
+
+impl RobotConfig {
+    /// The `robot.kind` string of this robot.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::DiffDrive(_) => "diff_drive",
+            Self::SkidSteer(_) => "skid_steer",
+        }
+    }
+}
+
+/// Parameters of the differential-drive robot, SPEC A.1 (seed values by default).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DiffDriveConfig {
+    /// Platform mass without wheels [kg].
+    pub mc: f64,
+    /// Mass of one wheel with rotor [kg].
+    pub mw: f64,
+    /// Platform inertia about the vertical axis through P0 [kg m²].
+    pub ic: f64,
+    /// Wheel spin inertia [kg m²].
+    pub iw: f64,
+    /// Wheel inertia about a diameter [kg m²].
+    pub im: f64,
+    /// Wheel radius [m].
+    pub r: f64,
+    /// Half track [m].
+    pub b: f64,
+    /// Distance from P0 back to the platform's centre of mass [m].
+    pub d: f64,
+    /// Torque limit per wheel [N m].
+    pub tau_max: f64,
+}
+
+impl Default for DiffDriveConfig {
+    fn default() -> Self {
+        Self {
+            mc: 30.0,
+            mw: 1.0,
+            ic: 15.625,
+            iw: 0.005,
+            im: 0.0025,
+            r: 0.15,
+            b: 0.15,
+            d: 0.3,
+            tau_max: 250.0,
+        }
+    }
+}
+
+/// Parameters of the skid-steering robot, SPEC B.2 and D (seed values by default).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SkidSteerConfig {
+    /// COM to rear axle [m].
+    pub a: f64,
+    /// COM to front axle [m].
+    pub b: f64,
+    /// Half track [m].
+    pub c: f64,
+    /// Mass [kg].
+    pub m: f64,
+    /// Yaw inertia about the COM [kg m²].
+    pub i: f64,
+    /// Wheel radius [m].
+    pub r: f64,
+    /// Spin inertia of one wheel [kg m²].
+    pub iw: f64,
+    /// Per-wheel friction factor, wheels 1–4 = rear-left, front-left, front-right, rear-right;
+    /// multiplied by `terrain.mu`.
+    pub mu_wheel: [f64; 4],
+    /// Torque limit per side [N m].
+    pub tau_max: f64,
+}
+
+impl Default for SkidSteerConfig {
+    fn default() -> Self {
+        Self {
+            a: 0.039,
+            b: 0.039,
+            c: 0.034,
+            m: 1.0,
+            i: 0.0036,
+            r: 0.0265,
+            iw: 2e-5,
+            mu_wheel: [1.0, 0.8, 0.8, 1.0],
+            tau_max: 0.5,
+        }
+    }
+}
+
+/// Which model integrates the robot.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantConfig {
+    /// The plant model.
+    #[serde(default)]
+    pub kind: PlantKind,
+}
+
+/// The plant models.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantKind {
+    /// The seed papers' ODE models, SPEC A.4 and B.2, integrated with RK4.
+    #[default]
+    Ideal,
+}
+
+/// Ground friction and gravity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TerrainConfig {
+    /// Friction coefficient of the ground.
+    pub mu: f64,
+    /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default.
+    pub k_f: Option<f64>,
+    /// Gravity [m/s²].
+    pub g: f64,
+}
+
+impl Default for TerrainConfig {
+    fn default() -> Self {
+        Self {
+            mu: 1.0,
+            k_f: None,
+            g: 9.81,
+        }
+    }
+}
+
+/// The reference: a trajectory to track, or a pose to stabilise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ReferenceConfig {
+    /// x = cx + A cos(ωt), y = cy + B sin(ωt) (A20 with A = 10, B = 6, ω = 1).
+    Ellipse(EllipseConfig),
+    /// A circle of radius R at rate ω, starting at angle 0.
+    Circle(CircleConfig),
+    /// A straight line at constant speed.
+    Line(LineConfig),
+    /// A lemniscate of Gerono: x = cx + A sin(ωt), y = cy + B sin(ωt) cos(ωt).
+    Figure8(Figure8Config),
+    /// A fixed target pose (regulation).
+    Point(PointConfig),
+}
+
+impl Default for ReferenceConfig {
+    fn default() -> Self {
+        Self::Ellipse(EllipseConfig::default())
+    }
+}
+
+impl ReferenceConfig {
+    /// The `reference.kind` string of this reference.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Ellipse(_) => "ellipse",
+            Self::Circle(_) => "circle",
+            Self::Line(_) => "line",
+            Self::Figure8(_) => "figure8",
+            Self::Point(_) => "point",
+        }
+    }
+}
+
+/// Ellipse reference (A20)–(A22).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EllipseConfig {
+    /// Semi-axes [A, B] along world x and y [m].
+    pub semi_axes: [f64; 2],
+    /// Parameter rate ω [rad/s]; the seed uses 1.
+    pub rate: f64,
+    /// Centre [m].
+    pub center: [f64; 2],
+}
+
+impl Default for EllipseConfig {
+    fn default() -> Self {
+        Self {
+            semi_axes: [10.0, 6.0],
+            rate: 1.0,
+            center: [0.0, 0.0],
+        }
+    }
+}
+
+/// Circle reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CircleConfig {
+    /// Radius [m].
+    pub radius: f64,
+    /// Angular rate about the centre [rad/s].
+    pub rate: f64,
+    /// Centre [m].
+    pub center: [f64; 2],
+}
+
+impl Default for CircleConfig {
+    fn default() -> Self {
+        Self {
+            radius: 5.0,
+            rate: 0.5,
+            center: [0.0, 0.0],
+        }
+    }
+}
+
+/// Straight-line reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LineConfig {
+    /// Start point [m].
+    pub start: [f64; 2],
+    /// Direction of travel [rad].
+    pub heading: f64,
+    /// Speed [m/s].
+    pub speed: f64,
+}
+
+impl Default for LineConfig {
+    fn default() -> Self {
+        Self {
+            start: [0.0, 0.0],
+            heading: 0.0,
+            speed: 1.0,
+        }
+    }
+}
+
+/// Figure-eight reference (lemniscate of Gerono).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Figure8Config {
+    /// Half width A and height scale B [m].
+    pub size: [f64; 2],
+    /// Parameter rate ω [rad/s].
+    pub rate: f64,
+    /// Centre [m].
+    pub center: [f64; 2],
+}
+
+impl Default for Figure8Config {
+    fn default() -> Self {
+        Self {
+            size: [6.0, 6.0],
+            rate: 0.3,
+            center: [0.0, 0.0],
+        }
+    }
+}
+
+/// Fixed target pose.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PointConfig {
+    /// Target [x, y, θ] [m, m, rad].
+    pub pose: [f64; 3],
+}
+
+/// The controller kinds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// GESO-based robust tracking (A31)–(A39).
+    #[default]
+    Geso,
+    /// Computed-torque baseline (A41).
+    ComputedTorque,
+    /// Tunable-oscillator practical stabiliser with velocity and time scaling (B11)–(B36).
+    Oscillator,
+    /// Kanayama kinematic tracking law, velocity commands (A27)–(A29).
+    Kanayama,
+    /// Constant or piecewise-constant torques or velocities.
+    OpenLoop,
+}
+
+impl ControllerKind {
+    /// The `controller.kind` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Geso => "geso",
+            Self::ComputedTorque => "computed_torque",
+            Self::Oscillator => "oscillator",
+            Self::Kanayama => "kanayama",
+            Self::OpenLoop => "open_loop",
+        }
+    }
+}
+
+/// What an open-loop controller outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OpenLoopSignal {
+    /// [τ_right, τ_left] [N m] (diff-drive).
+    Torque,
+    /// [v, ω] [m/s, rad/s].
+    Velocity,
+}
+
+/// One step of an open-loop schedule: from time `t` on, output `value`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleStep {
+    /// Start of this step [s].
+    pub t: f64,
+    /// The output pair from `t` on.
+    pub value: [f64; 2],
+}
+
+/// The controller and all gains. Unset gains take the defaults of the chosen kind; gains that the
+/// kind does not use are kept (so that switching kinds keeps them) and reported by `check`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// Which controller runs.
+    pub kind: ControllerKind,
+    /// Kinematic gains [k1, k2, k3] of (A29).
+    pub k: Option<[f64; 3]>,
+    /// Velocity-loop poles Λ = diag(λ_v, λ_ω) [1/s] (A36).
+    pub lambda: Option<[f64; 2]>,
+    /// Observer bandwidth ω_o [rad/s] (A34).
+    pub omega_o: Option<f64>,
+    /// Oscillator: decay rate k1 of z* (B25) [1/s].
+    pub k1: Option<f64>,
+    /// Oscillator: decay rate k2 of z3 (B28) [1/s].
+    pub k2: Option<f64>,
+    /// Oscillator: disturbance bound ρ [m/s] (B28).
+    pub rho: Option<f64>,
+    /// Oscillator: Young's-inequality weight ε3 (B28).
+    pub eps3: Option<f64>,
+    /// Oscillator: initial amplitudes φ_i0 (B30).
+    pub phi0: Option<[f64; 2]>,
+    /// Oscillator: amplitude decay rates α_i [1/s] (B30).
+    pub alpha: Option<[f64; 2]>,
+    /// Oscillator: final amplitudes ε_i (B30).
+    pub eps: Option<[f64; 2]>,
+    /// Oscillator: initial phase vector ξ(0) (B23); normalised to unit length.
+    pub xi0: Option<[f64; 2]>,
+    /// Oscillator: velocity limit Γ on |v_x ω| [m/s²] (B34).
+    pub gamma: Option<f64>,
+    /// Oscillator: scale (v_x, ω) so that |v_x ω| ≤ Γ (B35).
+    pub velocity_scaling: Option<bool>,
+    /// Oscillator: run the oscillator in scaled time τ_s (B33), (B36).
+    pub time_scaling: Option<bool>,
+    /// Open loop: what the output pair means.
+    pub signal: Option<OpenLoopSignal>,
+    /// Open loop: constant output pair (used before the first schedule step).
+    pub value: Option<[f64; 2]>,
+    /// Open loop: piecewise-constant schedule, in increasing `t`.
+    pub schedule: Option<Vec<ScheduleStep>>,
+}
+
+/// Injected skid/slip (A23)–(A25) and the S1 model error (SPEC A.6), diff-drive ideal plant only.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DisturbanceConfig {
+    /// Inject the skid μ(t) and slips ζ_r(t), ζ_l(t) of (A24).
+    pub enabled: bool,
+    /// Length T_d of the window wd(t) (A23) [s].
+    pub window: f64,
+    /// Amplitude of the lateral skid μ(t) [m/s].
+    pub skid_amplitude: f64,
+    /// Frequency of μ(t) [Hz] (5π rad/s = 2.5 Hz).
+    pub skid_frequency: f64,
+    /// Amplitudes of ζ_r(t), ζ_l(t) [rad/s].
+    pub slip_amplitude: [f64; 2],
+    /// Frequencies of ζ_r(t), ζ_l(t) [Hz].
+    pub slip_frequency: [f64; 2],
+    /// Scenario S1: the true plant differs from the controllers' nominal model.
+    pub model_error: bool,
+    /// S1: true platform mass [kg].
+    pub true_mc: f64,
+    /// S1: true platform inertia [kg m²].
+    pub true_ic: f64,
+    /// S1: viscous wheel friction β [N m s/rad].
+    pub true_beta: f64,
+}
+
+impl Default for DisturbanceConfig {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            window: 3.0,
+            skid_amplitude: 0.3,
+            skid_frequency: 2.5,
+            slip_amplitude: [1.0, 0.8],
+            slip_frequency: [2.0, 3.0],
+            model_error: false,
+            true_mc: 36.0,
+            true_ic: 18.75,
+            true_beta: 0.3,
+        }
+    }
+}
+
+/// Initial state.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialConfig {
+    /// Pose [x, y, θ] of the reference point [m, m, rad].
+    pub pose: [f64; 3],
+    /// Forward speed [m/s].
+    pub v: f64,
+    /// Yaw rate [rad/s].
+    pub omega: f64,
+}

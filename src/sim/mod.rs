@@ -1,0 +1,169 @@
+//! The fixed-step simulation loop: plant, controller and reference, sampled every `dt`, with
+//! divergence detection and one telemetry [`Row`] per step.
+
+mod summary;
+mod telemetry;
+
+pub use summary::Summary;
+pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
+
+use std::fmt;
+
+use crate::control::{self, Command, ControlOutput, Controller, Measurement, Reference};
+use crate::plant::{self, Plant, PlantTruth};
+use crate::scenario::Scenario;
+
+/// Why a run stopped early: a state or command left its sane bounds.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct Divergence {
+    /// Simulated time of the last sane sample [s].
+    pub t: f64,
+    /// Name of the offending quantity (a telemetry column or command name).
+    pub quantity: &'static str,
+    /// Its value (NaN, infinite or beyond `bound`).
+    pub value: f64,
+    /// The bound it crossed.
+    pub bound: f64,
+}
+
+impl fmt::Display for Divergence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "diverged at t = {:.3} s: {} = {}",
+            self.t, self.quantity, self.value
+        )?;
+        if self.value.is_finite() {
+            write!(f, " (beyond ±{})", self.bound)?;
+        }
+        Ok(())
+    }
+}
+
+/// A deterministic fixed-step run of one scenario.
+pub struct Sim {
+    scenario: Scenario,
+    plant: Box<dyn Plant>,
+    controller: Box<dyn Controller>,
+    reference: Reference,
+    step_index: u64,
+    total_steps: u64,
+}
+
+/// Commands beyond this magnitude count as diverged (torques [N m] or velocities).
+const COMMAND_BOUND: f64 = 1e9;
+
+impl Sim {
+    /// Builds the run of a validated scenario at t = 0.
+    pub fn new(scenario: &Scenario) -> Self {
+        let plant = plant::build(scenario);
+        let controller = control::build(scenario, &plant.measure(0.0));
+        Self {
+            scenario: scenario.clone(),
+            plant,
+            controller,
+            reference: Reference::new(&scenario.reference),
+            step_index: 0,
+            total_steps: (scenario.duration / scenario.dt).round() as u64,
+        }
+    }
+
+    /// The scenario this run simulates.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Simulated time of the next sample [s].
+    pub fn time(&self) -> f64 {
+        self.step_index as f64 * self.scenario.dt
+    }
+
+    /// Number of steps in the whole run; it records one more row, at t = duration.
+    pub fn total_steps(&self) -> u64 {
+        self.total_steps
+    }
+
+    /// Index of the next sample.
+    pub fn step_index(&self) -> u64 {
+        self.step_index
+    }
+
+    /// True once the row at t = duration has been produced.
+    pub fn is_finished(&self) -> bool {
+        self.step_index > self.total_steps
+    }
+
+    /// Samples the current instant (measurement, control, truth), returns its row and advances
+    /// the plant by one step.
+    pub fn step(&mut self) -> Result<Row, Divergence> {
+        let t = self.time();
+        let dt = self.scenario.dt;
+        for (quantity, value, bound) in self.plant.state_bounds() {
+            if !value.is_finite() || value.abs() > bound {
+                return Err(Divergence {
+                    t,
+                    quantity,
+                    value,
+                    bound,
+                });
+            }
+        }
+        let m = self.plant.measure(t);
+        let r = self.reference.sample(t);
+        let out = self.controller.control(&m, &r, dt);
+        check_command(t, &out.command)?;
+        let truth = self.plant.truth(t, &out.command);
+        let row = make_row(&m, &r.pose, &out, &truth);
+        self.plant.step(t, dt, &out.command);
+        self.step_index += 1;
+        Ok(row)
+    }
+
+    /// Runs to the end, handing every row to `on_row`; stops at the first divergence.
+    pub fn run(&mut self, mut on_row: impl FnMut(&Row)) -> Result<(), Divergence> {
+        while !self.is_finished() {
+            on_row(&self.step()?);
+        }
+        Ok(())
+    }
+}
+
+fn check_command(t: f64, command: &Command) -> Result<(), Divergence> {
+    let (names, values) = match command {
+        Command::Torque(tau) => (["tau_right", "tau_left"], tau),
+        Command::Velocity(v) => (["v_cmd", "omega_cmd"], v),
+    };
+    for (quantity, &value) in names.into_iter().zip(values) {
+        if !value.is_finite() || value.abs() > COMMAND_BOUND {
+            return Err(Divergence {
+                t,
+                quantity,
+                value,
+                bound: COMMAND_BOUND,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn make_row(m: &Measurement, reference: &[f64; 3], out: &ControlOutput, truth: &PlantTruth) -> Row {
+    let error: [f64; 3] = std::array::from_fn(|i| m.pose[i] - reference[i]);
+    Row {
+        t: m.t,
+        pose: m.pose,
+        reference: *reference,
+        error,
+        e_pos: error[0].hypot(error[1]),
+        v: m.v,
+        v_lat: truth.v_lat,
+        omega: m.omega,
+        icr: Row::icr_of(m.v, truth.v_lat, m.omega),
+        torque: truth.applied_torque,
+        velocity_command: out.velocity_command,
+        disturbance: truth.lumped_disturbance,
+        disturbance_estimate: out.disturbance_estimate,
+        mu_true: truth.v_lat,
+        slips: truth.slips,
+        gamma_used: out.gamma_used,
+    }
+}

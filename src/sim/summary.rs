@@ -1,0 +1,112 @@
+//! Running metrics of a run, for the CLI summary and sweeps.
+
+use super::Row;
+
+/// Accumulates the headline metrics of a run, row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    tau_max: Option<f64>,
+    rows: u64,
+    last_t: f64,
+    final_e_pos: f64,
+    sum_sq_e_pos: f64,
+    max_e_pos: f64,
+    saturated: u64,
+    max_velocity_product: f64,
+}
+
+impl Summary {
+    /// An empty summary; `tau_max` is the torque limit that counts as saturation, if any.
+    pub fn new(tau_max: Option<f64>) -> Self {
+        Self {
+            tau_max,
+            rows: 0,
+            last_t: 0.0,
+            final_e_pos: 0.0,
+            sum_sq_e_pos: 0.0,
+            max_e_pos: 0.0,
+            saturated: 0,
+            max_velocity_product: 0.0,
+        }
+    }
+
+    /// Adds one row.
+    pub fn add(&mut self, row: &Row) {
+        self.rows += 1;
+        self.last_t = row.t;
+        self.final_e_pos = row.e_pos;
+        self.sum_sq_e_pos += row.e_pos * row.e_pos;
+        self.max_e_pos = self.max_e_pos.max(row.e_pos);
+        self.max_velocity_product = self.max_velocity_product.max((row.v * row.omega).abs());
+        if let (Some(limit), Some(tau)) = (self.tau_max, row.torque)
+            && tau.iter().any(|t| t.abs() >= limit * (1.0 - 1e-12))
+        {
+            self.saturated += 1;
+        }
+    }
+
+    /// Rows seen.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// Time of the last row [s].
+    pub fn last_time(&self) -> f64 {
+        self.last_t
+    }
+
+    /// Position error of the last row [m].
+    pub fn final_position_error(&self) -> f64 {
+        self.final_e_pos
+    }
+
+    /// RMS position error over all rows [m].
+    pub fn rms_position_error(&self) -> f64 {
+        if self.rows == 0 {
+            0.0
+        } else {
+            (self.sum_sq_e_pos / self.rows as f64).sqrt()
+        }
+    }
+
+    /// Largest position error [m].
+    pub fn max_position_error(&self) -> f64 {
+        self.max_e_pos
+    }
+
+    /// Percentage of rows with a wheel torque at its limit, or `None` for velocity-driven plants.
+    pub fn saturation_percent(&self) -> Option<f64> {
+        self.tau_max
+            .map(|_| 100.0 * self.saturated as f64 / self.rows.max(1) as f64)
+    }
+
+    /// Largest measured |v ω| [m/s²].
+    pub fn max_velocity_product(&self) -> f64 {
+        self.max_velocity_product
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_of_three_rows() {
+        let mut s = Summary::new(Some(250.0));
+        for (t, e, tau) in [(0.0, 3.0, 250.0), (0.1, 4.0, 10.0), (0.2, 0.0, -250.0)] {
+            s.add(&Row {
+                t,
+                e_pos: e,
+                v: 2.0,
+                omega: -t,
+                torque: Some([tau, 0.0]),
+                ..Default::default()
+            });
+        }
+        assert_eq!(s.final_position_error(), 0.0);
+        assert!((s.rms_position_error() - (25.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert_eq!(s.max_position_error(), 4.0);
+        assert!((s.saturation_percent().unwrap() - 200.0 / 3.0).abs() < 1e-9);
+        assert!((s.max_velocity_product() - 0.4).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,38 @@
+//! Helpers shared by the integration tests: run a scenario, then measure its rows.
+
+#![allow(dead_code)] // each test binary uses its own subset of these helpers
+
+use skidpad::scenario;
+use skidpad::sim::{Row, Sim};
+
+/// Runs a built-in scenario with overrides and returns every row; panics on divergence.
+pub fn run(name: &str, overrides: &[&str]) -> Vec<Row> {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let scenario = scenario::load(name, &overrides).expect("the scenario is valid");
+    let mut rows = Vec::new();
+    Sim::new(&scenario)
+        .run(|row| rows.push(*row))
+        .unwrap_or_else(|d| panic!("{name} {overrides:?}: {d}"));
+    rows
+}
+
+/// RMS of `f(row)` over rows with `t` in [from, to].
+pub fn rms(rows: &[Row], from: f64, to: f64, f: impl Fn(&Row) -> f64) -> f64 {
+    let values: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.t >= from - 1e-9 && r.t <= to + 1e-9)
+        .map(f)
+        .collect();
+    assert!(!values.is_empty(), "no rows in [{from}, {to}]");
+    (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt()
+}
+
+/// Largest |f(row)| over all rows.
+pub fn peak(rows: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
+    rows.iter().map(|r| f(r).abs()).fold(0.0, f64::max)
+}
+
+/// ‖q̃‖ = |(x − x_r, y − y_r, θ − θ_r)| of a row.
+pub fn pose_error_norm(row: &Row) -> f64 {
+    row.error.iter().map(|e| e * e).sum::<f64>().sqrt()
+}
