@@ -26,7 +26,7 @@ impl Progress {
 
     /// Reports that `done` steps are complete at simulated time `t` [s]; cheap to call often.
     pub fn update(&mut self, done: u64, t: f64) {
-        if done % 1024 != 0 {
+        if !done.is_multiple_of(1024) {
             return;
         }
         if self.bar.is_none() && self.started.elapsed() > DELAY {

@@ -1,0 +1,210 @@
+//! The `skidpad` binary: exit codes, error messages, CSV output and determinism.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn skidpad(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn temp_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+const S1: &str = "assets/scenarios/seed000_s1.toml";
+
+/// Asserts exit code 2, no panic, and an error that names `key` and contains `expect`.
+fn assert_bad_input(args: &[&str], key: &str, expect: &str) {
+    let out = skidpad(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(
+        err.contains(key),
+        "{args:?}: the error does not name {key}: {err}"
+    );
+    assert!(
+        err.contains(expect),
+        "{args:?}: expected {expect:?} in {err}"
+    );
+}
+
+#[test]
+fn unknown_key_names_the_key_and_the_allowed_ones() {
+    assert_bad_input(
+        &["check", S1, "--set", "robot.mcc=3"],
+        "robot.mcc",
+        "expected one of `mc`",
+    );
+    assert_bad_input(
+        &["run", S1, "--set", "controler.k=[1,1,2]"],
+        "controler",
+        "unknown field",
+    );
+    let file = temp_path("unknown_key.toml");
+    std::fs::write(&file, "[robot]\nkind = \"diff_drive\"\nmass = 3\n").unwrap();
+    assert_bad_input(
+        &["check", file.to_str().unwrap()],
+        "robot.mass",
+        "unknown field",
+    );
+}
+
+#[test]
+fn wrong_type_names_the_key_and_the_type() {
+    assert_bad_input(
+        &["check", S1, "--set", "robot.mc=heavy"],
+        "robot.mc",
+        "expected f64",
+    );
+    assert_bad_input(
+        &["check", S1, "--set", "controller.k=[1,2]"],
+        "controller.k",
+        "length 3",
+    );
+    assert_bad_input(
+        &["check", S1, "--set", "controller.kind=pid"],
+        "controller.kind",
+        "expected one of `geso`",
+    );
+}
+
+#[test]
+fn out_of_range_values_give_the_allowed_range() {
+    assert_bad_input(
+        &["check", S1, "--set", "robot.mc=-30"],
+        "robot.mc",
+        "allowed (0, 10000] kg",
+    );
+    assert_bad_input(&["run", S1, "--set", "dt=0"], "dt", "allowed (0, 0.05] s");
+    assert_bad_input(&["run", S1, "--set", "dt=-0.001"], "dt", "out of range");
+    assert_bad_input(
+        &["check", S1, "--set", "robot.mc=nan"],
+        "robot.mc",
+        "out of range",
+    );
+    assert_bad_input(&["run", S1, "--duration", "-1"], "duration", "out of range");
+}
+
+#[test]
+fn a_controller_that_does_not_fit_the_robot_is_rejected() {
+    assert_bad_input(
+        &["check", S1, "--set", "controller.kind=oscillator"],
+        "controller.kind",
+        "does not fit robot.kind = diff_drive",
+    );
+    assert_bad_input(
+        &["check", "seed001_gamma8", "--set", "controller.kind=geso"],
+        "controller.kind",
+        "allowed oscillator, kanayama, open_loop",
+    );
+}
+
+#[test]
+fn missing_files_and_unwritable_outputs_are_named() {
+    assert_bad_input(
+        &["check", "no/such/scenario.toml"],
+        "no/such/scenario.toml",
+        "no such file",
+    );
+    assert_bad_input(
+        &["run", S1, "--csv", "/no/such/dir/out.csv"],
+        "/no/such/dir/out.csv",
+        "cannot write the CSV file",
+    );
+    assert_bad_input(&["check", S1, "--set", "robot.mc"], "robot.mc", "key=value");
+}
+
+#[test]
+fn valid_scenarios_pass_check() {
+    for name in [
+        "seed000_s0",
+        "seed000_s1",
+        "seed000_seed_gains",
+        "seed001_gamma8",
+        "seed001_gamma40",
+    ] {
+        let out = skidpad(&["check", &format!("assets/scenarios/{name}.toml")]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn the_same_scenario_gives_byte_identical_csv() {
+    let (a, b) = (temp_path("det_a.csv"), temp_path("det_b.csv"));
+    for path in [&a, &b] {
+        let out = skidpad(&["run", S1, "--csv", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    }
+    let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+    assert!(a.len() > 1_000_000, "20 001 rows of 30 columns");
+    assert!(a == b, "two runs differ");
+    let text = String::from_utf8(a).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), skidpad::sim::COLUMNS.join(","));
+    assert_eq!(lines.count(), 20_001, "rows at t = 0, 0.001, …, 20 s");
+}
+
+#[test]
+fn run_prints_the_summary() {
+    let out = skidpad(&["run", "seed001_gamma8", "--duration", "2"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for needle in [
+        "2.000 s simulated",
+        "final position error",
+        "RMS position error",
+        "real time",
+        "max |v_x ω|",
+    ] {
+        assert!(text.contains(needle), "summary lacks {needle:?}: {text}");
+    }
+}
+
+#[test]
+fn divergence_exits_1_and_keeps_the_csv_up_to_it() {
+    // 2 × 100 kN m on 0.15 m wheels accelerates at ≈ 41 km/s²: past 1000 m/s within 0.03 s.
+    let csv = temp_path("diverged.csv");
+    let out = skidpad(&[
+        "run",
+        S1,
+        "--set",
+        "controller.kind=open_loop",
+        "--set",
+        "robot.tau_max=100000",
+        "--set",
+        "controller.value=[100000, 100000]",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("diverged at t = 0.0"), "{err}");
+    assert!(err.contains("v = "), "names the state: {err}");
+    let text = std::fs::read_to_string(csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(
+        rows.len() > 20 && rows.len() < 40,
+        "{} rows kept",
+        rows.len()
+    );
+    let last_v: f64 = rows
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(11)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        last_v.is_finite() && last_v < 1000.0,
+        "the kept rows are sane: v = {last_v}"
+    );
+}
