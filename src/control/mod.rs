@@ -10,6 +10,7 @@ mod kanayama;
 mod open_loop;
 mod oscillator;
 mod reference;
+mod servo;
 
 pub use computed_torque::ComputedTorque;
 pub use geso::{Geso, disturbance_gain};
@@ -17,9 +18,10 @@ pub use kanayama::{Kanayama, KanayamaGains, TrackingCommand, tracking_command};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
+pub use servo::{ServoGains, Servoed};
 
 use crate::robot::DiffDriveModel;
-use crate::scenario::{ControllerKind, RobotConfig, Scenario};
+use crate::scenario::{ControllerKind, PlantKind, RobotConfig, Scenario};
 
 /// What a controller reads of the plant (SPEC F).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -78,10 +80,11 @@ pub trait Controller {
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput;
 }
 
-/// Builds the controller a (validated) scenario names.
+/// Builds the controller a (validated) scenario names. On the rapier plant a velocity-level
+/// controller is wrapped in the servo of SPEC E.
 pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
-    match (&s.robot, c.kind) {
+    let law: Box<dyn Controller> = match (&s.robot, c.kind) {
         (RobotConfig::DiffDrive(robot), ControllerKind::Geso) => Box::new(Geso::new(
             DiffDriveModel::nominal(robot),
             KanayamaGains::from_config(c),
@@ -101,6 +104,15 @@ pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
         }
         (_, ControllerKind::Kanayama) => Box::new(Kanayama::new(KanayamaGains::from_config(c))),
         (robot, _) => Box::new(OpenLoop::from_config(c, robot)),
+    };
+    if s.plant.kind == PlantKind::Rapier {
+        Box::new(Servoed::new(
+            law,
+            ServoGains::new(&s.robot, &s.servo),
+            initial,
+        ))
+    } else {
+        law
     }
 }
 

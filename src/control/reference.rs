@@ -47,7 +47,22 @@ impl Reference {
             ReferenceConfig::Ellipse(e) => {
                 ellipse(e.center, e.semi_axes[0], e.semi_axes[1], e.rate, t)
             }
-            ReferenceConfig::Circle(c) => ellipse(c.center, c.radius, c.radius, c.rate, t),
+            ReferenceConfig::Circle(c) => {
+                let angle = c.rate * t + 0.5 * c.ramp * t * t;
+                let rate = c.rate + c.ramp * t;
+                let (s, co) = angle.sin_cos();
+                ReferenceSample {
+                    pose: [
+                        c.center[0] + c.radius * co,
+                        c.center[1] + c.radius * s,
+                        angle + FRAC_PI_2,
+                    ],
+                    v: c.radius * rate,
+                    omega: rate,
+                    v_dot: c.radius * c.ramp,
+                    omega_dot: c.ramp,
+                }
+            }
             ReferenceConfig::Line(l) => {
                 let (s, c) = l.heading.sin_cos();
                 ReferenceSample {
@@ -201,6 +216,19 @@ mod tests {
     #[test]
     fn ellipse_derivatives_agree_with_finite_differences() {
         check_derivatives(&seed_ellipse(), 2.0 * PI);
+    }
+
+    #[test]
+    fn ramped_circle_is_consistent() {
+        let reference = Reference::new(&ReferenceConfig::Circle(crate::scenario::CircleConfig {
+            radius: 5.0,
+            rate: 0.2,
+            ramp: 0.05,
+            center: [1.0, -1.0],
+        }));
+        check_derivatives(&reference, 8.0);
+        let r = reference.sample(4.0);
+        assert!((r.v - 5.0 * 0.4).abs() < 1e-12 && (r.omega - 0.4).abs() < 1e-12);
     }
 
     #[test]

@@ -1,20 +1,22 @@
 //! Plants: what integrates the robot between controller samples.
 //!
 //! The ideal plants are the seed papers' own ODE models (SPEC A.4 and B.2), integrated with RK4
-//! at the scenario's step. A plant reports two things: the [`Measurement`] a controller may read,
+//! at the scenario's step; the rapier plant (SPEC D) makes skid and slip happen. A plant reports two things: the [`Measurement`] a controller may read,
 //! and the [`PlantTruth`] that only the telemetry sees.
 
 mod ideal_diff_drive;
 mod ideal_skid_steer;
 mod injection;
+pub mod rapier;
 mod rk4;
+pub mod terrain;
 
 pub use ideal_diff_drive::IdealDiffDrive;
 pub use ideal_skid_steer::IdealSkidSteer;
 pub use injection::SkidSlipInjection;
 
 use crate::control::{Command, Measurement};
-use crate::scenario::{RobotConfig, Scenario};
+use crate::scenario::{PlantKind, RobotConfig, Scenario};
 
 /// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -43,6 +45,9 @@ pub trait Plant {
 
 /// Builds the plant a validated scenario names.
 pub fn build(s: &Scenario) -> Box<dyn Plant> {
+    if s.plant.kind == PlantKind::Rapier {
+        return Box::new(rapier::RapierPlant::new(s));
+    }
     match &s.robot {
         RobotConfig::DiffDrive(robot) => {
             Box::new(IdealDiffDrive::new(robot, &s.disturbance, &s.initial))

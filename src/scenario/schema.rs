@@ -45,6 +45,15 @@ pub struct Scenario {
     /// Initial state of the robot.
     #[serde(default)]
     pub initial: InitialConfig,
+    /// Velocity servo for kinematic controllers on the torque-driven rapier plant (SPEC E).
+    #[serde(default)]
+    pub servo: ServoConfig,
+    /// Wheel drive mode: torque-driven, locked (a brake) or spinning at prescribed rates.
+    #[serde(default)]
+    pub wheels: WheelsConfig,
+    /// Walls and obstacles that collide with the chassis (rapier plant).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleConfig>,
 }
 
 fn default_dt() -> f64 {
@@ -103,6 +112,8 @@ pub struct DiffDriveConfig {
     pub d: f64,
     /// Torque limit per wheel [N m].
     pub tau_max: f64,
+    /// Fraction of the weight carried by the passive caster (rapier plant, SPEC D).
+    pub caster_load: f64,
 }
 
 impl Default for DiffDriveConfig {
@@ -117,6 +128,7 @@ impl Default for DiffDriveConfig {
             b: 0.15,
             d: 0.3,
             tau_max: 250.0,
+            caster_load: 0.0,
         }
     }
 }
@@ -178,18 +190,35 @@ pub enum PlantKind {
     /// The seed papers' ODE models, SPEC A.4 and B.2, integrated with RK4.
     #[default]
     Ideal,
+    /// A rapier2d rigid body with per-wheel Coulomb friction (SPEC D): skid and slip happen.
+    Rapier,
+}
+
+impl PlantKind {
+    /// The `plant.kind` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ideal => "ideal",
+            Self::Rapier => "rapier",
+        }
+    }
 }
 
 /// Ground friction and gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TerrainConfig {
-    /// Friction coefficient of the ground.
+    /// Friction coefficient of the ground outside every patch.
     pub mu: f64,
-    /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default.
+    /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
+    /// (ideal skid-steer 10, rapier 100).
     pub k_f: Option<f64>,
     /// Gravity [m/s²].
     pub g: f64,
+    /// Patches with their own μ; where patches overlap, the last one listed wins.
+    pub patches: Vec<PatchConfig>,
+    /// Changes of the ground's μ over time, in increasing `t` (for example ice to asphalt).
+    pub mu_schedule: Vec<MuStep>,
 }
 
 impl Default for TerrainConfig {
@@ -198,8 +227,134 @@ impl Default for TerrainConfig {
             mu: 1.0,
             k_f: None,
             g: 9.81,
+            patches: Vec::new(),
+            mu_schedule: Vec::new(),
         }
     }
+}
+
+/// A region of the ground with its own friction coefficient; coordinates in metres.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PatchConfig {
+    /// Axis-aligned rectangle between two corners.
+    Rect {
+        /// Friction coefficient inside.
+        mu: f64,
+        /// Corner with the smaller coordinates.
+        min: [f64; 2],
+        /// Corner with the larger coordinates.
+        max: [f64; 2],
+    },
+    /// Disc.
+    Circle {
+        /// Friction coefficient inside.
+        mu: f64,
+        /// Centre.
+        center: [f64; 2],
+        /// Radius.
+        radius: f64,
+    },
+    /// Simple polygon, vertices in order.
+    Polygon {
+        /// Friction coefficient inside.
+        mu: f64,
+        /// At least three vertices.
+        points: Vec<[f64; 2]>,
+    },
+}
+
+impl PatchConfig {
+    /// The patch's friction coefficient.
+    pub fn mu(&self) -> f64 {
+        match self {
+            Self::Rect { mu, .. } | Self::Circle { mu, .. } | Self::Polygon { mu, .. } => *mu,
+        }
+    }
+}
+
+/// From time `t` on, the ground outside the patches has friction `mu`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuStep {
+    /// Start of this step [s].
+    pub t: f64,
+    /// Friction coefficient from `t` on.
+    pub mu: f64,
+}
+
+/// A wall or obstacle: a fixed rapier collider.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObstacleConfig {
+    /// A rectangle, possibly rotated (walls are long thin boxes).
+    Box {
+        /// Centre [m].
+        center: [f64; 2],
+        /// Half extents [m].
+        half_extents: [f64; 2],
+        /// Rotation [rad].
+        #[serde(default)]
+        angle: f64,
+    },
+    /// A round post.
+    Circle {
+        /// Centre [m].
+        center: [f64; 2],
+        /// Radius [m].
+        radius: f64,
+    },
+}
+
+/// How the wheels turn on the rapier plant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WheelMode {
+    /// The controller's torques drive the wheels.
+    #[default]
+    Torque,
+    /// Spin held at 0 from `wheels.from` on, as a brake does.
+    Locked,
+    /// Spin held at `wheels.rates` from `wheels.from` on.
+    Prescribed,
+}
+
+/// Wheel drive mode on the rapier plant.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WheelsConfig {
+    /// Torque-driven, locked or prescribed.
+    pub mode: WheelMode,
+    /// When the mode takes over from torque drive [s].
+    pub from: f64,
+    /// Prescribed spin rates [right, left] [rad/s].
+    pub rates: [f64; 2],
+}
+
+/// Gains of the cascade velocity servo (E1)–(E4). Unset values take the robot's defaults.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ServoConfig {
+    /// Apply the rate limiter (E2).
+    pub rate_limiter: Option<bool>,
+    /// Acceleration limit of the rate limiter [m/s²] (E2).
+    pub a_max: Option<f64>,
+    /// Yaw-acceleration limit of the rate limiter [rad/s²] (E2).
+    pub alpha_max: Option<f64>,
+    /// Outer loop: proportional gains [on v, on ω] (E3).
+    pub outer_kp: Option<[f64; 2]>,
+    /// Outer loop: integral gains [on v, on ω] [1/s] (E3).
+    pub outer_ki: Option<[f64; 2]>,
+    /// Outer loop: integrator bounds [m/s, rad/s] (E3).
+    pub outer_limit: Option<[f64; 2]>,
+    /// Effective track factor χ (E4).
+    pub chi: Option<f64>,
+    /// Inner wheel-rate loop: proportional gain [N m s/rad] (E4).
+    pub inner_kp: Option<f64>,
+    /// Inner wheel-rate loop: integral gain [N m/rad] (E4).
+    pub inner_ki: Option<f64>,
+    /// Inner wheel-rate loop: integrator bound [N m] (E4).
+    pub inner_limit: Option<f64>,
 }
 
 /// The reference: a trajectory to track, or a pose to stabilise.
@@ -259,14 +414,16 @@ impl Default for EllipseConfig {
     }
 }
 
-/// Circle reference.
+/// Circle reference, counter-clockwise from angle 0, optionally speeding up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CircleConfig {
     /// Radius [m].
     pub radius: f64,
-    /// Angular rate about the centre [rad/s].
+    /// Angular rate about the centre at t = 0 [rad/s].
     pub rate: f64,
+    /// Angular acceleration: the rate grows by this much per second [rad/s²].
+    pub ramp: f64,
     /// Centre [m].
     pub center: [f64; 2],
 }
@@ -276,6 +433,7 @@ impl Default for CircleConfig {
         Self {
             radius: 5.0,
             rate: 0.5,
+            ramp: 0.0,
             center: [0.0, 0.0],
         }
     }

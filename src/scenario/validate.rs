@@ -3,8 +3,9 @@
 
 use super::error::Problem;
 use super::schema::{
-    ControllerConfig, ControllerKind, DisturbanceConfig, OpenLoopSignal, ReferenceConfig,
-    RobotConfig, Scenario,
+    ControllerConfig, ControllerKind, DisturbanceConfig, ObstacleConfig, OpenLoopSignal,
+    PatchConfig, PlantKind, ReferenceConfig, RobotConfig, Scenario, ServoConfig, TerrainConfig,
+    WheelMode,
 };
 
 /// An interval of allowed values, shown as `(0, 1000]` in messages.
@@ -122,14 +123,21 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
         );
     }
     check_robot(&mut c, &s.robot);
-    c.number("terrain.mu", s.terrain.mu, Allowed::closed(0.0, 3.0), "");
-    c.scalar(
-        "terrain.k_f",
-        s.terrain.k_f,
-        Allowed::positive(10_000.0),
-        "s/m",
+    check_terrain(&mut c, &s.terrain);
+    check_servo(&mut c, &s.servo);
+    check_obstacles(&mut c, &s.obstacles);
+    c.number(
+        "wheels.from",
+        s.wheels.from,
+        Allowed::closed(0.0, 86_400.0),
+        "s",
     );
-    c.number("terrain.g", s.terrain.g, Allowed::positive(100.0), "m/s²");
+    c.numbers(
+        "wheels.rates",
+        &s.wheels.rates,
+        Allowed::closed(-10_000.0, 10_000.0),
+        "rad/s",
+    );
     check_reference(&mut c, &s.reference);
     check_controller(&mut c, &s.controller, s.dt);
     check_disturbance(&mut c, &s.disturbance);
@@ -183,6 +191,146 @@ fn check_robot(c: &mut Checker, robot: &RobotConfig) {
                 Allowed::positive(100_000.0),
                 "N m",
             );
+        }
+    }
+}
+
+const MU: Allowed = Allowed::closed(0.0, 3.0);
+
+fn check_terrain(c: &mut Checker, t: &TerrainConfig) {
+    c.number("terrain.mu", t.mu, MU, "");
+    c.scalar("terrain.k_f", t.k_f, Allowed::positive(10_000.0), "s/m");
+    c.number("terrain.g", t.g, Allowed::positive(100.0), "m/s²");
+    for (i, patch) in t.patches.iter().enumerate() {
+        let key = format!("terrain.patches[{i}]");
+        c.number(&format!("{key}.mu"), patch.mu(), MU, "");
+        match patch {
+            PatchConfig::Rect { min, max, .. } => {
+                c.numbers(&format!("{key}.min"), min, COORD, "m");
+                c.numbers(&format!("{key}.max"), max, COORD, "m");
+                if min[0] >= max[0] || min[1] >= max[1] {
+                    c.fail(
+                        &format!("{key}.max"),
+                        "must be larger than min in x and in y",
+                    );
+                }
+            }
+            PatchConfig::Circle { center, radius, .. } => {
+                c.numbers(&format!("{key}.center"), center, COORD, "m");
+                c.number(
+                    &format!("{key}.radius"),
+                    *radius,
+                    Allowed::positive(10_000.0),
+                    "m",
+                );
+            }
+            PatchConfig::Polygon { points, .. } => {
+                if points.len() < 3 {
+                    c.fail(
+                        &format!("{key}.points"),
+                        "a polygon needs at least 3 points",
+                    );
+                }
+                for (j, p) in points.iter().enumerate() {
+                    c.numbers(&format!("{key}.points[{j}]"), p, COORD, "m");
+                }
+            }
+        }
+    }
+    for (i, step) in t.mu_schedule.iter().enumerate() {
+        let key = format!("terrain.mu_schedule[{i}]");
+        c.number(
+            &format!("{key}.t"),
+            step.t,
+            Allowed::closed(0.0, 86_400.0),
+            "s",
+        );
+        c.number(&format!("{key}.mu"), step.mu, MU, "");
+        if i > 0 && step.t <= t.mu_schedule[i - 1].t {
+            c.fail(&format!("{key}.t"), "schedule times must increase strictly");
+        }
+    }
+}
+
+fn check_servo(c: &mut Checker, s: &ServoConfig) {
+    c.scalar("servo.a_max", s.a_max, Allowed::positive(1000.0), "m/s²");
+    c.scalar(
+        "servo.alpha_max",
+        s.alpha_max,
+        Allowed::positive(10_000.0),
+        "rad/s²",
+    );
+    c.optional(
+        "servo.outer_kp",
+        s.outer_kp,
+        Allowed::closed(0.0, 100.0),
+        "",
+    );
+    c.optional(
+        "servo.outer_ki",
+        s.outer_ki,
+        Allowed::closed(0.0, 1000.0),
+        "1/s",
+    );
+    c.optional(
+        "servo.outer_limit",
+        s.outer_limit,
+        Allowed::closed(0.0, 100.0),
+        "m/s or rad/s",
+    );
+    c.scalar("servo.chi", s.chi, Allowed::positive(10.0), "");
+    c.scalar(
+        "servo.inner_kp",
+        s.inner_kp,
+        Allowed::closed(0.0, 10_000.0),
+        "N m s/rad",
+    );
+    c.scalar(
+        "servo.inner_ki",
+        s.inner_ki,
+        Allowed::closed(0.0, 100_000.0),
+        "N m/rad",
+    );
+    c.scalar(
+        "servo.inner_limit",
+        s.inner_limit,
+        Allowed::closed(0.0, 100_000.0),
+        "N m",
+    );
+}
+
+fn check_obstacles(c: &mut Checker, obstacles: &[ObstacleConfig]) {
+    for (i, o) in obstacles.iter().enumerate() {
+        let key = format!("obstacles[{i}]");
+        match o {
+            ObstacleConfig::Box {
+                center,
+                half_extents,
+                angle,
+            } => {
+                c.numbers(&format!("{key}.center"), center, COORD, "m");
+                c.numbers(
+                    &format!("{key}.half_extents"),
+                    half_extents,
+                    Allowed::positive(10_000.0),
+                    "m",
+                );
+                c.number(
+                    &format!("{key}.angle"),
+                    *angle,
+                    Allowed::closed(-100.0, 100.0),
+                    "rad",
+                );
+            }
+            ObstacleConfig::Circle { center, radius } => {
+                c.numbers(&format!("{key}.center"), center, COORD, "m");
+                c.number(
+                    &format!("{key}.radius"),
+                    *radius,
+                    Allowed::positive(10_000.0),
+                    "m",
+                );
+            }
         }
     }
 }
@@ -343,33 +491,31 @@ fn check_disturbance(c: &mut Checker, d: &DisturbanceConfig) {
     );
 }
 
-/// The controllers that each robot accepts on the ideal plant.
-pub fn controllers_for(robot: &RobotConfig) -> &'static [ControllerKind] {
-    match robot {
-        RobotConfig::DiffDrive(_) => &[
-            ControllerKind::Geso,
-            ControllerKind::ComputedTorque,
-            ControllerKind::OpenLoop,
-        ],
-        RobotConfig::SkidSteer(_) => &[
-            ControllerKind::Oscillator,
-            ControllerKind::Kanayama,
-            ControllerKind::OpenLoop,
-        ],
+/// The controllers that a robot accepts on a plant.
+pub fn controllers_for(robot: &RobotConfig, plant: PlantKind) -> &'static [ControllerKind] {
+    use ControllerKind::*;
+    match (robot, plant) {
+        (RobotConfig::DiffDrive(_), PlantKind::Ideal) => &[Geso, ComputedTorque, OpenLoop],
+        (RobotConfig::DiffDrive(_), PlantKind::Rapier) => {
+            &[Geso, ComputedTorque, Kanayama, Oscillator, OpenLoop]
+        }
+        (RobotConfig::SkidSteer(_), _) => &[Oscillator, Kanayama, OpenLoop],
     }
 }
 
 fn check_fit(c: &mut Checker, s: &Scenario) {
     let kind = s.controller.kind;
-    let allowed = controllers_for(&s.robot);
+    let plant = s.plant.kind;
+    let allowed = controllers_for(&s.robot, plant);
     if !allowed.contains(&kind) {
         let names: Vec<&str> = allowed.iter().map(|k| k.name()).collect();
         c.fail(
             "controller.kind",
             format!(
-                "{} does not fit robot.kind = {} on the ideal plant: allowed {}",
+                "{} does not fit robot.kind = {} on plant.kind = {}: allowed {}",
                 kind.name(),
                 s.robot.kind_name(),
+                plant.name(),
                 names.join(", ")
             ),
         );
@@ -395,7 +541,7 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
                 ),
             )
         }
-        ControllerKind::OpenLoop => {
+        ControllerKind::OpenLoop if plant == PlantKind::Ideal => {
             let wants_torque = matches!(s.robot, RobotConfig::DiffDrive(_));
             let signal = s.controller.signal.unwrap_or(if wants_torque {
                 OpenLoopSignal::Torque
@@ -422,5 +568,28 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
             "the injected skid/slip and model error (SPEC A.6) apply to robot.kind = diff_drive \
              only: set disturbance.enabled = false and disturbance.model_error = false",
         );
+    }
+    if plant == PlantKind::Rapier && s.disturbance.enabled {
+        c.fail(
+            "disturbance.enabled",
+            "on plant.kind = rapier skid and slip come from the friction physics, nothing \
+             injects them: set it to false (disturbance.model_error still applies)",
+        );
+    }
+    if plant == PlantKind::Ideal {
+        let rapier_only = [
+            ("terrain.patches", !s.terrain.patches.is_empty()),
+            ("terrain.mu_schedule", !s.terrain.mu_schedule.is_empty()),
+            ("obstacles", !s.obstacles.is_empty()),
+            ("wheels.mode", s.wheels.mode != WheelMode::Torque),
+        ];
+        for (key, used) in rapier_only {
+            if used {
+                c.fail(
+                    key,
+                    "needs plant.kind = rapier; the ideal plants have uniform ground",
+                );
+            }
+        }
     }
 }
