@@ -1,21 +1,21 @@
-//! Steps per second of each ideal plant with its controller (issue: at least 1000× real time).
+//! Steps per second of each plant with its controller, and of bare rapier2d for comparison.
 //!
-//! `cargo bench --bench plants` runs the whole 20 s seed-000 run (20 001 steps at dt = 1 ms) and
-//! the 10 s seed-001 run; the time per run divided into the simulated time is the real-time
-//! factor.
+//! `cargo bench --bench plants` runs whole scenarios (the 20 s seed-000 runs have 20 001 steps at
+//! dt = 1 ms); simulated time divided by the time per run is the real-time factor.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rapier2d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
 
 use skidpad::scenario;
 use skidpad::sim::Sim;
 
-fn whole_run(c: &mut Criterion, name: &str, overrides: &[&str], label: &str) {
+fn whole_run(c: &mut Criterion, group: &str, name: &str, overrides: &[&str], label: &str) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let scenario = scenario::load(name, &overrides).expect("built-in scenario");
     let steps = Sim::new(&scenario).total_steps() + 1;
-    let mut group = c.benchmark_group("ideal_plants");
+    let mut group = c.benchmark_group(group);
     group.throughput(Throughput::Elements(steps));
-    group.sample_size(30);
+    group.sample_size(20);
     group.bench_function(label, |b| {
         b.iter(|| {
             let mut sim = Sim::new(&scenario);
@@ -27,16 +27,71 @@ fn whole_run(c: &mut Criterion, name: &str, overrides: &[&str], label: &str) {
     group.finish();
 }
 
-fn plants(c: &mut Criterion) {
-    whole_run(c, "seed000_s1", &[], "seed000_s1_geso_20s");
+fn ideal_plants(c: &mut Criterion) {
+    let group = "ideal_plants";
+    whole_run(c, group, "seed000_s1", &[], "seed000_s1_geso_20s");
     whole_run(
         c,
+        group,
         "seed000_s1",
         &["controller.kind=computed_torque"],
         "seed000_s1_computed_torque_20s",
     );
-    whole_run(c, "seed001_gamma8", &[], "seed001_gamma8_oscillator_10s");
+    whole_run(
+        c,
+        group,
+        "seed001_gamma8",
+        &[],
+        "seed001_gamma8_oscillator_10s",
+    );
 }
 
-criterion_group!(benches, plants);
+fn rapier_plant(c: &mut Criterion) {
+    let group = "rapier_plant";
+    whole_run(c, group, "ellipse_ice", &[], "ellipse_ice_geso_20s");
+    whole_run(
+        c,
+        group,
+        "ssmr_rapier_gamma8",
+        &[],
+        "ssmr_gamma8_oscillator_servo_25s",
+    );
+}
+
+/// One dynamic body and four walls, stepped at 1 ms with nothing else: rapier's own floor.
+fn bare_rapier(c: &mut Criterion) {
+    let mut group = c.benchmark_group("bare_rapier");
+    group.throughput(Throughput::Elements(20_000));
+    group.sample_size(20);
+    group.bench_function("one_body_four_walls_20000_steps", |b| {
+        b.iter(|| {
+            let mut world = PhysicsWorld::new();
+            world.gravity = Vector::ZERO;
+            world.integration_parameters.dt = 1e-3;
+            world.integration_parameters.num_solver_iterations = 1;
+            let body = RigidBodyBuilder::dynamic()
+                .linvel(Vector::new(1.0, 0.5))
+                .can_sleep(false);
+            let (handle, _) = world.insert(body, ColliderBuilder::cuboid(0.3, 0.2));
+            for (x, y, hx, hy) in [
+                (50.0, 0.0, 1.0, 50.0),
+                (-50.0, 0.0, 1.0, 50.0),
+                (0.0, 50.0, 50.0, 1.0),
+                (0.0, -50.0, 50.0, 1.0),
+            ] {
+                world.insert(
+                    RigidBodyBuilder::fixed(),
+                    ColliderBuilder::cuboid(hx, hy).translation(Vector::new(x, y)),
+                );
+            }
+            for _ in 0..20_000 {
+                world.step();
+            }
+            std::hint::black_box(world.bodies[handle].translation())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, ideal_plants, rapier_plant, bare_rapier);
 criterion_main!(benches);

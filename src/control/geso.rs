@@ -24,7 +24,8 @@ pub struct Geso {
     kx: DMat2,
     /// Disturbance compensation gain K_d (A37).
     kd: DMat2,
-    omega_o: f64,
+    /// Observer gains L1, L2 of (A33); (2 ω_o, ω_o²) by the bandwidth rule (A34).
+    observer: (f64, f64),
     z_hat: DVec2,
     f_hat: DVec2,
 }
@@ -54,7 +55,7 @@ impl Geso {
             input_inv,
             kx,
             kd,
-            omega_o,
+            observer: (2.0 * omega_o, omega_o * omega_o), // (A34)
             z_hat: DVec2::new(initial.v, initial.omega),
             f_hat: DVec2::ZERO,
         }
@@ -65,9 +66,22 @@ impl Geso {
         self.kd
     }
 
+    /// Replaces K_d, for experiments such as a sign error.
+    pub fn with_kd(mut self, kd: DMat2) -> Self {
+        self.kd = kd;
+        self
+    }
+
+    /// Replaces the bandwidth-rule observer gains (A34) by L1 = `l1`·I, L2 = `l2`·I; with
+    /// `l2 = 0` the estimate f̂ stays 0 and the law reduces to state feedback.
+    pub fn with_observer_gains(mut self, l1: f64, l2: f64) -> Self {
+        self.observer = (l1, l2);
+        self
+    }
+
     /// Advances (A33) over `dt` with RK4, holding y_m and the known input u = B τ + g(y_m).
     fn advance_observer(&mut self, y: DVec2, u: DVec2, dt: f64) {
-        let (l1, l2) = (2.0 * self.omega_o, self.omega_o * self.omega_o); // (A34)
+        let (l1, l2) = self.observer;
         let deriv = |z: DVec2, f: DVec2| (u + f + l1 * (y - z), l2 * (y - z));
         let (z0, f0) = (self.z_hat, self.f_hat);
         let (k1z, k1f) = deriv(z0, f0);

@@ -18,7 +18,7 @@ pub use kanayama::{Kanayama, KanayamaGains, TrackingCommand, tracking_command};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
-pub use servo::{ServoGains, Servoed};
+pub use servo::{CascadeGains, Servoed};
 
 use crate::robot::DiffDriveModel;
 use crate::scenario::{ControllerKind, PlantKind, RobotConfig, Scenario};
@@ -106,11 +106,7 @@ pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
         (robot, _) => Box::new(OpenLoop::from_config(c, robot)),
     };
     if s.plant.kind == PlantKind::Rapier {
-        Box::new(Servoed::new(
-            law,
-            ServoGains::new(&s.robot, &s.servo),
-            initial,
-        ))
+        Box::new(Servoed::new(law, &s.robot, &s.servo, initial))
     } else {
         law
     }

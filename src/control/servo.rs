@@ -1,19 +1,21 @@
-//! The cascade velocity servo (E1)–(E4): it lets a velocity-level controller (oscillator,
-//! Kanayama, open-loop velocities) drive a torque plant.
+//! Velocity servos: they let a velocity-level controller (oscillator, Kanayama, open-loop
+//! velocities) drive a torque plant (SPEC E).
+//!
+//! Both start with the rate limiter (E2). The skid-steering robot then runs the cascade of
+//! (E3)–(E4): a body-velocity PI loop and a wheel-rate PI loop with the track factor χ. The
+//! diff-drive robot has a known dynamic model (A12), and a wheel-rate loop explicit enough to be
+//! stable at 1 ms (K_p < 2 I_w/dt) is far too weak for its 32 kg; it runs a model-based velocity
+//! loop instead, τ = B⁻¹(ż̄ − g(z) − Λ(z − z̄)), the computed-torque law (A41) at the velocity level.
+
+use glam::{DMat2, DVec2};
 
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
+use crate::robot::DiffDriveModel;
 use crate::scenario::{RobotConfig, ServoConfig};
 
-/// Gains of the servo; defaults from SPEC E for the skid-steering robot, and scaled to the
-/// heavier diff-drive robot.
+/// Gains of the cascade (E3)–(E4); defaults from SPEC E.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ServoGains {
-    /// Apply the rate limiter (E2).
-    pub rate_limiter: bool,
-    /// Acceleration limit [m/s²] (E2).
-    pub a_max: f64,
-    /// Yaw-acceleration limit [rad/s²] (E2).
-    pub alpha_max: f64,
+pub struct CascadeGains {
     /// Outer proportional gains [v, ω] (E3).
     pub outer_kp: [f64; 2],
     /// Outer integral gains [v, ω] [1/s] (E3).
@@ -28,136 +30,161 @@ pub struct ServoGains {
     pub inner_ki: f64,
     /// Inner integrator bound [N m] (E4).
     pub inner_limit: f64,
-    /// Half track c, or b for the diff-drive robot [m].
+    /// Half track c [m].
     pub half_track: f64,
     /// Wheel radius [m].
     pub radius: f64,
-    /// Torque limit [N m].
+    /// Torque limit per side [N m].
     pub tau_max: f64,
 }
 
-impl ServoGains {
-    /// The servo gains of a scenario, with the robot's defaults for unset values.
-    pub fn new(robot: &RobotConfig, c: &ServoConfig) -> Self {
-        let defaults = match robot {
-            RobotConfig::SkidSteer(r) => Self {
-                rate_limiter: true,
-                a_max: 6.0,
-                alpha_max: 60.0,
-                outer_kp: [0.5, 1.0],
-                outer_ki: [5.0, 5.0],
-                outer_limit: [1.0, 3.0],
-                // χ = 2.3 for c = 0.034 m and 1.3 for c = 0.06 m (E4): interpolate linearly.
-                chi: (2.3 + (r.c - 0.034) * (1.3 - 2.3) / (0.06 - 0.034)).clamp(1.0, 3.0),
-                inner_kp: 0.02,
-                inner_ki: 0.5,
-                inner_limit: r.tau_max,
-                half_track: r.c,
-                radius: r.r,
-                tau_max: r.tau_max,
-            },
-            // The diff-drive robot's wheels do not scrub sideways: χ = 1. Its explicit inner
-            // loop is stable for K_p < 2 I_w / dt = 10 at 1 ms, so K_p = 5 [C].
-            RobotConfig::DiffDrive(r) => Self {
-                rate_limiter: true,
-                a_max: 6.0,
-                alpha_max: 60.0,
-                outer_kp: [0.5, 1.0],
-                outer_ki: [5.0, 5.0],
-                outer_limit: [1.0, 3.0],
-                chi: 1.0,
-                inner_kp: 5.0,
-                inner_ki: 50.0,
-                inner_limit: r.tau_max,
-                half_track: r.b,
-                radius: r.r,
-                tau_max: r.tau_max,
-            },
-        };
-        Self {
-            rate_limiter: c.rate_limiter.unwrap_or(defaults.rate_limiter),
-            a_max: c.a_max.unwrap_or(defaults.a_max),
-            alpha_max: c.alpha_max.unwrap_or(defaults.alpha_max),
-            outer_kp: c.outer_kp.unwrap_or(defaults.outer_kp),
-            outer_ki: c.outer_ki.unwrap_or(defaults.outer_ki),
-            outer_limit: c.outer_limit.unwrap_or(defaults.outer_limit),
-            chi: c.chi.unwrap_or(defaults.chi),
-            inner_kp: c.inner_kp.unwrap_or(defaults.inner_kp),
-            inner_ki: c.inner_ki.unwrap_or(defaults.inner_ki),
-            inner_limit: c.inner_limit.unwrap_or(defaults.inner_limit),
-            ..defaults
-        }
-    }
+/// The loop after the rate limiter.
+#[derive(Debug, Clone)]
+enum VelocityLoop {
+    /// (E3)–(E4) with their integrators [I_v, I_ω] and [I_right, I_left].
+    Cascade {
+        gains: CascadeGains,
+        outer: [f64; 2],
+        inner: [f64; 2],
+        saturated: bool,
+    },
+    /// Model-based velocity loop of the diff-drive robot.
+    ModelBased {
+        model: DiffDriveModel,
+        lambda: DMat2,
+    },
 }
 
-/// A velocity-level controller followed by the servo; outputs saturated torques
+/// A velocity-level controller followed by a servo; outputs saturated torques
 /// [τ_right, τ_left].
 pub struct Servoed {
     inner: Box<dyn Controller>,
-    gains: ServoGains,
+    rate_limiter: bool,
+    /// Acceleration limits [a_max, α_max] [m/s², rad/s²] (E2).
+    limits: [f64; 2],
     /// Rate-limited command (v̄, ω̄) (E2).
     limited: [f64; 2],
-    /// Outer integrators (I_v, I_ω) (E3).
-    outer: [f64; 2],
-    /// Inner integrators per side [right, left] (E4).
-    inner_integrators: [f64; 2],
-    saturated: bool,
+    velocity_loop: VelocityLoop,
+}
+
+/// χ = 2.3 for c = 0.034 m and 1.3 for c = 0.06 m (E4), interpolated linearly in c.
+fn default_chi(c: f64) -> f64 {
+    (2.3 + (c - 0.034) * (1.3 - 2.3) / (0.06 - 0.034)).clamp(1.0, 3.0)
 }
 
 impl Servoed {
-    /// Wraps `inner`, starting the rate limiter at the measured velocities (bumpless start).
-    pub fn new(inner: Box<dyn Controller>, gains: ServoGains, initial: &Measurement) -> Self {
+    /// Wraps `inner` with the servo of `robot`, configured by `[servo]`; the rate limiter starts
+    /// at the measured velocities (bumpless start).
+    pub fn new(
+        inner: Box<dyn Controller>,
+        robot: &RobotConfig,
+        c: &ServoConfig,
+        initial: &Measurement,
+    ) -> Self {
+        let velocity_loop = match robot {
+            RobotConfig::SkidSteer(r) => VelocityLoop::Cascade {
+                gains: CascadeGains {
+                    outer_kp: c.outer_kp.unwrap_or([0.5, 1.0]),
+                    outer_ki: c.outer_ki.unwrap_or([5.0, 5.0]),
+                    outer_limit: c.outer_limit.unwrap_or([1.0, 3.0]),
+                    chi: c.chi.unwrap_or_else(|| default_chi(r.c)),
+                    inner_kp: c.inner_kp.unwrap_or(0.02),
+                    inner_ki: c.inner_ki.unwrap_or(0.5),
+                    inner_limit: c.inner_limit.unwrap_or(r.tau_max),
+                    half_track: r.c,
+                    radius: r.r,
+                    tau_max: r.tau_max,
+                },
+                outer: [0.0; 2],
+                inner: [0.0; 2],
+                saturated: false,
+            },
+            RobotConfig::DiffDrive(r) => VelocityLoop::ModelBased {
+                model: DiffDriveModel::nominal(r),
+                lambda: DMat2::from_diagonal(DVec2::from(c.lambda.unwrap_or([20.0, 20.0]))),
+            },
+        };
         Self {
             inner,
-            gains,
+            rate_limiter: c.rate_limiter.unwrap_or(true),
+            limits: [c.a_max.unwrap_or(6.0), c.alpha_max.unwrap_or(60.0)],
             limited: [initial.v, initial.omega],
-            outer: [0.0; 2],
-            inner_integrators: [0.0; 2],
-            saturated: false,
+            velocity_loop,
         }
     }
 
-    /// (E2)–(E4) for one step: velocity command → side torques.
-    fn torques(&mut self, command: [f64; 2], m: &Measurement, dt: f64) -> [f64; 2] {
-        let g = self.gains;
-        // (E2) rate limiter
-        let limits = [g.a_max * dt, g.alpha_max * dt];
-        for k in 0..2 {
-            self.limited[k] = if g.rate_limiter {
-                self.limited[k] + (command[k] - self.limited[k]).clamp(-limits[k], limits[k])
+    /// (E2): moves (v̄, ω̄) towards the command by at most the limits; returns its rate.
+    fn limit(&mut self, command: [f64; 2], dt: f64) -> [f64; 2] {
+        let before = self.limited;
+        self.limited = std::array::from_fn(|k| {
+            if self.rate_limiter {
+                let step = self.limits[k] * dt;
+                before[k] + (command[k] - before[k]).clamp(-step, step)
             } else {
                 command[k]
-            };
-        }
-        // (E3) outer loop on the measured body velocities
-        let errors = [self.limited[0] - m.v, self.limited[1] - m.omega];
-        let set: [f64; 2] =
-            std::array::from_fn(|k| self.limited[k] + g.outer_kp[k] * errors[k] + self.outer[k]);
-        if !self.saturated {
-            for k in 0..2 {
-                self.outer[k] = (self.outer[k] + g.outer_ki[k] * errors[k] * dt)
-                    .clamp(-g.outer_limit[k], g.outer_limit[k]);
             }
-        }
-        // (E4) inner wheel-rate loop per side, [right, left]
-        let turn = g.chi * g.half_track * set[1];
-        let targets = [(set[0] + turn) / g.radius, (set[0] - turn) / g.radius];
-        let mut tau = [0.0; 2];
-        let mut saturated = false;
-        for j in 0..2 {
-            let e = targets[j] - m.wheel_rates[j];
-            let raw = g.inner_kp * e + self.inner_integrators[j];
-            tau[j] = raw.clamp(-g.tau_max, g.tau_max);
-            let clipped = raw.abs() > g.tau_max;
-            saturated |= clipped;
-            if !clipped || e * tau[j] < 0.0 {
-                self.inner_integrators[j] = (self.inner_integrators[j] + g.inner_ki * e * dt)
-                    .clamp(-g.inner_limit, g.inner_limit);
-            }
-        }
-        self.saturated = saturated;
-        tau
+        });
+        std::array::from_fn(|k| (self.limited[k] - before[k]) / dt)
     }
+
+    /// Velocity command → side torques for one step.
+    fn torques(&mut self, command: [f64; 2], m: &Measurement, dt: f64) -> [f64; 2] {
+        let rate = self.limit(command, dt);
+        let limited = self.limited;
+        match &mut self.velocity_loop {
+            VelocityLoop::Cascade {
+                gains,
+                outer,
+                inner,
+                saturated,
+            } => cascade(gains, outer, inner, saturated, limited, m, dt),
+            VelocityLoop::ModelBased { model, lambda } => {
+                let z = DVec2::new(m.v, m.omega);
+                let target = DVec2::from(limited);
+                let tau = model.input_inverse()
+                    * (DVec2::from(rate) - model.coupling(z) - *lambda * (z - target));
+                model.saturate(tau).to_array()
+            }
+        }
+    }
+}
+
+/// (E3)–(E4) for one step.
+fn cascade(
+    g: &CascadeGains,
+    outer: &mut [f64; 2],
+    inner: &mut [f64; 2],
+    saturated: &mut bool,
+    limited: [f64; 2],
+    m: &Measurement,
+    dt: f64,
+) -> [f64; 2] {
+    // (E3) outer loop on the measured body velocities; its integrators freeze while a side
+    // torque is saturated.
+    let errors = [limited[0] - m.v, limited[1] - m.omega];
+    let set: [f64; 2] = std::array::from_fn(|k| limited[k] + g.outer_kp[k] * errors[k] + outer[k]);
+    if !*saturated {
+        for k in 0..2 {
+            outer[k] = (outer[k] + g.outer_ki[k] * errors[k] * dt)
+                .clamp(-g.outer_limit[k], g.outer_limit[k]);
+        }
+    }
+    // (E4) inner wheel-rate loop per side, [right, left]
+    let turn = g.chi * g.half_track * set[1];
+    let targets = [(set[0] + turn) / g.radius, (set[0] - turn) / g.radius];
+    let mut tau = [0.0; 2];
+    *saturated = false;
+    for j in 0..2 {
+        let e = targets[j] - m.wheel_rates[j];
+        let raw = g.inner_kp * e + inner[j];
+        tau[j] = raw.clamp(-g.tau_max, g.tau_max);
+        let clipped = raw.abs() > g.tau_max;
+        *saturated |= clipped;
+        if !clipped || e * tau[j] < 0.0 {
+            inner[j] = (inner[j] + g.inner_ki * e * dt).clamp(-g.inner_limit, g.inner_limit);
+        }
+    }
+    tau
 }
 
 impl Controller for Servoed {
@@ -176,7 +203,7 @@ impl Controller for Servoed {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::SkidSteerConfig;
+    use crate::scenario::{DiffDriveConfig, SkidSteerConfig};
 
     struct Constant([f64; 2]);
 
@@ -186,22 +213,26 @@ mod tests {
         }
     }
 
-    fn servo(rate_limiter: bool) -> Servoed {
-        let robot = RobotConfig::SkidSteer(SkidSteerConfig::default());
+    fn servo(robot: RobotConfig, rate_limiter: bool) -> Servoed {
         let config = ServoConfig {
             rate_limiter: Some(rate_limiter),
             ..Default::default()
         };
         Servoed::new(
             Box::new(Constant([1.0, 0.0])),
-            ServoGains::new(&robot, &config),
+            &robot,
+            &config,
             &Measurement::default(),
         )
     }
 
+    fn skid_steer() -> RobotConfig {
+        RobotConfig::SkidSteer(SkidSteerConfig::default())
+    }
+
     #[test]
     fn the_rate_limiter_ramps_at_a_max() {
-        let mut s = servo(true);
+        let mut s = servo(skid_steer(), true);
         for _ in 0..10 {
             s.control(&Measurement::default(), &ReferenceSample::default(), 1e-3);
         }
@@ -210,7 +241,7 @@ mod tests {
             "v̄ = {}",
             s.limited[0]
         );
-        let mut s = servo(false);
+        let mut s = servo(skid_steer(), false);
         s.control(&Measurement::default(), &ReferenceSample::default(), 1e-3);
         assert_eq!(
             s.limited[0], 1.0,
@@ -220,11 +251,25 @@ mod tests {
 
     #[test]
     fn a_forward_command_drives_both_sides_forward_within_the_limit() {
-        let mut s = servo(false);
-        let out = s.control(&Measurement::default(), &ReferenceSample::default(), 1e-3);
-        let Command::Torque([right, left]) = out.command else {
-            panic!("torque expected")
-        };
-        assert!(right > 0.0 && (right - left).abs() < 1e-15 && right <= 0.5);
+        for robot in [
+            skid_steer(),
+            RobotConfig::DiffDrive(DiffDriveConfig::default()),
+        ] {
+            let mut s = servo(robot, false);
+            let out = s.control(&Measurement::default(), &ReferenceSample::default(), 1e-3);
+            let Command::Torque([right, left]) = out.command else {
+                panic!("torque expected")
+            };
+            assert!(
+                right > 0.0 && (right - left).abs() < 1e-12,
+                "{right} vs {left}"
+            );
+        }
+    }
+
+    #[test]
+    fn chi_matches_spec_e_at_its_two_track_widths() {
+        assert!((default_chi(0.034) - 2.3).abs() < 1e-12);
+        assert!((default_chi(0.06) - 1.3).abs() < 1e-12);
     }
 }

@@ -1,28 +1,25 @@
 //! The built-in scenarios, compiled into the binary from `assets/scenarios/`.
 
+macro_rules! builtin {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_str!(concat!("../../assets/scenarios/", $name, ".toml")))),*]
+    };
+}
+
 /// Name and TOML text of every built-in scenario.
-pub const BUILTIN: &[(&str, &str)] = &[
-    (
-        "seed000_s0",
-        include_str!("../../assets/scenarios/seed000_s0.toml"),
-    ),
-    (
-        "seed000_s1",
-        include_str!("../../assets/scenarios/seed000_s1.toml"),
-    ),
-    (
-        "seed000_seed_gains",
-        include_str!("../../assets/scenarios/seed000_seed_gains.toml"),
-    ),
-    (
-        "seed001_gamma8",
-        include_str!("../../assets/scenarios/seed001_gamma8.toml"),
-    ),
-    (
-        "seed001_gamma40",
-        include_str!("../../assets/scenarios/seed001_gamma40.toml"),
-    ),
-];
+pub const BUILTIN: &[(&str, &str)] = builtin!(
+    "seed000_s0",
+    "seed000_s1",
+    "seed000_seed_gains",
+    "seed001_gamma8",
+    "seed001_gamma40",
+    "ellipse_ice",
+    "ellipse_ice_skid",
+    "brake_test",
+    "circle_test",
+    "ssmr_rapier_gamma8",
+    "ssmr_rapier_gamma40",
+);
 
 /// The TOML text of the built-in scenario `name` (with or without `.toml`).
 pub fn builtin_source(name: &str) -> Option<&'static str> {

@@ -355,6 +355,8 @@ pub struct ServoConfig {
     pub inner_ki: Option<f64>,
     /// Inner wheel-rate loop: integrator bound [N m] (E4).
     pub inner_limit: Option<f64>,
+    /// Diff-drive only: poles Λ of the model-based velocity loop [1/s].
+    pub lambda: Option<[f64; 2]>,
 }
 
 /// The reference: a trajectory to track, or a pose to stabilise.

@@ -297,6 +297,7 @@ fn check_servo(c: &mut Checker, s: &ServoConfig) {
         Allowed::closed(0.0, 100_000.0),
         "N m",
     );
+    c.optional("servo.lambda", s.lambda, RATE, "1/s");
 }
 
 fn check_obstacles(c: &mut Checker, obstacles: &[ObstacleConfig]) {
@@ -497,7 +498,7 @@ pub fn controllers_for(robot: &RobotConfig, plant: PlantKind) -> &'static [Contr
     match (robot, plant) {
         (RobotConfig::DiffDrive(_), PlantKind::Ideal) => &[Geso, ComputedTorque, OpenLoop],
         (RobotConfig::DiffDrive(_), PlantKind::Rapier) => {
-            &[Geso, ComputedTorque, Kanayama, Oscillator, OpenLoop]
+            &[Geso, ComputedTorque, Kanayama, OpenLoop]
         }
         (RobotConfig::SkidSteer(_), _) => &[Oscillator, Kanayama, OpenLoop],
     }

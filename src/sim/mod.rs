@@ -56,8 +56,19 @@ const COMMAND_BOUND: f64 = 1e9;
 impl Sim {
     /// Builds the run of a validated scenario at t = 0.
     pub fn new(scenario: &Scenario) -> Self {
+        Self::with_controller(scenario, |plant| {
+            control::build(scenario, &plant.measure(0.0))
+        })
+    }
+
+    /// Builds the run with a controller of the caller's making (for experiments and tests);
+    /// `make` receives the plant at t = 0.
+    pub fn with_controller(
+        scenario: &Scenario,
+        make: impl FnOnce(&dyn Plant) -> Box<dyn Controller>,
+    ) -> Self {
         let plant = plant::build(scenario);
-        let controller = control::build(scenario, &plant.measure(0.0));
+        let controller = make(plant.as_ref());
         Self {
             scenario: scenario.clone(),
             plant,

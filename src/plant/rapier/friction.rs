@@ -4,6 +4,9 @@
 //! Unknowns u = [v_com,x, v_com,y, ω, w_0, w_1]: the chassis velocity (world frame) and the free
 //! wheel spin rates. A locked or prescribed spin is a constant, not an unknown.
 
+// Dense 5×5 linear algebra reads best with explicit row and column indices.
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec2;
 
 /// Spin states: diff-drive has one per wheel, skid-steer one per side.

@@ -1,0 +1,70 @@
+//! Property tests of the implicit friction step (D9)–(D11) over random slip states, loads and μ.
+
+use glam::DVec2;
+use proptest::prelude::*;
+use skidpad::plant::rapier::{Contact, FrictionStep};
+
+fn contact(offset: (f64, f64), heading: f64, spin: usize, capacity: f64) -> Contact {
+    Contact {
+        offset: DVec2::new(offset.0, offset.1),
+        forward: DVec2::from_angle(heading),
+        radius: 0.15,
+        spin,
+        capacity,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// |F| ≤ μN, the impulse never adds energy (P·s⁺ ≤ 0), and u⁺ satisfies the momentum
+    /// balance M (u⁺ − u*) = Σ G_iᵀ P_i that makes it the minimiser of (D9).
+    #[test]
+    fn friction_is_bounded_dissipative_and_balanced(
+        v in prop::array::uniform2(-20.0f64..20.0),
+        omega in -20.0f64..20.0,
+        spins in prop::array::uniform2(-300.0f64..300.0),
+        heading in -3.2f64..3.2,
+        mu in 0.05f64..1.5,
+        load in 1.0f64..200.0,
+        k_f in prop::sample::select(vec![10.0, 100.0, 1000.0]),
+        locked in any::<bool>(),
+    ) {
+        let contacts = [
+            contact((0.1, -0.15), heading, 0, mu * load),
+            contact((0.1, 0.15), heading, 1, mu * load * 0.7),
+        ];
+        let step = FrictionStep {
+            mass: 32.0,
+            inertia: 12.0,
+            spin_inertia: [0.005, 0.005],
+            free: [!locked, true],
+            k_f,
+            dt: 1e-3,
+            contacts: &contacts,
+        };
+        let u_star = [v[0], v[1], omega, if locked { 0.0 } else { spins[0] }, spins[1]];
+        let out = step.solve(u_star, u_star);
+        let mut momentum = [0.0; 5];
+        for (i, c) in contacts.iter().enumerate() {
+            let p = out.impulses[i];
+            prop_assert!(p.length() <= c.capacity * step.dt * (1.0 + 1e-12));
+            prop_assert!(p.dot(out.slips[i]) <= 1e-15);
+            momentum[0] += p.x;
+            momentum[1] += p.y;
+            momentum[2] += c.offset.perp_dot(p);
+            momentum[3 + c.spin] -= c.radius * c.forward.dot(p);
+        }
+        let m = [32.0, 32.0, 12.0, 0.005, 0.005];
+        for k in 0..3 {
+            let lhs = m[k] * (out.velocity[k] - u_star[k]);
+            prop_assert!((lhs - momentum[k]).abs() < 1e-7, "row {}: {} vs {}", k, lhs, momentum[k]);
+        }
+        if locked {
+            prop_assert_eq!(out.velocity[3], 0.0);
+        } else {
+            let lhs = m[3] * (out.velocity[3] - u_star[3]);
+            prop_assert!((lhs - momentum[3]).abs() < 1e-7);
+        }
+    }
+}

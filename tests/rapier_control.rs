@@ -1,0 +1,224 @@
+//! The controllers on the rapier plant: the GESO against the baseline on ice, its known failure
+//! when traction runs out (SPEC G.3), and seed-001 regulation through the servo (SPEC E).
+
+mod common;
+
+use common::{peak, pose_error_norm, rms, run};
+use skidpad::control::{Geso, KanayamaGains};
+use skidpad::robot::DiffDriveModel;
+use skidpad::scenario::{self, RobotConfig};
+use skidpad::sim::{Row, Sim};
+
+/// Pearson correlation of two series.
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// The claims of `ellipse_ice` about a GESO run against the baseline run: RMS error over
+/// t ≥ 5 s below 1 cm and at least 10× the baseline's, and f̂ correlated with the true f (D8)
+/// at ≥ 0.75 per channel over t > 1 s.
+fn ice_claims(geso: &[Row], baseline: &[Row]) -> Result<(), String> {
+    let e_geso = rms(geso, 5.0, 20.0, |r| r.e_pos);
+    let e_base = rms(baseline, 5.0, 20.0, |r| r.e_pos);
+    if e_geso >= 0.01 {
+        return Err(format!("GESO RMS error {e_geso} m"));
+    }
+    if e_base < 10.0 * e_geso {
+        return Err(format!("baseline {e_base} m is not 10× GESO's {e_geso} m"));
+    }
+    let late: Vec<&Row> = geso.iter().filter(|r| r.t > 1.0).collect();
+    for channel in 0..2 {
+        let truth: Vec<f64> = late
+            .iter()
+            .map(|r| r.disturbance.unwrap()[channel])
+            .collect();
+        let estimate: Vec<f64> = late
+            .iter()
+            .map(|r| r.disturbance_estimate.unwrap()[channel])
+            .collect();
+        let c = correlation(&truth, &estimate);
+        if c.is_nan() || c < 0.75 {
+            return Err(format!("channel {channel}: correlation {c}"));
+        }
+    }
+    Ok(())
+}
+
+/// `ellipse_ice` with a GESO of the caller's making.
+fn run_geso_variant(mutate: impl FnOnce(Geso) -> Geso) -> Vec<Row> {
+    let s = scenario::load("ellipse_ice", &[]).unwrap();
+    let RobotConfig::DiffDrive(robot) = &s.robot else {
+        unreachable!("ellipse_ice drives the diff-drive robot")
+    };
+    let model = DiffDriveModel::nominal(robot);
+    let mut rows = Vec::new();
+    Sim::with_controller(&s, |plant| {
+        let geso = Geso::new(
+            model,
+            KanayamaGains([1.0, 1.0, 2.0]),
+            [20.0, 20.0],
+            100.0,
+            &plant.measure(0.0),
+        );
+        Box::new(mutate(geso))
+    })
+    .run(|r| rows.push(*r))
+    .ok();
+    rows
+}
+
+#[test]
+fn on_ice_the_geso_beats_the_baseline_and_estimates_the_friction() {
+    let geso = run("ellipse_ice", &[]);
+    let baseline = run("ellipse_ice", &["controller.kind=computed_torque"]);
+    assert!(
+        geso.iter().any(|r| r.slips[0].unwrap().abs() > 0.01),
+        "the ice makes the wheels slip"
+    );
+    ice_claims(&geso, &baseline).unwrap();
+}
+
+/// A test of the test: the same claims fail for a GESO with K_d's sign flipped, or with f̂ held
+/// at 0 (L2 = 0).
+#[test]
+fn the_ice_claims_catch_a_broken_geso() {
+    let baseline = run("ellipse_ice", &["controller.kind=computed_torque"]);
+    let flipped = run_geso_variant(|g| {
+        let kd = g.kd();
+        g.with_kd(-kd)
+    });
+    assert!(
+        ice_claims(&flipped, &baseline).is_err(),
+        "a flipped K_d must lose"
+    );
+    let blind = run_geso_variant(|g| g.with_observer_gains(200.0, 0.0));
+    assert!(
+        blind
+            .iter()
+            .all(|r| r.disturbance_estimate.unwrap() == [0.0, 0.0])
+    );
+    assert!(
+        ice_claims(&blind, &baseline).is_err(),
+        "f̂ held at 0 must lose"
+    );
+    // And the unmutated variant built the same way passes, so the harness is not the cause.
+    let intact = run_geso_variant(|g| g);
+    ice_claims(&intact, &baseline).unwrap();
+}
+
+/// Times at which the reference point leaves the ice rectangle (−3, 4.5)–(3, 7.5).
+fn ice_exits(rows: &[Row]) -> Vec<f64> {
+    let on_ice = |r: &Row| r.pose[0].abs() <= 3.0 && (4.5..=7.5).contains(&r.pose[1]);
+    rows.windows(2)
+        .filter(|w| on_ice(&w[0]) && !on_ice(&w[1]))
+        .map(|w| w[1].t)
+        .collect()
+}
+
+#[test]
+fn when_traction_runs_out_the_baseline_recovers_and_the_geso_winds_up() {
+    let baseline = run("ellipse_ice_skid", &["controller.kind=computed_torque"]);
+    let exits = ice_exits(&baseline);
+    assert!(!exits.is_empty(), "the path crosses the ice");
+    for exit in exits {
+        let recovered = baseline
+            .iter()
+            .find(|r| r.t > exit && r.e_pos < 0.01)
+            .map(|r| r.t - exit);
+        assert!(
+            recovered.is_some_and(|dt| dt <= 6.0),
+            "baseline not back below 1 cm within 6 s of leaving the ice at {exit} s: {recovered:?}"
+        );
+    }
+    // SPEC G.3: the GESO cannot tell a spinning wheel from a disturbance.
+    let geso = run("ellipse_ice_skid", &[]);
+    let lost = geso.last().unwrap().e_pos;
+    assert!(lost > 1.0, "the GESO is lost: final error {lost} m");
+    let spin = peak(&geso, |r| r.slips[0].unwrap().max(r.slips[1].unwrap()));
+    assert!(spin > 100.0, "its wheels spin: peak slip {spin} rad/s");
+}
+
+/// Last time ‖q̃‖ exceeds `radius`.
+fn last_outside(rows: &[Row], radius: f64) -> f64 {
+    rows.iter()
+        .rev()
+        .find(|r| pose_error_norm(r) > radius)
+        .map_or(0.0, |r| r.t)
+}
+
+#[test]
+fn ssmr_on_rapier_with_gamma_8() {
+    let rows = run("ssmr_rapier_gamma8", &[]);
+    let last = rows.last().unwrap();
+    assert!((last.t - 25.0).abs() < 1e-9);
+    assert!(
+        pose_error_norm(last) <= 0.03,
+        "‖q̃(25 s)‖ = {}",
+        pose_error_norm(last)
+    );
+    let settled = last_outside(&rows, 0.1);
+    assert!(settled <= 11.0, "inside 0.1 for good only from {settled} s");
+    let lateral = peak(&rows, |r| r.v_lat);
+    assert!(lateral <= 0.6, "peak |v_lat| = {lateral}");
+    let demanded = peak(&rows, |r| r.gamma_used.unwrap());
+    assert!(
+        demanded <= 8.0 * (1.0 + 1e-9),
+        "commanded |v_x ω| = {demanded}"
+    );
+    let torque = peak(&rows, |r| {
+        r.torque.unwrap()[0].abs().max(r.torque.unwrap()[1].abs())
+    });
+    assert!(
+        torque < 0.5,
+        "a side torque reached the limit: {torque} N m"
+    );
+}
+
+#[test]
+fn ssmr_on_rapier_with_gamma_40_skids_more() {
+    let slow = run("ssmr_rapier_gamma8", &[]);
+    let fast = run("ssmr_rapier_gamma40", &[]);
+    let last = fast.last().unwrap();
+    assert!(
+        pose_error_norm(last) <= 0.03,
+        "‖q̃(25 s)‖ = {}",
+        pose_error_norm(last)
+    );
+    let lateral = peak(&fast, |r| r.v_lat);
+    assert!(lateral >= 0.7, "peak |v_lat| = {lateral}");
+    let reached = peak(&fast, |r| r.v * r.omega);
+    assert!(
+        reached >= 11.0,
+        "reached |v_x ω| = {reached}, above B10's 8.83"
+    );
+    let ratio = lateral / peak(&slow, |r| r.v_lat);
+    assert!(ratio >= 1.6, "peak |v_lat| ratio Γ = 40 / Γ = 8: {ratio}");
+}
+
+/// Negative control: without the rate limiter of (E2), Γ = 8 does not converge.
+#[test]
+fn without_the_rate_limiter_gamma_8_does_not_converge() {
+    let rows = run("ssmr_rapier_gamma8", &["servo.rate_limiter=false"]);
+    let e = pose_error_norm(rows.last().unwrap());
+    assert!(e > 1.0, "‖q̃(25 s)‖ = {e}");
+}
+
+/// The servo lets the velocity-level Kanayama law drive the diff-drive robot on this plant.
+#[test]
+fn kanayama_drives_the_diff_drive_robot_through_the_servo() {
+    let rows = run(
+        "ellipse_ice",
+        &[
+            "controller.kind=kanayama",
+            "terrain.patches=[]",
+            "disturbance.model_error=false",
+        ],
+    );
+    let e = rms(&rows, 10.0, 20.0, |r| r.e_pos);
+    assert!(e < 0.05, "RMS error {e} m");
+}
