@@ -5,8 +5,11 @@
 //! telemetry [`sim::Row`] (SPEC F). Equation numbers in comments, such as (A39), refer to
 //! `SPEC.md`.
 
+pub mod app;
 pub mod control;
 pub mod plant;
+pub mod render;
 pub mod robot;
 pub mod scenario;
 pub mod sim;
+pub mod ui;

@@ -1,5 +1,5 @@
-//! The `skidpad` command line: `run` simulates headless and writes CSV, `check` validates,
-//! `scenarios` lists the built-ins.
+//! The `skidpad` command line: with no arguments (or `open`) the window; `run` simulates
+//! headless and writes CSV; `check` validates; `scenarios` lists the built-ins.
 
 mod cli;
 
@@ -7,18 +7,21 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, RunArgs};
+use cli::{CheckArgs, CliError, OpenArgs, RunArgs};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
 #[command(name = "skidpad", version, about, long_about = None)]
 struct Cli {
+    /// Without a command, the window opens on the built-in `ellipse_ice` scenario.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Open the window on a scenario: live scene, plots and tuning.
+    Open(OpenArgs),
     /// Simulate a scenario headless at full speed, print a summary and optionally write CSV.
     Run(RunArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
@@ -31,9 +34,11 @@ fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(args) => cli::run(&args),
-        Command::Check(args) => cli::check(&args),
-        Command::Scenarios => {
+        None => cli::open(&OpenArgs::default_scenario()),
+        Some(Command::Open(args)) => cli::open(&args),
+        Some(Command::Run(args)) => cli::run(&args),
+        Some(Command::Check(args)) => cli::check(&args),
+        Some(Command::Scenarios) => {
             cli::list_scenarios();
             Ok(())
         }

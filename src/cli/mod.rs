@@ -50,6 +50,35 @@ impl ScenarioArgs {
     }
 }
 
+/// Arguments of `skidpad open`.
+#[derive(Debug, Args)]
+pub struct OpenArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+/// The scenario the window opens on when no command is given.
+pub const DEFAULT_SCENARIO: &str = "ellipse_ice";
+
+impl OpenArgs {
+    /// `skidpad open ellipse_ice`.
+    pub fn default_scenario() -> Self {
+        Self {
+            scenario: ScenarioArgs {
+                scenario: DEFAULT_SCENARIO.to_string(),
+                set: Vec::new(),
+            },
+        }
+    }
+}
+
+/// `skidpad open`: the window, until it is closed.
+pub fn open(args: &OpenArgs) -> Result<(), CliError> {
+    let scenario = args.scenario.load(&[])?;
+    skidpad::app::open(scenario)?;
+    Ok(())
+}
+
 /// Arguments of `skidpad check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {

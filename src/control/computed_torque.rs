@@ -5,6 +5,7 @@ use glam::{DMat2, DVec2};
 use super::kanayama::{KanayamaGains, tracking_command};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
+use crate::scenario::Scenario;
 
 /// τ = B⁻¹(ż_c − g(y_m) − Λ(y_m − z_c)) (A41), saturated (A15).
 #[derive(Debug, Clone)]
@@ -36,5 +37,12 @@ impl Controller for ComputedTorque {
             velocity_command: Some(track.z_c),
             ..ControlOutput::command(Command::Torque(self.model.saturate(tau).to_array()))
         }
+    }
+
+    fn retune(&mut self, s: &Scenario) {
+        let c = &s.controller;
+        self.gains = KanayamaGains::from_config(c);
+        let lambda = c.lambda.unwrap_or(super::DEFAULT_LAMBDA);
+        self.lambda = DMat2::from_diagonal(DVec2::from(lambda));
     }
 }

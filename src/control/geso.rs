@@ -5,6 +5,7 @@ use glam::{DMat2, DVec2};
 use super::kanayama::{KanayamaGains, tracking_command};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
+use crate::scenario::Scenario;
 
 /// Disturbance compensation gain of (A37):
 /// K_d = −[C_m (A − B K_x)⁻¹ B]⁻¹ C_m (A − B K_x)⁻¹ B_d.
@@ -40,25 +41,32 @@ impl Geso {
         omega_o: f64,
         initial: &Measurement,
     ) -> Self {
-        let input_inv = model.input_inverse();
-        let kx = input_inv * DMat2::from_diagonal(DVec2::from(lambda)); // (A36)
-        let kd = disturbance_gain(
+        let mut geso = Self {
+            input_inv: model.input_inverse(),
+            model,
+            gains,
+            kx: DMat2::ZERO,
+            kd: DMat2::ZERO,
+            observer: (0.0, 0.0),
+            z_hat: DVec2::new(initial.v, initial.omega),
+            f_hat: DVec2::ZERO,
+        };
+        geso.set_gains(gains, lambda, omega_o);
+        geso
+    }
+
+    /// Recomputes K_x (A36), K_d (A37) and L (A34) for new gains.
+    fn set_gains(&mut self, gains: KanayamaGains, lambda: [f64; 2], omega_o: f64) {
+        self.gains = gains;
+        self.kx = self.input_inv * DMat2::from_diagonal(DVec2::from(lambda)); // (A36)
+        self.kd = disturbance_gain(
             DMat2::ZERO,
-            model.input,
-            kx,
+            self.model.input,
+            self.kx,
             DMat2::IDENTITY,
             DMat2::IDENTITY,
         ); // (A37), which reduces to −B⁻¹ here (A38)
-        Self {
-            model,
-            gains,
-            input_inv,
-            kx,
-            kd,
-            observer: (2.0 * omega_o, omega_o * omega_o), // (A34)
-            z_hat: DVec2::new(initial.v, initial.omega),
-            f_hat: DVec2::ZERO,
-        }
+        self.observer = (2.0 * omega_o, omega_o * omega_o); // (A34)
     }
 
     /// K_d as computed from the model by (A37).
@@ -111,6 +119,15 @@ impl Controller for Geso {
             disturbance_estimate: Some(f_hat.to_array()),
             gamma_used: None,
         }
+    }
+
+    fn retune(&mut self, s: &Scenario) {
+        let c = &s.controller;
+        self.set_gains(
+            KanayamaGains::from_config(c),
+            c.lambda.unwrap_or(super::DEFAULT_LAMBDA),
+            c.omega_o.unwrap_or(super::DEFAULT_OMEGA_O),
+        );
     }
 }
 

@@ -2,7 +2,7 @@
 //! by the outer loop of the GESO and computed-torque controllers.
 
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
-use crate::scenario::ControllerConfig;
+use crate::scenario::{ControllerConfig, Scenario};
 
 /// Kinematic gains k1, k2, k3 of (A29).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,6 +78,10 @@ impl Controller for Kanayama {
             velocity_command: Some(z_c),
             ..ControlOutput::command(Command::Velocity(z_c))
         }
+    }
+
+    fn retune(&mut self, s: &Scenario) {
+        self.gains = KanayamaGains::from_config(&s.controller);
     }
 }
 

@@ -78,6 +78,9 @@ pub trait Controller {
     /// Computes the command at `m.t` for reference `r`, then advances the controller's own state
     /// by `dt` assuming the command is held over the step.
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput;
+    /// Takes the gains of `s` (same controller kind), keeping the internal state: observer,
+    /// oscillator phase, integrators. Used for live tuning between steps.
+    fn retune(&mut self, s: &Scenario);
 }
 
 /// Builds the controller a (validated) scenario names. On the rapier plant a velocity-level

@@ -1,7 +1,7 @@
 //! Open-loop commands: a constant pair, or a piecewise-constant schedule.
 
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
-use crate::scenario::{ControllerConfig, OpenLoopSignal, RobotConfig, ScheduleStep};
+use crate::scenario::{ControllerConfig, OpenLoopSignal, RobotConfig, Scenario, ScheduleStep};
 
 /// Outputs `value` until the first schedule step, then each step's value from its time on.
 #[derive(Debug, Clone)]
@@ -45,6 +45,10 @@ impl Controller for OpenLoop {
                 ..ControlOutput::command(Command::Velocity(value))
             },
         }
+    }
+
+    fn retune(&mut self, s: &Scenario) {
+        *self = Self::from_config(&s.controller, &s.robot);
     }
 }
 

@@ -5,7 +5,7 @@ use glam::DVec2;
 
 use super::dixon::{cross_j, transform};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
-use crate::scenario::ControllerConfig;
+use crate::scenario::{ControllerConfig, Scenario};
 
 /// Gains of the oscillator stabiliser; defaults from SPEC B.8.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,6 +150,10 @@ impl Controller for Oscillator {
             disturbance_estimate: None,
             gamma_used: Some((command[0] * command[1]).abs()),
         }
+    }
+
+    fn retune(&mut self, s: &Scenario) {
+        self.gains = OscillatorGains::from_config(&s.controller);
     }
 }
 

@@ -11,7 +11,7 @@ use glam::{DMat2, DVec2};
 
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
-use crate::scenario::{RobotConfig, ServoConfig};
+use crate::scenario::{RobotConfig, Scenario, ServoConfig};
 
 /// Gains of the cascade (E3)–(E4); defaults from SPEC E.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,34 +55,11 @@ enum VelocityLoop {
     },
 }
 
-/// A velocity-level controller followed by a servo; outputs saturated torques
-/// [τ_right, τ_left].
-pub struct Servoed {
-    inner: Box<dyn Controller>,
-    rate_limiter: bool,
-    /// Acceleration limits [a_max, α_max] [m/s², rad/s²] (E2).
-    limits: [f64; 2],
-    /// Rate-limited command (v̄, ω̄) (E2).
-    limited: [f64; 2],
-    velocity_loop: VelocityLoop,
-}
-
-/// χ = 2.3 for c = 0.034 m and 1.3 for c = 0.06 m (E4), interpolated linearly in c.
-fn default_chi(c: f64) -> f64 {
-    (2.3 + (c - 0.034) * (1.3 - 2.3) / (0.06 - 0.034)).clamp(1.0, 3.0)
-}
-
-impl Servoed {
-    /// Wraps `inner` with the servo of `robot`, configured by `[servo]`; the rate limiter starts
-    /// at the measured velocities (bumpless start).
-    pub fn new(
-        inner: Box<dyn Controller>,
-        robot: &RobotConfig,
-        c: &ServoConfig,
-        initial: &Measurement,
-    ) -> Self {
-        let velocity_loop = match robot {
-            RobotConfig::SkidSteer(r) => VelocityLoop::Cascade {
+impl VelocityLoop {
+    /// The loop of `robot` with the gains of `[servo]` and SPEC E's defaults; integrators at 0.
+    fn new(robot: &RobotConfig, c: &ServoConfig) -> Self {
+        match robot {
+            RobotConfig::SkidSteer(r) => Self::Cascade {
                 gains: CascadeGains {
                     outer_kp: c.outer_kp.unwrap_or([0.5, 1.0]),
                     outer_ki: c.outer_ki.unwrap_or([5.0, 5.0]),
@@ -99,17 +76,55 @@ impl Servoed {
                 inner: [0.0; 2],
                 saturated: false,
             },
-            RobotConfig::DiffDrive(r) => VelocityLoop::ModelBased {
+            RobotConfig::DiffDrive(r) => Self::ModelBased {
                 model: DiffDriveModel::nominal(r),
                 lambda: DMat2::from_diagonal(DVec2::from(c.lambda.unwrap_or([20.0, 20.0]))),
             },
-        };
+        }
+    }
+}
+
+/// A velocity-level controller followed by a servo; outputs saturated torques
+/// [τ_right, τ_left].
+pub struct Servoed {
+    inner: Box<dyn Controller>,
+    rate_limiter: bool,
+    /// Acceleration limits [a_max, α_max] [m/s², rad/s²] (E2).
+    limits: [f64; 2],
+    /// Rate-limited command (v̄, ω̄) (E2).
+    limited: [f64; 2],
+    velocity_loop: VelocityLoop,
+}
+
+/// Whether the rate limiter (E2) runs, and its limits [a_max, α_max]: 6 m/s², 60 rad/s² by default.
+fn rate_limits(c: &ServoConfig) -> (bool, [f64; 2]) {
+    (
+        c.rate_limiter.unwrap_or(true),
+        [c.a_max.unwrap_or(6.0), c.alpha_max.unwrap_or(60.0)],
+    )
+}
+
+/// χ = 2.3 for c = 0.034 m and 1.3 for c = 0.06 m (E4), interpolated linearly in c.
+fn default_chi(c: f64) -> f64 {
+    (2.3 + (c - 0.034) * (1.3 - 2.3) / (0.06 - 0.034)).clamp(1.0, 3.0)
+}
+
+impl Servoed {
+    /// Wraps `inner` with the servo of `robot`, configured by `[servo]`; the rate limiter starts
+    /// at the measured velocities (bumpless start).
+    pub fn new(
+        inner: Box<dyn Controller>,
+        robot: &RobotConfig,
+        c: &ServoConfig,
+        initial: &Measurement,
+    ) -> Self {
+        let (rate_limiter, limits) = rate_limits(c);
         Self {
             inner,
-            rate_limiter: c.rate_limiter.unwrap_or(true),
-            limits: [c.a_max.unwrap_or(6.0), c.alpha_max.unwrap_or(60.0)],
+            rate_limiter,
+            limits,
             limited: [initial.v, initial.omega],
-            velocity_loop,
+            velocity_loop: VelocityLoop::new(robot, c),
         }
     }
 
@@ -198,6 +213,19 @@ impl Controller for Servoed {
             Command::Torque(_) => out,
         }
     }
+
+    fn retune(&mut self, s: &Scenario) {
+        self.inner.retune(s);
+        (self.rate_limiter, self.limits) = rate_limits(&s.servo);
+        let fresh = VelocityLoop::new(&s.robot, &s.servo);
+        match (&mut self.velocity_loop, fresh) {
+            // Keep the integrators; take the new gains.
+            (VelocityLoop::Cascade { gains, .. }, VelocityLoop::Cascade { gains: new, .. }) => {
+                *gains = new;
+            }
+            (current, fresh) => *current = fresh,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -211,6 +239,8 @@ mod tests {
         fn control(&mut self, _m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
             ControlOutput::command(Command::Velocity(self.0))
         }
+
+        fn retune(&mut self, _s: &Scenario) {}
     }
 
     fn servo(robot: RobotConfig, rate_limiter: bool) -> Servoed {

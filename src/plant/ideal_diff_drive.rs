@@ -6,10 +6,12 @@
 use glam::DVec2;
 
 use super::rk4::rk4;
-use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, YAW_RATE_BOUND};
+use super::{
+    POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, WheelState, YAW_RATE_BOUND,
+};
 use crate::control::{Command, Measurement};
 use crate::robot::DiffDriveModel;
-use crate::scenario::{DiffDriveConfig, DisturbanceConfig, InitialConfig};
+use crate::scenario::{DiffDriveConfig, DisturbanceConfig, InitialConfig, TerrainConfig};
 
 /// The ideal differential-drive plant.
 #[derive(Debug, Clone)]
@@ -151,6 +153,20 @@ impl Plant for IdealDiffDrive {
             ("v", v, SPEED_BOUND),
             ("omega", w, YAW_RATE_BOUND),
         ]
+    }
+
+    fn set_terrain(&mut self, _terrain: &TerrainConfig) {}
+
+    fn wheels(&self) -> Vec<WheelState> {
+        let truth = self.truth(0.0, &Command::Torque([0.0, 0.0]));
+        let b = self.true_model.b;
+        [(-b, truth.slips[0]), (b, truth.slips[1])]
+            .map(|(y, slip)| WheelState {
+                position: [0.0, y],
+                slip: slip.unwrap_or(0.0),
+                ..Default::default()
+            })
+            .to_vec()
     }
 }
 

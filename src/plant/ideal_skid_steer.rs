@@ -4,7 +4,7 @@
 //! as in the seed); only the lateral velocity v_y is dynamic.
 
 use super::rk4::rk4;
-use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, YAW_RATE_BOUND};
+use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
 use crate::control::{Command, Measurement};
 use crate::robot::SkidSteerModel;
 use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
@@ -12,6 +12,7 @@ use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
 /// The ideal skid-steering plant.
 #[derive(Debug, Clone)]
 pub struct IdealSkidSteer {
+    robot: SkidSteerConfig,
     model: SkidSteerModel,
     state: [f64; 4],
     /// The velocities currently applied, [v_x, ω].
@@ -23,6 +24,7 @@ impl IdealSkidSteer {
     pub fn new(robot: &SkidSteerConfig, terrain: &TerrainConfig, initial: &InitialConfig) -> Self {
         let [x, y, theta] = initial.pose;
         Self {
+            robot: robot.clone(),
             model: SkidSteerModel::new(robot, terrain),
             state: [x, y, theta, 0.0],
             velocity: [initial.v, initial.omega],
@@ -83,6 +85,23 @@ impl Plant for IdealSkidSteer {
             ("v", self.velocity[0], SPEED_BOUND),
             ("omega", self.velocity[1], YAW_RATE_BOUND),
         ]
+    }
+
+    fn set_terrain(&mut self, terrain: &TerrainConfig) {
+        self.model = SkidSteerModel::new(&self.robot, terrain);
+    }
+
+    fn wheels(&self) -> Vec<WheelState> {
+        let c = self.robot.c;
+        self.model
+            .wheel_x
+            .iter()
+            .zip([c, c, -c, -c])
+            .map(|(&x, y)| WheelState {
+                position: [x, y],
+                ..Default::default()
+            })
+            .collect()
     }
 }
 

@@ -16,7 +16,7 @@ pub use ideal_skid_steer::IdealSkidSteer;
 pub use injection::SkidSlipInjection;
 
 use crate::control::{Command, Measurement};
-use crate::scenario::{PlantKind, RobotConfig, Scenario};
+use crate::scenario::{PlantKind, RobotConfig, Scenario, TerrainConfig};
 
 /// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -41,6 +41,23 @@ pub trait Plant {
     fn step(&mut self, t: f64, dt: f64, command: &Command);
     /// Named state values with their sane bounds, for divergence detection.
     fn state_bounds(&self) -> Vec<(&'static str, f64, f64)>;
+    /// Takes new ground friction between steps (live tuning); plants without friction ignore it.
+    fn set_terrain(&mut self, terrain: &TerrainConfig);
+    /// What the scene draws of the robot: wheel contacts with their slip and friction force.
+    fn wheels(&self) -> Vec<WheelState>;
+}
+
+/// One wheel as the scene draws it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelState {
+    /// Contact point in the body frame, relative to the reference point [m].
+    pub position: [f64; 2],
+    /// Slip rate ζ (D7) [rad/s], 0 where the plant has no wheel spin.
+    pub slip: f64,
+    /// Friction force on the chassis, world frame [N] (rapier plant only).
+    pub force: Option<[f64; 2]>,
+    /// Friction capacity μN [N] (rapier plant only).
+    pub capacity: Option<f64>,
 }
 
 /// Builds the plant a validated scenario names.

@@ -5,7 +5,9 @@
 //! scenario fields. Nothing here integrates anything.
 
 mod diff_drive;
+mod outline;
 mod skid_steer;
 
 pub use diff_drive::DiffDriveModel;
-pub use skid_steer::SkidSteerModel;
+pub use outline::Outline;
+pub use skid_steer::{SEED_K_F, SkidSteerModel};

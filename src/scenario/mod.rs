@@ -139,6 +139,20 @@ fn probe_error<T: serde::de::DeserializeOwned>(
     serde_path_to_error::deserialize::<_, T>(value).err()
 }
 
+impl Scenario {
+    /// This scenario as TOML text, as a file would hold it (unset gains stay unset).
+    pub fn to_toml(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self).map_err(|e| {
+            ScenarioError::single(&self.name, "", format!("cannot write as TOML: {e}"))
+        })
+    }
+
+    /// A copy with `--set` style overrides applied and validated.
+    pub fn with_overrides(&self, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+        parse(&self.name, &self.to_toml()?, overrides)
+    }
+}
+
 impl ControllerConfig {
     /// Names of the gains that are set but that `self.kind` does not read.
     pub fn unused_keys(&self) -> Vec<&'static str> {

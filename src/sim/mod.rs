@@ -1,17 +1,23 @@
 //! The fixed-step simulation loop: plant, controller and reference, sampled every `dt`, with
 //! divergence detection and one telemetry [`Row`] per step.
 
+mod history;
 mod summary;
 mod telemetry;
+mod view;
 
+pub use history::{History, decimate};
 pub use summary::Summary;
 pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
+pub use view::{ReferenceView, RobotView, SceneView, wheel_size};
 
 use std::fmt;
 
 use crate::control::{self, Command, ControlOutput, Controller, Measurement, Reference};
+use crate::plant::terrain::Terrain;
 use crate::plant::{self, Plant, PlantTruth};
-use crate::scenario::Scenario;
+use crate::robot::Outline;
+use crate::scenario::{ReferenceConfig, Scenario, ScenarioError};
 
 /// Why a run stopped early: a state or command left its sane bounds.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,6 +54,37 @@ pub struct Sim {
     reference: Reference,
     step_index: u64,
     total_steps: u64,
+    /// The reference trajectory sampled for drawing.
+    path: ReferenceView,
+    /// Edits applied so far, with the step index before which each took effect.
+    edits: Vec<(u64, String)>,
+}
+
+/// Whether an edit took effect at once or needs a restart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EditEffect {
+    /// Applied; it acts from the next step on.
+    Live,
+    /// Valid, but it changes the robot, plant, reference or start: it needs a reset.
+    NeedsReset,
+}
+
+/// Points on the reference path for drawing: at most 4000, at least every 0.05 s.
+fn sample_path(scenario: &Scenario, reference: &Reference) -> ReferenceView {
+    if let ReferenceConfig::Point(p) = &scenario.reference {
+        return ReferenceView::Target(p.pose);
+    }
+    let n = ((scenario.duration / 0.05).ceil() as usize).clamp(2, 4000);
+    ReferenceView::Path(
+        (0..=n)
+            .map(|i| {
+                let pose = reference
+                    .sample(scenario.duration * i as f64 / n as f64)
+                    .pose;
+                [pose[0], pose[1]]
+            })
+            .collect(),
+    )
 }
 
 /// Commands beyond this magnitude count as diverged (torques [N m] or velocities).
@@ -69,13 +106,69 @@ impl Sim {
     ) -> Self {
         let plant = plant::build(scenario);
         let controller = make(plant.as_ref());
+        let reference = Reference::new(&scenario.reference);
         Self {
+            path: sample_path(scenario, &reference),
             scenario: scenario.clone(),
             plant,
             controller,
-            reference: Reference::new(&scenario.reference),
+            reference,
             step_index: 0,
             total_steps: (scenario.duration / scenario.dt).round() as u64,
+            edits: Vec::new(),
+        }
+    }
+
+    /// Applies a `key=value` edit between steps. Controller gains, the controller kind, terrain
+    /// and servo values act from the next step on (the controller keeps its state unless its kind
+    /// changes); anything else is validated and reported as needing a reset.
+    pub fn apply_edit(&mut self, edit: &str) -> Result<EditEffect, ScenarioError> {
+        let updated = self.scenario.with_overrides(&[edit.to_string()])?;
+        let key = edit.split('=').next().unwrap_or("").trim();
+        let live = ["controller", "terrain", "servo"]
+            .iter()
+            .any(|section| key == *section || key.starts_with(&format!("{section}.")));
+        if !live {
+            return Ok(EditEffect::NeedsReset);
+        }
+        if updated.controller.kind != self.scenario.controller.kind {
+            let m = self.plant.measure(self.time());
+            self.controller = control::build(&updated, &m);
+        } else {
+            self.controller.retune(&updated);
+        }
+        if updated.terrain != self.scenario.terrain {
+            self.plant.set_terrain(&updated.terrain);
+        }
+        self.scenario = updated;
+        self.edits.push((self.step_index, edit.to_string()));
+        Ok(EditEffect::Live)
+    }
+
+    /// The edits applied so far, each with the step index it took effect before.
+    pub fn edits(&self) -> &[(u64, String)] {
+        &self.edits
+    }
+
+    /// What the scene shows now; `icr` is the body-frame ICR of the last row, if any.
+    pub fn view(&self, icr: Option<[f64; 2]>) -> SceneView {
+        let t = self.time();
+        let m = self.plant.measure(t);
+        let robot = RobotView {
+            pose: m.pose,
+            outline: Outline::of(&self.scenario.robot),
+            wheels: self.plant.wheels(),
+            wheel_size: wheel_size(&self.scenario.robot),
+        };
+        SceneView {
+            t,
+            icr: icr.map(|p| robot.to_world(p)),
+            robot,
+            reference: self.path.clone(),
+            reference_now: self.reference.sample(t).pose,
+            base_mu: Terrain::new(&self.scenario.terrain).base_mu(t),
+            patches: self.scenario.terrain.patches.clone(),
+            obstacles: self.scenario.obstacles.clone(),
         }
     }
 

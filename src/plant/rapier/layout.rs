@@ -2,8 +2,8 @@
 
 use glam::DVec2;
 
-use crate::robot::DiffDriveModel;
-use crate::scenario::{DiffDriveConfig, DisturbanceConfig, SkidSteerConfig};
+use crate::robot::{DiffDriveModel, Outline};
+use crate::scenario::{DiffDriveConfig, DisturbanceConfig, RobotConfig, SkidSteerConfig};
 
 use super::friction::SPINS;
 
@@ -39,8 +39,8 @@ pub struct Layout {
     pub tau_max: f64,
     /// Viscous loss β on each spin [N m s/rad] (D5).
     pub beta: f64,
-    /// Chassis outline: centre relative to the body origin and half extents [m].
-    pub outline: (DVec2, DVec2),
+    /// Chassis outline relative to the body origin.
+    pub outline: Outline,
 }
 
 impl Layout {
@@ -64,7 +64,6 @@ impl Layout {
             normal,
             mu_factor: 1.0,
         };
-        let length = robot.d + 2.0 * robot.r;
         Self {
             wheels: vec![wheel(-robot.b, 0), wheel(robot.b, 1)],
             radius: robot.r,
@@ -74,10 +73,7 @@ impl Layout {
             com: DVec2::new(-first_moment / model.m, 0.0),
             tau_max: robot.tau_max,
             beta,
-            outline: (
-                DVec2::new(robot.r - length / 2.0, 0.0),
-                DVec2::new(length / 2.0, robot.b * 0.8),
-            ),
+            outline: Outline::of(&RobotConfig::DiffDrive(robot.clone())),
         }
     }
 
@@ -107,10 +103,7 @@ impl Layout {
             com: DVec2::ZERO,
             tau_max: robot.tau_max,
             beta: 0.0,
-            outline: (
-                DVec2::new((b - a) / 2.0, 0.0),
-                DVec2::new((a + b) / 2.0 + robot.r, c),
-            ),
+            outline: Outline::of(&RobotConfig::SkidSteer(robot.clone())),
         }
     }
 }

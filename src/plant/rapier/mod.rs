@@ -14,10 +14,12 @@ use rapier2d::prelude::{
 };
 
 use super::terrain::Terrain;
-use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, YAW_RATE_BOUND};
+use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
 use crate::control::{Command, Measurement};
 use crate::robot::DiffDriveModel;
-use crate::scenario::{ObstacleConfig, RobotConfig, Scenario, WheelMode, WheelsConfig};
+use crate::scenario::{
+    ObstacleConfig, RobotConfig, Scenario, TerrainConfig, WheelMode, WheelsConfig,
+};
 
 /// Default smoothing gain of the friction law on this plant, k_f = 100 s/m [C] (D4).
 pub const DEFAULT_K_F: f64 = 100.0;
@@ -97,9 +99,9 @@ impl RapierPlant {
                 layout.inertia as f32,
             ))
             .can_sleep(false);
-        let (center, half) = layout.outline;
-        let chassis = ColliderBuilder::cuboid(half.x as f32, half.y as f32)
-            .translation(v32(center))
+        let outline = layout.outline;
+        let chassis = ColliderBuilder::cuboid(outline.half[0] as f32, outline.half[1] as f32)
+            .translation(v32(DVec2::from(outline.center)))
             .density(0.0)
             .friction(0.3)
             .restitution(0.0);
@@ -329,5 +331,28 @@ impl Plant for RapierPlant {
             ("wheel_rate_right", self.spins[0], SPIN_BOUND),
             ("wheel_rate_left", self.spins[1], SPIN_BOUND),
         ]
+    }
+
+    fn set_terrain(&mut self, terrain: &TerrainConfig) {
+        self.terrain = Terrain::new(terrain);
+        self.k_f = terrain.k_f.unwrap_or(DEFAULT_K_F);
+    }
+
+    fn wheels(&self) -> Vec<WheelState> {
+        let truth = self.truth(0.0, &Command::Torque([0.0, 0.0]));
+        self.layout
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                let force = self.forces.get(i);
+                WheelState {
+                    position: w.position.to_array(),
+                    slip: truth.slips[i].unwrap_or(0.0),
+                    force: force.map(|f| f.force.to_array()),
+                    capacity: force.map(|f| f.capacity),
+                }
+            })
+            .collect()
     }
 }

@@ -1,0 +1,105 @@
+//! One frame of the application, independent of where it is shown: run the egui overlay over
+//! the session, then paint the scene into the area the overlay left for it.
+
+use crate::render::scene::{self, RobotLayer};
+use crate::render::{EguiFrame, Mesh, Viewport, palette};
+use crate::scenario;
+use crate::ui::{self, UiState};
+
+use super::Session;
+
+/// A frame ready to render, and what egui asks of the platform.
+pub struct Frame {
+    /// egui's shapes and texture changes.
+    pub egui: EguiFrame,
+    /// Cursor, clipboard and similar requests for the window.
+    pub platform: egui::PlatformOutput,
+    /// The scene's area in physical pixels.
+    pub viewport: Viewport,
+}
+
+/// Keeps the egui context, the overlay's state and the scene mesh between frames.
+pub struct FrameBuilder {
+    /// egui's context.
+    pub ctx: egui::Context,
+    /// The overlay's state.
+    pub ui: UiState,
+    /// The scene triangles of the last frame.
+    pub mesh: Mesh,
+}
+
+impl FrameBuilder {
+    /// A light, projector-friendly theme with animations off, so that frames are reproducible.
+    pub fn new(scenario_name: &str) -> Self {
+        let ctx = egui::Context::default();
+        ctx.set_theme(egui::Theme::Light);
+        ctx.all_styles_mut(|style| {
+            style.animation_time = 0.0;
+        });
+        Self {
+            ctx,
+            ui: UiState::new(scenario_name),
+            mesh: Mesh::new(),
+        }
+    }
+
+    /// Runs the overlay for `input`, then builds the scene mesh for the session's state.
+    pub fn build(&mut self, input: egui::RawInput, session: &mut Session) -> Frame {
+        self.ctx.set_zoom_factor(self.ui.ui_scale);
+        let mut viewport = None;
+        let ui_state = &mut self.ui;
+        let output = self.ctx.run_ui(input, |ui| {
+            viewport = Some(ui::draw(ui, ui_state, session));
+        });
+        let viewport = viewport.unwrap_or(Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: 1.0,
+            height: 1.0,
+        });
+        self.handle_requests(session, &viewport);
+        session.update_follow();
+        self.mesh.clear();
+        let view = session.view();
+        let robots = [RobotLayer {
+            view: &view,
+            trail: session.trail(),
+            color: palette::ORANGE,
+        }];
+        scene::paint(
+            &mut self.mesh,
+            &robots,
+            &session.camera,
+            &viewport,
+            self.ui.layers,
+        );
+        let pixels_per_point = output.pixels_per_point;
+        let primitives = self.ctx.tessellate(output.shapes, pixels_per_point);
+        Frame {
+            egui: EguiFrame {
+                primitives,
+                textures: output.textures_delta,
+                pixels_per_point,
+            },
+            platform: output.platform_output,
+            viewport,
+        }
+    }
+
+    fn handle_requests(&mut self, session: &mut Session, viewport: &Viewport) {
+        if let Some(name) = self.ui.load_request.take() {
+            match scenario::load(&name, &[]) {
+                Ok(s) => {
+                    self.ui.save_path = format!("{}_edited.toml", s.name);
+                    session.load(s, viewport);
+                    self.ui.message = None;
+                }
+                Err(e) => self.ui.message = Some(e.to_string()),
+            }
+        }
+        if self.ui.fit_request && viewport.width > 1.0 {
+            self.ui.fit_request = false;
+            session.fit(viewport);
+        }
+    }
+}

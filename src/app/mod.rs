@@ -1,0 +1,10 @@
+//! The application: a [`Session`] (simulation, history, playback, camera) and the frame that
+//! the window and the offscreen renderer draw from it.
+
+mod frame;
+mod session;
+mod window;
+
+pub use frame::{Frame, FrameBuilder};
+pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status};
+pub use window::{WindowError, open};

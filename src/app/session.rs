@@ -1,0 +1,398 @@
+//! A running session, independent of any window: the scenario with its edits, the simulation,
+//! its history, playback and the camera. The window and `skidpad shot` both drive one.
+
+use std::time::Instant;
+
+use glam::DVec2;
+
+use crate::render::{Camera, Viewport};
+use crate::scenario::{ReferenceConfig, Scenario, ScenarioError};
+use crate::sim::{EditEffect, History, ReferenceView, Row, SceneView, Sim};
+
+/// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
+/// dt = 1 ms).
+pub const MAX_STEPS_PER_FRAME: usize = 2000;
+/// Wall-clock budget of one frame in "as fast as possible" mode [s].
+const FAST_BUDGET: f64 = 0.012;
+/// Simulated time between trail points [s].
+const TRAIL_SPACING: f64 = 0.01;
+
+/// Playback speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// A multiple of real time, 0.1× to 10×.
+    Factor(f64),
+    /// As many steps as fit in a frame.
+    Fastest,
+}
+
+/// Speed factors offered by the UI.
+pub const SPEED_FACTORS: [f64; 7] = [0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0];
+
+/// What the simulation is doing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Stepping.
+    Running,
+    /// Waiting for the user.
+    Paused,
+    /// Reached `duration`.
+    Finished,
+    /// Stopped on a divergence; stays until reset.
+    Diverged(String),
+}
+
+/// The model behind the window.
+pub struct Session {
+    /// The scenario with every edit so far (what a save writes and a reset runs).
+    pub scenario: Scenario,
+    sim: Sim,
+    history: History,
+    trail: Vec<[f64; 2]>,
+    /// Edits waiting for the next step.
+    pending: Vec<String>,
+    /// True while edits wait for a reset (they change the robot, plant or start).
+    pub reset_needed: bool,
+    /// Play or pause.
+    pub playing: bool,
+    /// Playback speed.
+    pub speed: Speed,
+    /// What the simulation is doing.
+    pub status: Status,
+    /// The last edit that was refused, with its reason.
+    pub edit_error: Option<String>,
+    /// The camera over the scene.
+    pub camera: Camera,
+    /// Keep the robot in the middle of the view.
+    pub follow: bool,
+    /// Real-time factor over the last frames.
+    pub measured_rtf: f64,
+    owed: f64,
+}
+
+impl Session {
+    /// A session at t = 0, paused, with the first row recorded.
+    pub fn new(scenario: Scenario) -> Self {
+        let mut session = Self {
+            sim: Sim::new(&scenario),
+            scenario,
+            history: History::new(),
+            trail: Vec::new(),
+            pending: Vec::new(),
+            reset_needed: false,
+            playing: false,
+            speed: Speed::Factor(1.0),
+            status: Status::Paused,
+            edit_error: None,
+            camera: Camera::default(),
+            follow: false,
+            measured_rtf: 0.0,
+            owed: 0.0,
+        };
+        session.sample();
+        session
+    }
+
+    /// The running simulation.
+    pub fn sim(&self) -> &Sim {
+        &self.sim
+    }
+
+    /// Every row so far.
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    /// Simulated time [s] of the last row.
+    pub fn time(&self) -> f64 {
+        self.history.last().map_or(0.0, |r| r.t)
+    }
+
+    /// Restarts from t = 0 with the current scenario (edits kept).
+    pub fn reset(&mut self) {
+        self.sim = Sim::new(&self.scenario);
+        self.history = History::new();
+        self.trail.clear();
+        self.pending.clear();
+        self.reset_needed = false;
+        self.status = if self.playing {
+            Status::Running
+        } else {
+            Status::Paused
+        };
+        self.owed = 0.0;
+        self.sample();
+    }
+
+    /// Loads another scenario, paused at t = 0, and fits the camera to it.
+    pub fn load(&mut self, scenario: Scenario, view: &Viewport) {
+        self.scenario = scenario;
+        self.playing = false;
+        self.reset();
+        self.fit(view);
+    }
+
+    /// Queues a `key=value` edit for the next step; a refused edit leaves everything as it was
+    /// and reports why in `edit_error`.
+    pub fn edit(&mut self, edit: String) {
+        match self.scenario.with_overrides(std::slice::from_ref(&edit)) {
+            Ok(updated) => {
+                self.scenario = updated;
+                self.pending.push(edit);
+                self.edit_error = None;
+            }
+            Err(e) => self.edit_error = Some(e.to_string()),
+        }
+    }
+
+    /// Play or pause.
+    pub fn toggle_play(&mut self) {
+        self.set_playing(!self.playing);
+    }
+
+    /// Starts or stops playback; a finished or diverged run stays stopped.
+    pub fn set_playing(&mut self, playing: bool) {
+        if matches!(self.status, Status::Finished | Status::Diverged(_)) {
+            self.playing = false;
+            return;
+        }
+        self.playing = playing;
+        self.owed = 0.0;
+        self.status = if playing {
+            Status::Running
+        } else {
+            Status::Paused
+        };
+    }
+
+    /// One step, whatever the playback state.
+    pub fn step_once(&mut self) {
+        if !matches!(self.status, Status::Finished | Status::Diverged(_)) {
+            self.step();
+        }
+    }
+
+    /// Advances by `wall` seconds of real time at the playback speed, capped per frame.
+    pub fn advance(&mut self, wall: f64) {
+        if !self.playing {
+            return;
+        }
+        let dt = self.scenario.dt;
+        let started = Instant::now();
+        let before = self.time();
+        match self.speed {
+            Speed::Factor(f) => {
+                self.owed =
+                    (self.owed + wall.clamp(0.0, 0.25) * f).min(MAX_STEPS_PER_FRAME as f64 * dt);
+                let mut steps = 0;
+                while self.owed >= dt && steps < MAX_STEPS_PER_FRAME && self.playing {
+                    self.step();
+                    self.owed -= dt;
+                    steps += 1;
+                }
+            }
+            Speed::Fastest => {
+                let mut steps = 0;
+                while self.playing && steps < 100 * MAX_STEPS_PER_FRAME {
+                    self.step();
+                    steps += 1;
+                    if steps % 64 == 0 && started.elapsed().as_secs_f64() > FAST_BUDGET {
+                        break;
+                    }
+                }
+            }
+        }
+        if wall > 0.0 {
+            let rtf = (self.time() - before) / wall;
+            self.measured_rtf = 0.9 * self.measured_rtf + 0.1 * rtf;
+        }
+    }
+
+    /// Applies the pending edits, then runs one step and records it.
+    fn step(&mut self) {
+        for edit in std::mem::take(&mut self.pending) {
+            match self.sim.apply_edit(&edit) {
+                Ok(EditEffect::Live) => {}
+                Ok(EditEffect::NeedsReset) => self.reset_needed = true,
+                Err(e) => self.edit_error = Some(e.to_string()),
+            }
+        }
+        self.sim_step();
+        if self.sim.is_finished() && !matches!(self.status, Status::Diverged(_)) {
+            self.status = Status::Finished;
+            self.playing = false;
+        }
+    }
+
+    /// Records the sample at the current time (the sim advances past it).
+    fn sample(&mut self) {
+        self.sim_step();
+    }
+
+    fn sim_step(&mut self) {
+        if self.sim.is_finished() {
+            return;
+        }
+        match self.sim.step() {
+            Ok(row) => self.record(row),
+            Err(d) => {
+                self.status = Status::Diverged(d.to_string());
+                self.playing = false;
+            }
+        }
+    }
+
+    fn record(&mut self, row: Row) {
+        let last = self.trail.last().copied();
+        let here = [row.pose[0], row.pose[1]];
+        let due = self
+            .history
+            .last()
+            .is_none_or(|prev| (row.t / TRAIL_SPACING).floor() > (prev.t / TRAIL_SPACING).floor());
+        if due || last.is_none() {
+            self.trail.push(here);
+        }
+        self.history.push(row);
+    }
+
+    /// The robot's trail.
+    pub fn trail(&self) -> &[[f64; 2]] {
+        &self.trail
+    }
+
+    /// What the scene shows now.
+    pub fn view(&self) -> SceneView {
+        self.sim.view(self.history.last().and_then(|r| r.icr))
+    }
+
+    /// Points the camera at the whole scenario: the reference, the robot's start and the patches.
+    pub fn fit(&mut self, view: &Viewport) {
+        let scene = self.view();
+        let mut points: Vec<[f64; 2]> = match &scene.reference {
+            ReferenceView::Path(p) => p.clone(),
+            ReferenceView::Target(t) => vec![[t[0], t[1]]],
+        };
+        points.push([scene.robot.pose[0], scene.robot.pose[1]]);
+        if let ReferenceConfig::Point(_) = self.scenario.reference {
+            // Regulation moves little: keep at least a 2 m box around it.
+            let c = points[0];
+            points.push([c[0] - 1.0, c[1] - 1.0]);
+            points.push([c[0] + 1.0, c[1] + 1.0]);
+        }
+        let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for p in points
+            .iter()
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
+        {
+            min = min.min(DVec2::from(*p));
+            max = max.max(DVec2::from(*p));
+        }
+        if min.is_finite() && max.is_finite() {
+            self.camera.fit(min, max, view, 40.0);
+        }
+    }
+
+    /// Keeps the robot centred while `follow` is on.
+    pub fn update_follow(&mut self) {
+        if self.follow
+            && let Some(row) = self.history.last()
+            && row.pose[0].is_finite()
+            && row.pose[1].is_finite()
+        {
+            self.camera.center = DVec2::new(row.pose[0], row.pose[1]);
+        }
+    }
+
+    /// The current scenario as TOML, for saving.
+    pub fn scenario_toml(&self) -> Result<String, ScenarioError> {
+        self.scenario.to_toml()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario;
+
+    fn open_loop() -> Session {
+        let s = scenario::load(
+            "brake_test",
+            &[
+                "wheels.mode=torque".into(),
+                "initial.v=0".into(),
+                "controller.value=[1, 1]".into(),
+            ],
+        )
+        .unwrap();
+        Session::new(s)
+    }
+
+    #[test]
+    fn an_edit_takes_effect_at_the_next_step() {
+        let mut session = open_loop();
+        session.step_once();
+        assert_eq!(session.history().last().unwrap().torque, Some([1.0, 1.0]));
+        session.edit("controller.value=[7, -3]".into());
+        assert_eq!(
+            session.sim().scenario().controller.value,
+            Some([1.0, 1.0]),
+            "queued, not applied yet"
+        );
+        assert_eq!(
+            session.scenario.controller.value,
+            Some([7.0, -3.0]),
+            "kept for saving"
+        );
+        session.step_once();
+        assert_eq!(session.history().last().unwrap().torque, Some([7.0, -3.0]));
+        assert_eq!(session.sim().edits().len(), 1);
+    }
+
+    #[test]
+    fn a_bad_edit_is_refused_with_a_reason_and_changes_nothing() {
+        let mut session = open_loop();
+        let before = session.scenario.clone();
+        session.edit("terrain.mu=-1".into());
+        assert_eq!(session.scenario, before);
+        let error = session.edit_error.clone().unwrap();
+        assert!(
+            error.contains("terrain.mu") && error.contains("allowed"),
+            "{error}"
+        );
+        session.edit("controller.k=NaN".into());
+        assert!(session.edit_error.is_some());
+    }
+
+    #[test]
+    fn playback_runs_fixed_steps_with_a_cap_per_frame() {
+        let mut session = open_loop();
+        session.set_playing(true);
+        session.advance(0.1); // 100 steps at 1×
+        assert!(
+            (session.time() - 0.1).abs() < 1.5e-3,
+            "t = {}",
+            session.time()
+        );
+        session.speed = Speed::Factor(10.0);
+        session.advance(10.0); // clamped to 0.25 s × 10 = 2.5 s, capped at 2000 steps
+        assert!(session.time() <= 0.1 + 2.0 + 1e-9, "t = {}", session.time());
+        session.set_playing(false);
+        let t = session.time();
+        session.advance(1.0);
+        assert_eq!(session.time(), t, "paused");
+    }
+
+    #[test]
+    fn a_robot_edit_waits_for_a_reset() {
+        let mut session = open_loop();
+        session.edit("robot.mc=40".into());
+        session.step_once();
+        assert!(session.reset_needed);
+        session.reset();
+        assert!(!session.reset_needed);
+        let crate::scenario::RobotConfig::DiffDrive(r) = &session.sim().scenario().robot else {
+            panic!()
+        };
+        assert_eq!(r.mc, 40.0);
+    }
+}

@@ -1,0 +1,254 @@
+//! The GPU device and the scene pipeline.
+
+use wgpu::util::DeviceExt;
+
+use super::mesh::{Mesh, Vertex};
+
+/// Why no GPU could be used.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter matched.
+    #[error(
+        "no GPU adapter found ({0}). Install a software one with `apt-get install \
+         mesa-vulkan-drivers` (lavapipe), or try WGPU_BACKEND=gl for Mesa's llvmpipe"
+    )]
+    NoAdapter(String),
+    /// The adapter refused a device.
+    #[error("the GPU adapter {adapter} refused to open a device: {source}")]
+    NoDevice {
+        /// Adapter name.
+        adapter: String,
+        /// wgpu's reason.
+        source: wgpu::RequestDeviceError,
+    },
+}
+
+/// An adapter, device and queue.
+pub struct Gpu {
+    /// The instance the adapter came from (a window surface needs it).
+    pub instance: wgpu::Instance,
+    /// The adapter.
+    pub adapter: wgpu::Adapter,
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// An offscreen instance with the backends of `WGPU_BACKEND` (all by default).
+    pub fn instance() -> wgpu::Instance {
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+    }
+
+    /// An instance for windows on `display` (GL needs the display to open EGL).
+    pub fn instance_for_display(
+        display: Box<dyn wgpu::wgt::WgpuHasDisplayHandle>,
+    ) -> wgpu::Instance {
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+            display,
+        ))
+    }
+
+    /// Opens a device on `instance` that can draw to `surface` (or offscreen when `None`); the
+    /// adapter can be chosen with `WGPU_ADAPTER_NAME` and `WGPU_BACKEND`.
+    pub fn new(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, GpuError> {
+        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
+            &instance, surface,
+        ))
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("skidpad"),
+            required_limits:
+                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|source| GpuError::NoDevice {
+            adapter: format!("{} ({:?})", info.name, info.backend),
+            source,
+        })?;
+        Ok(Self {
+            instance,
+            adapter,
+            device,
+            queue,
+        })
+    }
+
+    /// "name (backend)" of the adapter, for messages and test reports.
+    pub fn adapter_name(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?})", info.name, info.backend)
+    }
+}
+
+/// The scene's render pipeline and its growing vertex and index buffers.
+pub struct ScenePipeline {
+    pipeline: wgpu::RenderPipeline,
+    uniform: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    vertices: Option<(wgpu::Buffer, u64)>,
+    indices: Option<(wgpu::Buffer, u64)>,
+    index_count: u32,
+}
+
+impl ScenePipeline {
+    /// A pipeline that draws into targets of `format` with premultiplied-alpha blending.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/scene.wgsl").into()),
+        });
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("scene screen size"),
+            contents: bytemuck::cast_slice(&[1.0f32, 1.0, 0.0, 0.0]),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("scene"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("scene"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Unorm8x4],
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            pipeline,
+            uniform,
+            bind_group,
+            vertices: None,
+            indices: None,
+            index_count: 0,
+        }
+    }
+
+    /// Uploads `mesh` for a target of `size` pixels; buffers grow as needed.
+    pub fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mesh: &Mesh,
+        size: [u32; 2],
+    ) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::cast_slice(&[size[0] as f32, size[1] as f32, 0.0, 0.0]),
+        );
+        write_growing(
+            device,
+            queue,
+            &mut self.vertices,
+            bytemuck::cast_slice(&mesh.vertices),
+            wgpu::BufferUsages::VERTEX,
+        );
+        write_growing(
+            device,
+            queue,
+            &mut self.indices,
+            bytemuck::cast_slice(&mesh.indices),
+            wgpu::BufferUsages::INDEX,
+        );
+        self.index_count = mesh.indices.len() as u32;
+    }
+
+    /// Draws the last uploaded mesh.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let (Some((vertices, _)), Some((indices, _))) = (&self.vertices, &self.indices) else {
+            return;
+        };
+        if self.index_count == 0 {
+            return;
+        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..1);
+    }
+}
+
+/// Writes `data` into `slot`, replacing the buffer with one twice as large when it is too small.
+fn write_growing(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    slot: &mut Option<(wgpu::Buffer, u64)>,
+    data: &[u8],
+    usage: wgpu::BufferUsages,
+) {
+    let needed = (data.len() as u64)
+        .max(4)
+        .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
+    if slot.as_ref().is_none_or(|(_, capacity)| *capacity < needed) {
+        let capacity = needed.next_power_of_two().max(1024);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("scene mesh"),
+            size: capacity,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        *slot = Some((buffer, capacity));
+    }
+    if let Some((buffer, _)) = slot
+        && !data.is_empty()
+    {
+        let mut padded = data.to_vec();
+        padded.resize(
+            data.len()
+                .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT as usize),
+            0,
+        );
+        queue.write_buffer(buffer, 0, &padded);
+    }
+}

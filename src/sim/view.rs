@@ -1,0 +1,68 @@
+//! What the scene draws, as plain shapes in world coordinates: no rapier or wgpu types.
+
+use crate::plant::WheelState;
+use crate::robot::Outline;
+use crate::scenario::{ObstacleConfig, PatchConfig, RobotConfig};
+
+/// The reference as drawn: a path, or the target pose of a regulation task.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReferenceView {
+    /// Points along the whole reference trajectory [m].
+    Path(Vec<[f64; 2]>),
+    /// The target pose [x, y, θ].
+    Target([f64; 3]),
+}
+
+/// The robot as drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotView {
+    /// Pose of the reference point [x, y, θ].
+    pub pose: [f64; 3],
+    /// Chassis rectangle in the body frame.
+    pub outline: Outline,
+    /// Wheels with slip and friction force.
+    pub wheels: Vec<WheelState>,
+    /// Wheel length (2 r) and width [m].
+    pub wheel_size: [f64; 2],
+}
+
+impl RobotView {
+    /// A world-frame point of the body frame.
+    pub fn to_world(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.pose[2].sin_cos();
+        [
+            self.pose[0] + c * p[0] - s * p[1],
+            self.pose[1] + s * p[0] + c * p[1],
+        ]
+    }
+}
+
+/// Everything the scene shows at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneView {
+    /// Simulated time [s].
+    pub t: f64,
+    /// The robot.
+    pub robot: RobotView,
+    /// The reference trajectory or target.
+    pub reference: ReferenceView,
+    /// Where the reference is now [x, y, θ].
+    pub reference_now: [f64; 3],
+    /// ICR in world coordinates, when |ω| ≥ 0.05 rad/s.
+    pub icr: Option<[f64; 2]>,
+    /// The ground's μ outside patches, now.
+    pub base_mu: f64,
+    /// Friction patches.
+    pub patches: Vec<PatchConfig>,
+    /// Walls and obstacles.
+    pub obstacles: Vec<ObstacleConfig>,
+}
+
+/// Wheel length and width for drawing: 2 r long, 0.6 r wide (at least 1 cm).
+pub fn wheel_size(robot: &RobotConfig) -> [f64; 2] {
+    let r = match robot {
+        RobotConfig::DiffDrive(r) => r.r,
+        RobotConfig::SkidSteer(r) => r.r,
+    };
+    [2.0 * r, (0.6 * r).max(0.01)]
+}

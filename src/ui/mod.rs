@@ -1,0 +1,278 @@
+//! The egui overlay: top bar, controls, stacked plots, the scene's legends and the help.
+//! [`draw`] builds one frame of it over a [`Session`] and reports where the scene is.
+
+mod controls;
+mod overlay;
+mod plots;
+mod top_bar;
+
+pub use controls::{export_csv, patches_edit, save_scenario};
+pub use plots::PlotKind;
+
+use egui::{Key, Rect, Sense};
+use glam::DVec2;
+
+use crate::app::Session;
+use crate::render::Viewport;
+use crate::render::palette;
+use crate::render::scene::Layers;
+use crate::scenario::PatchConfig;
+
+/// Which patch shape a drag in the scene paints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PaintTool {
+    /// Dragging pans.
+    None,
+    /// Drag out a rectangle.
+    Rect,
+    /// Drag out a circle from its centre.
+    Circle,
+}
+
+/// Time span of the plots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeWindow {
+    /// The last `n` seconds.
+    Last(f64),
+    /// The whole run so far.
+    All,
+}
+
+/// Everything the overlay remembers between frames.
+pub struct UiState {
+    /// Show the side panels (H hides them for presenting).
+    pub panels: bool,
+    /// Help window open (F1).
+    pub help: bool,
+    /// Optional scene layers.
+    pub layers: Layers,
+    /// The plots shown, top to bottom.
+    pub plots: Vec<PlotKind>,
+    /// The plots' time span.
+    pub window: TimeWindow,
+    /// The paint tool.
+    pub paint: PaintTool,
+    /// μ of a newly painted patch.
+    pub paint_mu: f64,
+    /// World point where the current paint drag started.
+    paint_start: Option<DVec2>,
+    /// Where "Save" writes.
+    pub save_path: String,
+    /// Result of the last save, export or screenshot.
+    pub message: Option<String>,
+    /// Set when the user asked for a screenshot (F12 or the button).
+    pub screenshot_request: bool,
+    /// Set when the user picked another built-in scenario.
+    pub load_request: Option<String>,
+    /// Set when the camera should fit the scenario.
+    pub fit_request: bool,
+    /// UI scale for projectors.
+    pub ui_scale: f32,
+}
+
+impl UiState {
+    /// Defaults: panels shown, tracking error, disturbance and torque plots, last 10 s.
+    pub fn new(scenario_name: &str) -> Self {
+        Self {
+            panels: true,
+            help: false,
+            layers: Layers::default(),
+            plots: vec![
+                PlotKind::TrackingError,
+                PlotKind::Disturbance,
+                PlotKind::Torque,
+            ],
+            window: TimeWindow::Last(10.0),
+            paint: PaintTool::None,
+            paint_mu: 0.15,
+            paint_start: None,
+            save_path: format!("{scenario_name}_edited.toml"),
+            message: None,
+            screenshot_request: false,
+            load_request: None,
+            fit_request: true,
+            ui_scale: 1.0,
+        }
+    }
+}
+
+/// Builds the overlay for one frame and returns the scene's viewport in physical pixels.
+pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Viewport {
+    let ctx = ui.ctx().clone();
+    shortcuts(&ctx, state, session);
+    egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session));
+    if state.panels {
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| controls::show(ui, state, session));
+        egui::Panel::right("plots")
+            .resizable(true)
+            .default_size(460.0)
+            .show(ui, |ui| plots_panel(ui, state, session));
+    }
+    let rect = egui::CentralPanel::no_frame()
+        .show(ui, |ui| {
+            let rect = ui.max_rect();
+            scene_input(ui, rect, state, session);
+            overlay::show(ui, rect, session);
+            if let Some(message) = &state.message {
+                ui.painter().text(
+                    rect.left_top() + egui::vec2(12.0, 10.0),
+                    egui::Align2::LEFT_TOP,
+                    message,
+                    egui::FontId::proportional(14.0),
+                    palette::INK,
+                );
+            }
+            rect
+        })
+        .inner;
+    overlay::help(&ctx, &mut state.help);
+    let ppp = f64::from(ctx.pixels_per_point());
+    Viewport {
+        x: f64::from(rect.left()) * ppp,
+        y: f64::from(rect.top()) * ppp,
+        width: f64::from(rect.width()) * ppp,
+        height: f64::from(rect.height()) * ppp,
+    }
+}
+
+fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
+    ctx.input(|i| {
+        if i.key_pressed(Key::Space) {
+            session.toggle_play();
+        }
+        if i.key_pressed(Key::ArrowRight) {
+            session.step_once();
+        }
+        if i.key_pressed(Key::R) {
+            session.reset();
+        }
+        if i.key_pressed(Key::F) {
+            session.follow = !session.follow;
+        }
+        if i.key_pressed(Key::H) {
+            state.panels = !state.panels;
+        }
+        if i.key_pressed(Key::F1) {
+            state.help = !state.help;
+        }
+        if i.key_pressed(Key::Escape) {
+            state.help = false;
+        }
+        if i.key_pressed(Key::F12) {
+            state.screenshot_request = true;
+        }
+    });
+}
+
+fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
+    ui.horizontal_wrapped(|ui| {
+        for kind in PlotKind::ALL {
+            let mut on = state.plots.contains(&kind);
+            if ui.toggle_value(&mut on, kind.short()).changed() {
+                if on {
+                    state.plots.push(kind);
+                    state
+                        .plots
+                        .sort_by_key(|k| PlotKind::ALL.iter().position(|a| a == k));
+                } else {
+                    state.plots.retain(|k| *k != kind);
+                }
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("window");
+        ui.selectable_value(&mut state.window, TimeWindow::Last(10.0), "last 10 s");
+        ui.selectable_value(&mut state.window, TimeWindow::All, "all");
+    });
+    let now = session.time();
+    let (from, to) = match state.window {
+        TimeWindow::Last(span) => ((now - span).max(0.0), now.max(span)),
+        TimeWindow::All => (0.0, now.max(1.0)),
+    };
+    plots::show(
+        ui,
+        &state.plots,
+        session.history(),
+        session.sim().scenario(),
+        from,
+        to,
+    );
+}
+
+/// Pan (drag), zoom about the cursor (wheel), and paint patches.
+fn scene_input(ui: &mut egui::Ui, rect: Rect, state: &mut UiState, session: &mut Session) {
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let ppp = f64::from(ui.ctx().pixels_per_point());
+    let view = Viewport {
+        x: f64::from(rect.left()) * ppp,
+        y: f64::from(rect.top()) * ppp,
+        width: f64::from(rect.width()) * ppp,
+        height: f64::from(rect.height()) * ppp,
+    };
+    let to_px = |p: egui::Pos2| DVec2::new(f64::from(p.x) * ppp, f64::from(p.y) * ppp);
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0
+            && let Some(cursor) = response.hover_pos()
+        {
+            let factor = (f64::from(scroll) * 0.002).exp();
+            session.camera.zoom_about(factor, to_px(cursor), &view);
+        }
+    }
+    match state.paint {
+        PaintTool::None => {
+            if response.dragged() {
+                let d = response.drag_delta();
+                session
+                    .camera
+                    .pan(DVec2::new(f64::from(d.x), f64::from(d.y)) * ppp);
+                session.follow = false;
+            }
+        }
+        tool => paint(&response, tool, state, session, &view, to_px),
+    }
+}
+
+fn paint(
+    response: &egui::Response,
+    tool: PaintTool,
+    state: &mut UiState,
+    session: &mut Session,
+    view: &Viewport,
+    to_px: impl Fn(egui::Pos2) -> DVec2,
+) {
+    let world = |p: egui::Pos2| session.camera.to_world(to_px(p), view);
+    if response.drag_started()
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        state.paint_start = Some(world(p));
+    }
+    if response.drag_stopped()
+        && let (Some(start), Some(p)) = (state.paint_start.take(), response.interact_pointer_pos())
+    {
+        let end = world(p);
+        let mu = state.paint_mu;
+        let patch = match tool {
+            PaintTool::Rect => PatchConfig::Rect {
+                mu,
+                min: start.min(end).to_array(),
+                max: start.max(end).to_array(),
+            },
+            _ => PatchConfig::Circle {
+                mu,
+                center: start.to_array(),
+                radius: (end - start).length(),
+            },
+        };
+        let mut patches = session.scenario.terrain.patches.clone();
+        patches.push(patch);
+        session.edit(patches_edit(&patches));
+    }
+}

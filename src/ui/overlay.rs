@@ -1,0 +1,159 @@
+//! Drawn over the scene: the metre scale bar, the μ and slip legends, the HUD and the help.
+
+use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui, pos2, vec2};
+
+use crate::app::Session;
+use crate::render::palette;
+use crate::render::scene::grid_spacing;
+
+/// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
+pub fn show(ui: &Ui, rect: Rect, session: &Session) {
+    let painter = ui.painter_at(rect);
+    let ppp = ui.ctx().pixels_per_point() as f64;
+    let font = FontId::proportional(13.0);
+    // Scale bar: one grid spacing, bottom left.
+    let metres = grid_spacing(session.camera.scale);
+    let length = (metres * session.camera.scale / ppp) as f32;
+    let start = pos2(rect.left() + 20.0, rect.bottom() - 24.0);
+    let end = start + vec2(length, 0.0);
+    let stroke = Stroke::new(3.0, palette::INK);
+    painter.line_segment([start, end], stroke);
+    painter.line_segment([start - vec2(0.0, 6.0), start + vec2(0.0, 6.0)], stroke);
+    painter.line_segment([end - vec2(0.0, 6.0), end + vec2(0.0, 6.0)], stroke);
+    let label = if metres >= 1.0 {
+        format!("{metres} m")
+    } else {
+        format!("{} cm", metres * 100.0)
+    };
+    painter.text(
+        start + vec2(length / 2.0, -8.0),
+        Align2::CENTER_BOTTOM,
+        label,
+        font.clone(),
+        palette::INK,
+    );
+    // μ colour bar, top right.
+    let bar = Rect::from_min_size(
+        pos2(rect.right() - 190.0, rect.top() + 14.0),
+        vec2(150.0, 12.0),
+    );
+    gradient(&painter, bar, |t| {
+        palette::mu_color(t * palette::MU_RANGE.1)
+    });
+    painter.text(
+        bar.left_bottom() + vec2(0.0, 3.0),
+        Align2::LEFT_TOP,
+        "μ 0 ice",
+        font.clone(),
+        palette::INK,
+    );
+    painter.text(
+        bar.right_bottom() + vec2(0.0, 3.0),
+        Align2::RIGHT_TOP,
+        "1.5 asphalt",
+        font.clone(),
+        palette::INK,
+    );
+    // Slip legend.
+    let slip = bar.translate(vec2(0.0, 40.0));
+    gradient(&painter, slip, |t| {
+        palette::slip_color(t * palette::SLIP_FULL)
+    });
+    painter.text(
+        slip.left_bottom() + vec2(0.0, 3.0),
+        Align2::LEFT_TOP,
+        "slip 0",
+        font.clone(),
+        palette::INK,
+    );
+    painter.text(
+        slip.right_bottom() + vec2(0.0, 3.0),
+        Align2::RIGHT_TOP,
+        "≥ 5 rad/s",
+        font.clone(),
+        palette::INK,
+    );
+    // HUD: the robot's state, bottom right.
+    if let Some(row) = session.history().last() {
+        let mut lines = vec![
+            format!("v   {:+7.3} m/s", row.v),
+            format!("ω   {:+7.3} rad/s", row.omega),
+            format!("v_lat {:+5.3} m/s", row.v_lat),
+            format!("e_pos {:6.3} m", row.e_pos),
+        ];
+        let view = session.view();
+        let terrain = crate::plant::terrain::Terrain::new(&session.scenario.terrain);
+        for (i, w) in view.robot.wheels.iter().enumerate() {
+            let p = view.robot.to_world(w.position);
+            lines.push(format!(
+                "wheel {}: μ {:.2}  ζ {:+.2} rad/s",
+                i + 1,
+                terrain.mu_at(p, row.t),
+                w.slip
+            ));
+        }
+        let text = lines.join("\n");
+        let galley = painter.layout_no_wrap(text, FontId::monospace(12.0), palette::INK);
+        let size = galley.size();
+        let origin = pos2(rect.right() - size.x - 16.0, rect.bottom() - size.y - 16.0);
+        painter.rect_filled(
+            Rect::from_min_size(origin - vec2(6.0, 6.0), size + vec2(12.0, 12.0)),
+            4.0,
+            Color32::from_white_alpha(200),
+        );
+        painter.galley(origin, galley, palette::INK);
+    }
+}
+
+fn gradient(painter: &egui::Painter, rect: Rect, color: impl Fn(f64) -> Color32) {
+    let steps = 30;
+    for i in 0..steps {
+        let t0 = i as f32 / steps as f32;
+        let t1 = (i + 1) as f32 / steps as f32;
+        let r = Rect::from_min_max(
+            Pos2::new(rect.left() + t0 * rect.width(), rect.top()),
+            Pos2::new(rect.left() + t1 * rect.width() + 0.5, rect.bottom()),
+        );
+        painter.rect_filled(r, 0.0, color(f64::from(t0 + t1) / 2.0));
+    }
+    painter.rect_stroke(
+        rect,
+        0.0,
+        Stroke::new(1.0, palette::INK),
+        egui::StrokeKind::Outside,
+    );
+}
+
+/// The keyboard shortcuts.
+pub const SHORTCUTS: [(&str, &str); 9] = [
+    ("space", "play / pause"),
+    ("Right arrow", "one step"),
+    ("R", "reset (keeps the edits)"),
+    ("F", "follow the robot"),
+    ("H", "hide / show the panels"),
+    ("F1", "this help"),
+    ("F12", "screenshot (PNG)"),
+    ("drag / wheel", "pan / zoom about the cursor"),
+    ("Esc", "close this help"),
+];
+
+/// The help window.
+pub fn help(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("Help")
+        .open(open)
+        .collapsible(false)
+        .resizable(false)
+        .anchor(Align2::CENTER_CENTER, vec2(0.0, 0.0))
+        .show(ctx, |ui| {
+            egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                for (key, what) in SHORTCUTS {
+                    ui.monospace(key);
+                    ui.label(what);
+                    ui.end_row();
+                }
+            });
+            ui.separator();
+            ui.label("Sliders act at the next step. Edits of the robot or the start need a reset.");
+            ui.label("Colours: ground by μ (ice pale blue → asphalt grey), wheels by slip.");
+        });
+}

@@ -1,0 +1,193 @@
+//! The stacked live plots: one shared time axis, min/max decimation per pixel column, units on
+//! every axis.
+
+use egui::Color32;
+use egui_plot::{Axis, HLine, Legend, Line, Plot, PlotPoints, Span};
+
+use crate::render::palette;
+use crate::scenario::{ControllerKind, RobotConfig, Scenario};
+use crate::sim::{History, Row};
+
+/// The plots a user can show.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlotKind {
+    /// e_x, e_y, e_θ, e_pos.
+    TrackingError,
+    /// x_ICR with the axle band (−a, b).
+    Icr,
+    /// f̂ against f.
+    Disturbance,
+    /// τ_right, τ_left with their limits.
+    Torque,
+    /// |v_x ω| against Γ.
+    Gamma,
+    /// Wheel slips.
+    Slip,
+}
+
+impl PlotKind {
+    /// Every plot, top to bottom.
+    pub const ALL: [PlotKind; 6] = [
+        Self::TrackingError,
+        Self::Icr,
+        Self::Disturbance,
+        Self::Torque,
+        Self::Gamma,
+        Self::Slip,
+    ];
+
+    /// Short name for the toggle buttons.
+    pub fn short(self) -> &'static str {
+        match self {
+            Self::TrackingError => "error",
+            Self::Icr => "x_ICR",
+            Self::Disturbance => "disturbance",
+            Self::Torque => "torque",
+            Self::Gamma => "|v ω|",
+            Self::Slip => "slip",
+        }
+    }
+
+    /// Title with unit.
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::TrackingError => "tracking error [m, rad]",
+            Self::Icr => "x_ICR [m]",
+            Self::Disturbance => "disturbance: GESO estimate vs truth [m/s², rad/s²]",
+            Self::Torque => "torque [N m]",
+            Self::Gamma => "|v_x ω| [m/s²]",
+            Self::Slip => "wheel slip ζ [rad/s]",
+        }
+    }
+}
+
+type Getter = fn(&Row) -> Option<f64>;
+
+fn series(kind: PlotKind) -> Vec<(&'static str, Getter, Color32)> {
+    match kind {
+        PlotKind::TrackingError => vec![
+            ("e_x [m]", |r| Some(r.error[0]), palette::ORANGE),
+            ("e_y [m]", |r| Some(r.error[1]), palette::BLUE),
+            ("e_θ [rad]", |r| Some(r.error[2]), palette::GREEN),
+            ("e_pos [m]", |r| Some(r.e_pos), palette::INK),
+        ],
+        PlotKind::Icr => vec![("x_ICR", |r| r.icr.map(|p| p[0]), palette::PURPLE)],
+        PlotKind::Disturbance => vec![
+            ("f_v true", |r| r.disturbance.map(|f| f[0]), palette::ORANGE),
+            (
+                "f_v GESO",
+                |r| r.disturbance_estimate.map(|f| f[0]),
+                palette::BLUE,
+            ),
+            (
+                "f_ω true",
+                |r| r.disturbance.map(|f| f[1]),
+                palette::VERMILLION,
+            ),
+            (
+                "f_ω GESO",
+                |r| r.disturbance_estimate.map(|f| f[1]),
+                palette::GREEN,
+            ),
+        ],
+        PlotKind::Torque => vec![
+            ("τ_right", |r| r.torque.map(|t| t[0]), palette::ORANGE),
+            ("τ_left", |r| r.torque.map(|t| t[1]), palette::BLUE),
+        ],
+        PlotKind::Gamma => vec![
+            (
+                "|v ω| measured",
+                |r| Some((r.v * r.omega).abs()),
+                palette::ORANGE,
+            ),
+            ("|v ω| commanded", |r| r.gamma_used, palette::BLUE),
+        ],
+        PlotKind::Slip => vec![
+            ("ζ_1", |r| r.slips[0], palette::ORANGE),
+            ("ζ_2", |r| r.slips[1], palette::BLUE),
+            ("ζ_3", |r| r.slips[2], palette::GREEN),
+            ("ζ_4", |r| r.slips[3], palette::VERMILLION),
+        ],
+    }
+}
+
+/// Horizontal reference lines and bands of a plot, from the scenario.
+fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
+    let limit = |name: &str, y: f64| HLine::new(name, y).color(palette::VERMILLION).width(1.5);
+    match (kind, &s.robot) {
+        (PlotKind::Icr, RobotConfig::SkidSteer(r)) => plot.span(
+            Span::new("axles (−a, b)", -r.a..=r.b)
+                .axis(Axis::Y)
+                .fill(palette::GREEN.gamma_multiply(0.15)),
+        ),
+        (PlotKind::Icr, RobotConfig::DiffDrive(_)) => {
+            plot.hline(HLine::new("axle", 0.0).color(palette::GREEN).width(1.0));
+        }
+        (PlotKind::Torque, robot) => {
+            let tau = match robot {
+                RobotConfig::DiffDrive(r) => r.tau_max,
+                RobotConfig::SkidSteer(r) => r.tau_max,
+            };
+            plot.hline(limit("+τ_max", tau));
+            plot.hline(limit("−τ_max", -tau));
+        }
+        (PlotKind::Gamma, robot) => {
+            if s.controller.kind == ControllerKind::Oscillator {
+                plot.hline(limit("Γ", s.controller.gamma.unwrap_or(8.0)));
+            }
+            if let RobotConfig::SkidSteer(r) = robot {
+                let model = crate::robot::SkidSteerModel::new(r, &s.terrain);
+                plot.hline(
+                    HLine::new("Γ_max (B10)", model.gamma_max())
+                        .color(palette::PURPLE)
+                        .width(1.0),
+                );
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Draws the enabled plots over [from, to] seconds, sharing one linked time axis and cursor.
+pub fn show(
+    ui: &mut egui::Ui,
+    kinds: &[PlotKind],
+    history: &History,
+    scenario: &Scenario,
+    from: f64,
+    to: f64,
+) {
+    let link = egui::Id::unique("skidpad time axis");
+    let count = kinds.len().max(1) as f32;
+    let height = ((ui.available_height() - 28.0 * count) / count).max(90.0);
+    let columns = (ui.available_width() * ui.pixels_per_point()).max(50.0) as usize;
+    for &kind in kinds {
+        ui.label(egui::RichText::new(kind.title()).strong());
+        Plot::new(kind.title())
+            .height(height)
+            .legend(Legend::default())
+            .link_axis(link, [true, false])
+            .link_cursor(link, [true, false])
+            .x_axis_label("t [s]")
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .include_x(from)
+            .include_x(to)
+            .show(ui, |plot| {
+                plot.set_plot_bounds_x(from..=to);
+                guides(kind, scenario, plot);
+                for (name, get, color) in series(kind) {
+                    let points =
+                        history.decimate(from, to, columns, |r| get(r).filter(|v| v.is_finite()));
+                    if !points.is_empty() {
+                        plot.line(
+                            Line::new(name, PlotPoints::from(points))
+                                .color(color)
+                                .width(2.0),
+                        );
+                    }
+                }
+            });
+    }
+}

@@ -1,0 +1,49 @@
+//! The top bar: scenario name, playback, speed, time, real-time factor and status.
+
+use egui::{RichText, Ui};
+
+use crate::app::{SPEED_FACTORS, Session, Speed, Status};
+use crate::render::palette;
+
+/// Draws the bar.
+pub fn show(ui: &mut Ui, session: &mut Session) {
+    ui.horizontal_centered(|ui| {
+        ui.label(RichText::new("skidpad").strong());
+        ui.label(format!("· {}", session.scenario.name));
+        ui.separator();
+        let play = if session.playing { "Pause" } else { "Play" };
+        if ui.button(play).on_hover_text("space").clicked() {
+            session.toggle_play();
+        }
+        if ui.button("Step").on_hover_text("right arrow key").clicked() {
+            session.step_once();
+        }
+        if ui.button("Reset").on_hover_text("R").clicked() {
+            session.reset();
+        }
+        ui.separator();
+        let label = match session.speed {
+            Speed::Factor(f) => format!("{f}×"),
+            Speed::Fastest => "fastest".to_string(),
+        };
+        egui::ComboBox::from_id_salt("speed")
+            .selected_text(label)
+            .show_ui(ui, |ui| {
+                for f in SPEED_FACTORS {
+                    ui.selectable_value(&mut session.speed, Speed::Factor(f), format!("{f}×"));
+                }
+                ui.selectable_value(&mut session.speed, Speed::Fastest, "as fast as possible");
+            });
+        ui.separator();
+        ui.monospace(format!("t = {:8.3} s", session.time()));
+        ui.monospace(format!("RTF {:6.2}×", session.measured_rtf));
+        ui.separator();
+        let (text, color) = match &session.status {
+            Status::Running => ("running".to_string(), palette::GREEN),
+            Status::Paused => ("paused".to_string(), palette::ORANGE),
+            Status::Finished => ("finished".to_string(), palette::BLUE),
+            Status::Diverged(why) => (format!("{why}: press R to reset"), palette::VERMILLION),
+        };
+        ui.label(RichText::new(text).color(color).strong());
+    });
+}

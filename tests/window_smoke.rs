@@ -1,0 +1,214 @@
+//! The real window under Xvfb: it opens, runs a scenario for 3 s, shows the scene and the plots,
+//! and exits 0 when the window is closed. CI installs `xvfb` and `mesa-vulkan-drivers`.
+
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use x11rb::connection::Connection;
+use x11rb::protocol::xproto::{
+    AtomEnum, ClientMessageEvent, ConnectionExt, EventMask, ImageFormat, Window,
+};
+
+/// Kills the child when dropped, so that a failing test leaves no server behind.
+struct Guard(Child);
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn start_xvfb(display: u32) -> Guard {
+    let child = Command::new("Xvfb")
+        .args([
+            &format!(":{display}"),
+            "-screen",
+            "0",
+            "1600x900x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("Xvfb runs (apt-get install xvfb; .ci/run installs it)");
+    let socket = PathBuf::from(format!("/tmp/.X11-unix/X{display}"));
+    let started = Instant::now();
+    while !socket.exists() {
+        assert!(
+            started.elapsed() < Duration::from_secs(15),
+            "Xvfb did not start"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Guard(child)
+}
+
+/// The top-level window whose name contains "skidpad".
+fn find_window(conn: &impl Connection, root: Window) -> Option<Window> {
+    let tree = conn.query_tree(root).ok()?.reply().ok()?;
+    tree.children.into_iter().find(|&w| {
+        conn.get_property(false, w, AtomEnum::WM_NAME, AtomEnum::STRING, 0, 256)
+            .ok()
+            .and_then(|c| c.reply().ok())
+            .is_some_and(|p| String::from_utf8_lossy(&p.value).contains("skidpad"))
+    })
+}
+
+fn count_near(pixels: &[[u8; 3]], target: [u8; 3], tolerance: i32) -> usize {
+    pixels
+        .iter()
+        .filter(|p| (0..3).all(|i| (i32::from(p[i]) - i32::from(target[i])).abs() <= tolerance))
+        .count()
+}
+
+fn distinct(pixels: &[[u8; 3]]) -> usize {
+    let mut set: Vec<[u8; 3]> = pixels.to_vec();
+    set.sort_unstable();
+    set.dedup();
+    set.len()
+}
+
+#[test]
+fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
+    let display = 60 + std::process::id() % 30;
+    let _xvfb = start_xvfb(display);
+    let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime");
+    std::fs::create_dir_all(&runtime).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+    let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["open", "seed000_s1"])
+        .env("DISPLAY", format!(":{display}"))
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut app = Guard(app);
+    let (conn, screen_num) = x11rb::connect(Some(&format!(":{display}"))).unwrap();
+    let screen = conn.setup().roots[screen_num].clone();
+    let started = Instant::now();
+    let window = loop {
+        if let Some(w) = find_window(&conn, screen.root) {
+            break w;
+        }
+        if let Ok(Some(status)) = app.0.try_wait() {
+            panic!("skidpad exited early with {status}");
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "no skidpad window appeared"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    std::thread::sleep(Duration::from_secs(3));
+
+    let (w, h) = (screen.width_in_pixels, screen.height_in_pixels);
+    let image = conn
+        .get_image(ImageFormat::Z_PIXMAP, screen.root, 0, 0, w, h, !0)
+        .unwrap()
+        .reply()
+        .unwrap();
+    let pixels: Vec<[u8; 3]> = image
+        .data
+        .chunks_exact(4)
+        .map(|p| [p[2], p[1], p[0]])
+        .collect();
+    // Keep the grab for a person to look at when this test fails.
+    let grab = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_smoke.png");
+    let rgb: Vec<u8> = pixels.iter().flatten().copied().collect();
+    image::RgbImage::from_raw(u32::from(w), u32::from(h), rgb)
+        .unwrap()
+        .save(&grab)
+        .unwrap();
+    let region = |x0: usize, x1: usize| -> Vec<[u8; 3]> {
+        (0..h as usize)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .map(|(x, y)| pixels[y * w as usize + x])
+            .collect()
+    };
+    // Not blank: a real frame has many colours (anti-aliased text, lines, gradients).
+    assert!(
+        distinct(&pixels) > 200,
+        "only {} colours on screen",
+        distinct(&pixels)
+    );
+    // The scene, between the panels: the ground for μ = 1 and the blue reference path.
+    let scene = region(500, 1100);
+    let ground = skidpad::render::palette::mu_color(1.0);
+    let ground = count_near(&scene, [ground.r(), ground.g(), ground.b()], 3);
+    assert!(ground > 50_000, "the ground covers {ground} scene pixels");
+    let blue = skidpad::render::palette::BLUE;
+    assert!(
+        count_near(&scene, [blue.r(), blue.g(), blue.b()], 40) > 100,
+        "no reference path"
+    );
+    // The plots, right panel: orange and blue series lines.
+    let plots = region(1200, 1600);
+    let orange = skidpad::render::palette::ORANGE;
+    assert!(
+        count_near(&plots, [orange.r(), orange.g(), orange.b()], 30) > 100,
+        "no plot lines"
+    );
+    assert!(distinct(&plots) > 50, "the plot panel is flat");
+
+    // Close the window as a window manager would: WM_DELETE_WINDOW.
+    let protocols = conn
+        .intern_atom(false, b"WM_PROTOCOLS")
+        .unwrap()
+        .reply()
+        .unwrap()
+        .atom;
+    let delete = conn
+        .intern_atom(false, b"WM_DELETE_WINDOW")
+        .unwrap()
+        .reply()
+        .unwrap()
+        .atom;
+    let event = ClientMessageEvent::new(32, window, protocols, [delete, 0, 0, 0, 0]);
+    conn.send_event(false, window, EventMask::NO_EVENT, event)
+        .unwrap();
+    conn.flush().unwrap();
+    let closing = Instant::now();
+    let status = loop {
+        if let Some(status) = app.0.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            closing.elapsed() < Duration::from_secs(15),
+            "skidpad did not exit after close"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut stderr = String::new();
+    if let Some(mut e) = app.0.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut stderr);
+    }
+    assert!(status.success(), "exit status {status}: {stderr}");
+}
+
+#[test]
+fn without_a_display_open_says_what_to_use_instead() {
+    let out = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["open", "seed000_s1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("skidpad run") && err.contains("skidpad shot"),
+        "{err}"
+    );
+}
