@@ -172,6 +172,15 @@ impl Session {
         }
     }
 
+    /// Steps at full speed until simulated time `t` [s], the end, or a divergence.
+    pub fn run_until(&mut self, t: f64) {
+        while self.time() + 0.5 * self.scenario.dt < t
+            && !matches!(self.status, Status::Finished | Status::Diverged(_))
+        {
+            self.step();
+        }
+    }
+
     /// Advances by `wall` seconds of real time at the playback speed, capped per frame.
     pub fn advance(&mut self, wall: f64) {
         if !self.playing {

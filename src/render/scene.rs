@@ -51,6 +51,20 @@ pub fn grid_spacing(scale: f64) -> f64 {
         .unwrap_or(10.0 * decade)
 }
 
+/// A world path in screen pixels, dropping points less than a pixel from the last one kept
+/// (the last point is always kept), so that long trails cost what they show.
+fn screen_path(points: &[[f64; 2]], camera: &Camera, view: &Viewport) -> Vec<DVec2> {
+    let mut out: Vec<DVec2> = Vec::with_capacity(points.len().min(4096));
+    for (i, &p) in points.iter().enumerate() {
+        let s = camera.to_screen(p, view);
+        let last = i + 1 == points.len();
+        if last || out.last().is_none_or(|q| q.distance_squared(s) >= 1.0) {
+            out.push(s);
+        }
+    }
+    out
+}
+
 /// Draws the world of `robots[0]` (ground, patches, obstacles, reference) and every robot.
 pub fn paint(
     mesh: &mut Mesh,
@@ -76,7 +90,7 @@ pub fn paint(
     paint_grid(mesh, camera, view);
     match &world.reference {
         ReferenceView::Path(points) => {
-            let pts: Vec<DVec2> = points.iter().map(|&p| to_screen(p)).collect();
+            let pts = screen_path(points, camera, view);
             mesh.polyline(&pts, 2.0, palette::BLUE.gamma_multiply(0.8), false);
         }
         ReferenceView::Target(pose) => {
@@ -196,8 +210,12 @@ fn paint_robot(
     let robot = &layer.view.robot;
     let to_screen = |p: [f64; 2]| camera.to_screen(p, view);
     if layers.trail && layer.trail.len() > 1 {
-        let pts: Vec<DVec2> = layer.trail.iter().map(|&p| to_screen(p)).collect();
-        mesh.polyline(&pts, 2.0, layer.color, false);
+        mesh.polyline(
+            &screen_path(layer.trail, camera, view),
+            2.0,
+            layer.color,
+            false,
+        );
     }
     let origin = to_screen([robot.pose[0], robot.pose[1]]);
     if layers.icr

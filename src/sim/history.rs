@@ -1,11 +1,77 @@
-//! The telemetry history a window plots, with min/max decimation per pixel column.
+//! The telemetry history a window plots: one column of f64 per CSV column (NaN where a cell is
+//! empty), so that a plot reads only the columns it draws, with min/max decimation per pixel
+//! column.
 
 use super::Row;
+use super::telemetry::COLUMNS;
 
-/// Every row of a run so far, in time order.
-#[derive(Debug, Clone, Default)]
+/// A plotted quantity: a telemetry column, or |a · b| of two columns (such as |v ω|).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Series {
+    /// The column with this name in [`COLUMNS`].
+    Column(&'static str),
+    /// |a · b| of two columns.
+    AbsProduct(&'static str, &'static str),
+}
+
+/// Rows per block of the per-column extremes that speed up decimation.
+const BLOCK: usize = 8;
+
+/// The smallest and largest value of a run of rows, with their row indices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Extremes {
+    lo: (f64, usize),
+    hi: (f64, usize),
+}
+
+impl Extremes {
+    const EMPTY: Self = Self {
+        lo: (f64::INFINITY, 0),
+        hi: (f64::NEG_INFINITY, 0),
+    };
+
+    /// Takes value `v` of row `i`; NaN compares false both ways and is never an extreme.
+    fn add(&mut self, v: f64, i: usize) {
+        if v < self.lo.0 {
+            self.lo = (v, i);
+        }
+        if v > self.hi.0 {
+            self.hi = (v, i);
+        }
+    }
+
+    fn merge(&mut self, other: &Self) {
+        if other.lo.0 < self.lo.0 {
+            self.lo = other.lo;
+        }
+        if other.hi.0 > self.hi.0 {
+            self.hi = other.hi;
+        }
+    }
+}
+
+/// Every row of a run so far, in time order, stored by column, with the extremes of every
+/// block of [`BLOCK`] rows.
+#[derive(Debug, Clone)]
 pub struct History {
-    rows: Vec<Row>,
+    columns: Vec<Vec<f64>>,
+    blocks: Vec<Vec<Extremes>>,
+}
+
+impl Default for History {
+    fn default() -> Self {
+        Self {
+            columns: vec![Vec::new(); COLUMNS.len()],
+            blocks: vec![Vec::new(); COLUMNS.len()],
+        }
+    }
+}
+
+fn column_index(name: &str) -> usize {
+    COLUMNS
+        .iter()
+        .position(|c| *c == name)
+        .unwrap_or_else(|| panic!("{name} is not a telemetry column"))
 }
 
 impl History {
@@ -16,90 +82,185 @@ impl History {
 
     /// Appends a row (rows arrive in time order).
     pub fn push(&mut self, row: Row) {
-        self.rows.push(row);
+        let i = self.len();
+        for ((column, blocks), cell) in self
+            .columns
+            .iter_mut()
+            .zip(&mut self.blocks)
+            .zip(row.cells())
+        {
+            let v = cell.unwrap_or(f64::NAN);
+            column.push(v);
+            if i.is_multiple_of(BLOCK) {
+                blocks.push(Extremes::EMPTY);
+            }
+            if let Some(block) = blocks.last_mut() {
+                block.add(v, i);
+            }
+        }
     }
 
-    /// All rows.
-    pub fn rows(&self) -> &[Row] {
-        &self.rows
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.columns[0].len()
+    }
+
+    /// True before the first row.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> Row {
+        Row::from_cells(std::array::from_fn(|c| {
+            let v = self.columns[c][i];
+            (!v.is_nan()).then_some(v)
+        }))
     }
 
     /// The last row, if any.
-    pub fn last(&self) -> Option<&Row> {
-        self.rows.last()
+    pub fn last(&self) -> Option<Row> {
+        self.len().checked_sub(1).map(|i| self.row(i))
     }
 
-    /// Rows with `t` in [from, to].
-    pub fn window(&self, from: f64, to: f64) -> &[Row] {
-        let start = self.rows.partition_point(|r| r.t < from);
-        let end = self.rows.partition_point(|r| r.t <= to);
-        &self.rows[start..end.max(start)]
+    /// Every row, in order.
+    pub fn rows(&self) -> impl Iterator<Item = Row> + '_ {
+        (0..self.len()).map(|i| self.row(i))
     }
 
-    /// `value` over [from, to] reduced to at most two points per column of `columns`: each
+    /// Index range of the rows with `t` in [from, to].
+    fn window(&self, from: f64, to: f64) -> std::ops::Range<usize> {
+        let t = &self.columns[0];
+        let start = t.partition_point(|&x| x < from);
+        let end = t.partition_point(|&x| x <= to);
+        start..end.max(start)
+    }
+
+    /// `series` over [from, to] reduced to at most two points per column of `columns`: each
     /// column keeps its minimum and its maximum, in the order they occur, so that spikes survive
-    /// any zoom. Rows where `value` is `None` are skipped.
-    pub fn decimate(
-        &self,
-        from: f64,
-        to: f64,
-        columns: usize,
-        value: impl Fn(&Row) -> Option<f64>,
-    ) -> Vec<[f64; 2]> {
-        decimate(self.window(from, to), from, to, columns, value)
+    /// any zoom. Empty cells are skipped.
+    pub fn decimate(&self, from: f64, to: f64, columns: usize, series: Series) -> Vec<[f64; 2]> {
+        let range = self.window(from, to);
+        let t = &self.columns[0][range.clone()];
+        match series {
+            Series::Column(name) => {
+                let c = column_index(name);
+                self.decimate_column(&self.columns[c], &self.blocks[c], range, from, to, columns)
+            }
+            Series::AbsProduct(a, b) => {
+                let (a, b) = (
+                    &self.columns[column_index(a)][range.clone()],
+                    &self.columns[column_index(b)][range],
+                );
+                decimate(t, |i| (a[i] * b[i]).abs(), from, to, columns)
+            }
+        }
     }
 }
 
-/// Min/max decimation of `rows` over [from, to] into `columns` buckets.
+impl History {
+    /// Like [`decimate`] for one stored column, but whole blocks inside a bucket are read from
+    /// their extremes instead of row by row.
+    fn decimate_column(
+        &self,
+        values: &[f64],
+        blocks: &[Extremes],
+        range: std::ops::Range<usize>,
+        from: f64,
+        to: f64,
+        columns: usize,
+    ) -> Vec<[f64; 2]> {
+        let t = &self.columns[0];
+        let columns = columns.max(1);
+        if range.len() <= 2 * columns {
+            return decimate(
+                &t[range.clone()],
+                |i| values[range.start + i],
+                from,
+                to,
+                columns,
+            );
+        }
+        let width = (to - from).max(f64::MIN_POSITIVE) / columns as f64;
+        let mut out = Vec::with_capacity(2 * columns);
+        let mut start = range.start;
+        for bucket in 0..columns {
+            let end = if bucket + 1 == columns {
+                range.end
+            } else {
+                let edge = from + (bucket + 1) as f64 * width;
+                start + t[start..range.end].partition_point(|&x| x < edge)
+            };
+            let mut acc = Extremes::EMPTY;
+            let mut i = start;
+            while i < end && !i.is_multiple_of(BLOCK) {
+                acc.add(values[i], i);
+                i += 1;
+            }
+            while i + BLOCK <= end {
+                acc.merge(&blocks[i / BLOCK]);
+                i += BLOCK;
+            }
+            while i < end {
+                acc.add(values[i], i);
+                i += 1;
+            }
+            push_extremes(&mut out, t, acc);
+            start = end;
+        }
+        out
+    }
+}
+
+/// Appends a bucket's extremes in the order they occur (one point if they are the same row).
+fn push_extremes(out: &mut Vec<[f64; 2]>, t: &[f64], e: Extremes) {
+    if !e.lo.0.is_finite() && !e.hi.0.is_finite() {
+        return;
+    }
+    let (first, second) = if e.lo.1 <= e.hi.1 {
+        (e.lo, e.hi)
+    } else {
+        (e.hi, e.lo)
+    };
+    out.push([t[first.1], first.0]);
+    if second.1 != first.1 {
+        out.push([t[second.1], second.0]);
+    }
+}
+
+/// Min/max decimation of `value(i)` at times `t[i]` over [from, to] into `columns` buckets;
+/// NaN values are skipped.
 pub fn decimate(
-    rows: &[Row],
+    t: &[f64],
+    value: impl Fn(usize) -> f64,
     from: f64,
     to: f64,
     columns: usize,
-    value: impl Fn(&Row) -> Option<f64>,
 ) -> Vec<[f64; 2]> {
     let columns = columns.max(1);
-    if rows.len() <= 2 * columns {
-        return rows
-            .iter()
-            .filter_map(|r| value(r).map(|v| [r.t, v]))
+    if t.len() <= 2 * columns {
+        return (0..t.len())
+            .map(|i| [t[i], value(i)])
+            .filter(|p| !p[1].is_nan())
             .collect();
     }
     let width = (to - from).max(f64::MIN_POSITIVE) / columns as f64;
     let mut out = Vec::with_capacity(2 * columns);
-    let mut bucket = usize::MAX;
-    let (mut lo, mut hi): ([f64; 2], [f64; 2]) = ([0.0, f64::INFINITY], [0.0, f64::NEG_INFINITY]);
-    let flush = |out: &mut Vec<[f64; 2]>, lo: [f64; 2], hi: [f64; 2]| {
-        if lo[1].is_finite() {
-            if lo[0] <= hi[0] {
-                out.push(lo);
-                if hi != lo {
-                    out.push(hi);
-                }
-            } else {
-                out.push(hi);
-                out.push(lo);
-            }
-        }
-    };
-    for r in rows {
-        let Some(v) = value(r) else { continue };
-        let b = (((r.t - from) / width) as usize).min(columns - 1);
-        if b != bucket {
-            flush(&mut out, lo, hi);
-            bucket = b;
-            lo = [r.t, v];
-            hi = [r.t, v];
+    let mut start = 0;
+    for bucket in 0..columns {
+        let end = if bucket + 1 == columns {
+            t.len()
         } else {
-            if v < lo[1] {
-                lo = [r.t, v];
-            }
-            if v > hi[1] {
-                hi = [r.t, v];
-            }
+            let edge = from + (bucket + 1) as f64 * width;
+            start + t[start..].partition_point(|&x| x < edge)
+        };
+        let mut acc = Extremes::EMPTY;
+        for i in start..end {
+            acc.add(value(i), i);
         }
+        push_extremes(&mut out, t, acc);
+        start = end;
     }
-    flush(&mut out, lo, hi);
     out
 }
 
@@ -114,17 +275,21 @@ mod tests {
             h.push(Row {
                 t,
                 e_pos: (t * 37.0).sin() + if i == 4321 { 5.0 } else { 0.0 },
+                v: 2.0,
+                omega: -t,
                 ..Default::default()
             });
         }
         h
     }
 
+    const E_POS: Series = Series::Column("e_pos");
+
     #[test]
     fn decimation_keeps_every_columns_min_and_max() {
         let h = history(60_000);
         let columns = 500;
-        let points = h.decimate(0.0, 60.0, columns, |r| Some(r.e_pos));
+        let points = h.decimate(0.0, 60.0, columns, E_POS);
         assert!(points.len() <= 2 * columns, "{} points", points.len());
         // Each column's true extremes appear among the points.
         let width = 60.0 / columns as f64;
@@ -132,7 +297,6 @@ mod tests {
             let (from, to) = (c as f64 * width, (c + 1) as f64 * width);
             let values: Vec<f64> = h
                 .rows()
-                .iter()
                 .filter(|r| r.t >= from && r.t < to)
                 .map(|r| r.e_pos)
                 .collect();
@@ -145,17 +309,40 @@ mod tests {
                 .collect();
             assert!(kept.contains(&max) && kept.contains(&min), "column {c}");
         }
-        // The one-sample spike survives.
+        // The one-sample spike survives, and points stay in time order.
         assert!(points.iter().any(|p| p[1] > 5.0));
-        // Points stay in time order.
         assert!(points.windows(2).all(|w| w[0][0] <= w[1][0]));
     }
 
     #[test]
-    fn short_series_pass_through_and_windows_select_by_time() {
+    fn short_series_pass_through_and_empty_cells_are_skipped() {
         let h = history(100);
-        assert_eq!(h.decimate(0.0, 1.0, 500, |r| Some(r.e_pos)).len(), 100);
-        assert_eq!(h.window(0.010, 0.020).len(), 11);
-        assert!(h.window(5.0, 6.0).is_empty());
+        assert_eq!(h.decimate(0.0, 1.0, 500, E_POS).len(), 100);
+        assert_eq!(h.decimate(0.010, 0.020, 500, E_POS).len(), 11);
+        assert!(h.decimate(5.0, 6.0, 500, E_POS).is_empty());
+        assert!(
+            h.decimate(0.0, 1.0, 500, Series::Column("x_icr"))
+                .is_empty(),
+            "no ICR at ω = 0"
+        );
+        let product = h.decimate(0.0, 1.0, 500, Series::AbsProduct("v", "omega"));
+        assert!((product[50][1] - 2.0 * 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rows_come_back_as_they_went_in() {
+        let row = Row {
+            t: 0.5,
+            pose: [1.0, 2.0, 3.0],
+            icr: Some([0.1, -0.2]),
+            torque: Some([250.0, -1.0]),
+            slips: [Some(1.0), Some(-2.0), None, None],
+            gamma_used: Some(8.0),
+            ..Default::default()
+        };
+        let mut h = History::new();
+        h.push(row);
+        assert_eq!(h.last(), Some(row));
+        assert_eq!(h.len(), 1);
     }
 }

@@ -6,7 +6,7 @@ mod summary;
 mod telemetry;
 mod view;
 
-pub use history::{History, decimate};
+pub use history::{History, Series, decimate};
 pub use summary::Summary;
 pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};

@@ -127,6 +127,30 @@ impl Row {
         ]
     }
 
+    /// The row whose [`Row::cells`] are `cells` (its inverse).
+    pub fn from_cells(c: [Option<f64>; 30]) -> Self {
+        let value = |i: usize| c[i].unwrap_or(f64::NAN);
+        let pair = |i: usize| c[i].zip(c[i + 1]).map(|(a, b)| [a, b]);
+        Self {
+            t: value(0),
+            pose: [value(1), value(2), value(3)],
+            reference: [value(4), value(5), value(6)],
+            error: [value(7), value(8), value(9)],
+            e_pos: value(10),
+            v: value(11),
+            v_lat: value(12),
+            omega: value(13),
+            icr: pair(14),
+            torque: pair(16),
+            velocity_command: pair(18),
+            disturbance: pair(20),
+            disturbance_estimate: pair(22),
+            mu_true: value(24),
+            slips: [c[25], c[26], c[27], c[28]],
+            gamma_used: c[29],
+        }
+    }
+
     /// The ICR (B2) of body velocities (v_x, v_y, ω), or `None` while |ω| < 0.05 rad/s.
     pub fn icr_of(v_x: f64, v_y: f64, omega: f64) -> Option<[f64; 2]> {
         (omega.abs() >= ICR_MIN_YAW_RATE).then(|| [-v_y / omega, v_x / omega])

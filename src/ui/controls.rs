@@ -14,6 +14,39 @@ use crate::scenario::{
     BUILTIN, ControllerKind, PatchConfig, PlantKind, RobotConfig, controllers_for,
 };
 
+/// One oscillator gain's slider: key, value, range, unit, tooltip, logarithmic.
+struct Gain {
+    key: &'static str,
+    value: f64,
+    range: RangeInclusive<f64>,
+    unit: &'static str,
+    tip: &'static str,
+    log: bool,
+}
+
+impl Gain {
+    fn new(
+        key: &'static str,
+        value: f64,
+        range: RangeInclusive<f64>,
+        unit: &'static str,
+        tip: &'static str,
+    ) -> Self {
+        Self {
+            key,
+            value,
+            range,
+            unit,
+            tip,
+            log: false,
+        }
+    }
+
+    fn log(self) -> Self {
+        Self { log: true, ..self }
+    }
+}
+
 /// A labelled slider with unit and tooltip; returns the new value when the user changed it.
 fn slider(
     ui: &mut Ui,
@@ -120,13 +153,13 @@ pub fn export_csv(session: &Session, path: &str) -> String {
         let file = std::fs::File::create(path)?;
         let mut w = crate::sim::CsvWriter::new(std::io::BufWriter::new(file))?;
         for row in session.history().rows() {
-            w.write(row)?;
+            w.write(&row)?;
         }
         w.flush()?;
         Ok(())
     };
     match write() {
-        Ok(()) => format!("exported {} rows to {path}", session.history().rows().len()),
+        Ok(()) => format!("exported {} rows to {path}", session.history().len()),
         Err(e) => format!("cannot export {path}: {e}"),
     }
 }
@@ -220,30 +253,31 @@ fn controller_section(ui: &mut Ui, session: &mut Session) {
     }
     if c.kind == ControllerKind::Oscillator {
         let g = OscillatorGains::from_config(c);
-        let rows: [(&str, f64, RangeInclusive<f64>, &str, &str, bool); 5] = [
-            ("k1", g.k1, 0.1..=20.0, " 1/s", "(B25): decay of z*", false),
-            ("k2", g.k2, 0.1..=20.0, " 1/s", "(B28): decay of z3", false),
-            (
+        let rows = [
+            Gain::new("k1", g.k1, 0.1..=20.0, " 1/s", "(B25): decay of z*"),
+            Gain::new("k2", g.k2, 0.1..=20.0, " 1/s", "(B28): decay of z3"),
+            Gain::new(
                 "rho",
                 g.rho,
                 0.0..=5.0,
                 " m/s",
                 "(B28): disturbance bound ρ",
-                false,
             ),
-            ("eps3", g.eps3, 0.001..=5.0, "", "(B28): ε3", true),
-            (
+            Gain::new("eps3", g.eps3, 0.001..=5.0, "", "(B28): ε3").log(),
+            Gain::new(
                 "gamma",
                 g.gamma,
                 0.5..=100.0,
                 " m/s²",
                 "(B34): limit Γ on |v_x ω|",
-                true,
-            ),
+            )
+            .log(),
         ];
-        for (key, value, range, unit, tip, log) in rows {
-            if let Some(v) = slider(ui, key, value, range, unit, tip, log) {
-                edits.push(format!("controller.{key}={v}"));
+        for gain in rows {
+            if let Some(v) = slider(
+                ui, gain.key, gain.value, gain.range, gain.unit, gain.tip, gain.log,
+            ) {
+                edits.push(format!("controller.{}={v}", gain.key));
             }
         }
         let mut vs = g.velocity_scaling;

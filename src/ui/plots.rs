@@ -6,7 +6,7 @@ use egui_plot::{Axis, HLine, Legend, Line, Plot, PlotPoints, Span};
 
 use crate::render::palette;
 use crate::scenario::{ControllerKind, RobotConfig, Scenario};
-use crate::sim::{History, Row};
+use crate::sim::{History, Series};
 
 /// The plots a user can show.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,52 +61,39 @@ impl PlotKind {
     }
 }
 
-type Getter = fn(&Row) -> Option<f64>;
-
-fn series(kind: PlotKind) -> Vec<(&'static str, Getter, Color32)> {
+fn series(kind: PlotKind) -> Vec<(&'static str, Series, Color32)> {
+    use Series::Column;
     match kind {
         PlotKind::TrackingError => vec![
-            ("e_x [m]", |r| Some(r.error[0]), palette::ORANGE),
-            ("e_y [m]", |r| Some(r.error[1]), palette::BLUE),
-            ("e_θ [rad]", |r| Some(r.error[2]), palette::GREEN),
-            ("e_pos [m]", |r| Some(r.e_pos), palette::INK),
+            ("e_x [m]", Column("e_x"), palette::ORANGE),
+            ("e_y [m]", Column("e_y"), palette::BLUE),
+            ("e_θ [rad]", Column("e_theta"), palette::GREEN),
+            ("e_pos [m]", Column("e_pos"), palette::INK),
         ],
-        PlotKind::Icr => vec![("x_ICR", |r| r.icr.map(|p| p[0]), palette::PURPLE)],
+        PlotKind::Icr => vec![("x_ICR", Column("x_icr"), palette::PURPLE)],
         PlotKind::Disturbance => vec![
-            ("f_v true", |r| r.disturbance.map(|f| f[0]), palette::ORANGE),
-            (
-                "f_v GESO",
-                |r| r.disturbance_estimate.map(|f| f[0]),
-                palette::BLUE,
-            ),
-            (
-                "f_ω true",
-                |r| r.disturbance.map(|f| f[1]),
-                palette::VERMILLION,
-            ),
-            (
-                "f_ω GESO",
-                |r| r.disturbance_estimate.map(|f| f[1]),
-                palette::GREEN,
-            ),
+            ("f_v true", Column("f_v"), palette::ORANGE),
+            ("f_v GESO", Column("f_v_hat"), palette::BLUE),
+            ("f_ω true", Column("f_omega"), palette::VERMILLION),
+            ("f_ω GESO", Column("f_omega_hat"), palette::GREEN),
         ],
         PlotKind::Torque => vec![
-            ("τ_right", |r| r.torque.map(|t| t[0]), palette::ORANGE),
-            ("τ_left", |r| r.torque.map(|t| t[1]), palette::BLUE),
+            ("τ_right", Column("tau_right"), palette::ORANGE),
+            ("τ_left", Column("tau_left"), palette::BLUE),
         ],
         PlotKind::Gamma => vec![
             (
                 "|v ω| measured",
-                |r| Some((r.v * r.omega).abs()),
+                Series::AbsProduct("v", "omega"),
                 palette::ORANGE,
             ),
-            ("|v ω| commanded", |r| r.gamma_used, palette::BLUE),
+            ("|v ω| commanded", Column("gamma_used"), palette::BLUE),
         ],
         PlotKind::Slip => vec![
-            ("ζ_1", |r| r.slips[0], palette::ORANGE),
-            ("ζ_2", |r| r.slips[1], palette::BLUE),
-            ("ζ_3", |r| r.slips[2], palette::GREEN),
-            ("ζ_4", |r| r.slips[3], palette::VERMILLION),
+            ("ζ_1", Column("slip_1"), palette::ORANGE),
+            ("ζ_2", Column("slip_2"), palette::BLUE),
+            ("ζ_3", Column("slip_3"), palette::GREEN),
+            ("ζ_4", Column("slip_4"), palette::VERMILLION),
         ],
     }
 }
@@ -177,9 +164,9 @@ pub fn show(
             .show(ui, |plot| {
                 plot.set_plot_bounds_x(from..=to);
                 guides(kind, scenario, plot);
-                for (name, get, color) in series(kind) {
-                    let points =
-                        history.decimate(from, to, columns, |r| get(r).filter(|v| v.is_finite()));
+                for (name, quantity, color) in series(kind) {
+                    let mut points = history.decimate(from, to, columns, quantity);
+                    points.retain(|p| p[1].is_finite());
                     if !points.is_empty() {
                         plot.line(
                             Line::new(name, PlotPoints::from(points))
