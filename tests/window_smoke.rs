@@ -7,8 +7,9 @@ use std::time::{Duration, Instant};
 
 use x11rb::connection::Connection;
 use x11rb::protocol::xproto::{
-    AtomEnum, ClientMessageEvent, ConnectionExt, EventMask, ImageFormat, Window,
+    AtomEnum, ClientMessageEvent, ConnectionExt, EventMask, ImageFormat, InputFocus, Window,
 };
+use x11rb::protocol::xtest::ConnectionExt as _;
 
 /// Kills the child when dropped, so that a failing test leaves no server behind.
 struct Guard(Child);
@@ -71,6 +72,30 @@ fn distinct(pixels: &[[u8; 3]]) -> usize {
     set.len()
 }
 
+/// Moves the pointer to `at` and presses and releases the key with `keysym`, through XTEST.
+fn press_key(conn: &impl Connection, root: Window, keysym: u32, at: (u16, u16)) {
+    let setup = conn.setup();
+    let (min, max) = (setup.min_keycode, setup.max_keycode);
+    let map = conn
+        .get_keyboard_mapping(min, max - min + 1)
+        .unwrap()
+        .reply()
+        .unwrap();
+    let per = usize::from(map.keysyms_per_keycode);
+    let index = map
+        .keysyms
+        .chunks(per)
+        .position(|syms| syms.contains(&keysym))
+        .expect("the keyboard has the key");
+    let code = min + index as u8;
+    // Event types of XTEST's FakeInput: 2 key press, 3 key release, 6 motion.
+    conn.xtest_fake_input(6, 0, 0, root, at.0 as i16, at.1 as i16, 0)
+        .unwrap();
+    conn.xtest_fake_input(2, code, 0, root, 0, 0, 0).unwrap();
+    conn.xtest_fake_input(3, code, 0, root, 0, 0, 0).unwrap();
+    conn.flush().unwrap();
+}
+
 #[test]
 fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
     let display = 60 + std::process::id() % 30;
@@ -82,8 +107,12 @@ fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
         use std::os::unix::fs::PermissionsExt;
         std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
     }
+    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_smoke");
+    let _ = std::fs::remove_dir_all(&workdir);
+    std::fs::create_dir_all(&workdir).unwrap();
     let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
         .args(["open", "seed000_s1"])
+        .current_dir(&workdir)
         .env("DISPLAY", format!(":{display}"))
         .env_remove("WAYLAND_DISPLAY")
         .env("XDG_RUNTIME_DIR", &runtime)
@@ -158,6 +187,37 @@ fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
         "no plot lines"
     );
     assert!(distinct(&plots) > 50, "the plot panel is flat");
+
+    // F12 saves a screenshot of the frame into the working directory.
+    // Without a window manager nobody gives the window focus: do it as one would.
+    conn.set_input_focus(InputFocus::PARENT, window, x11rb::CURRENT_TIME)
+        .unwrap();
+    conn.flush().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    press_key(&conn, screen.root, 0xFFC9, (w / 2, h / 2));
+    let shot_started = Instant::now();
+    let shot = loop {
+        let found = std::fs::read_dir(&workdir)
+            .unwrap()
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .find(|p| p.extension().is_some_and(|x| x == "png"));
+        if let Some(path) = found {
+            break path;
+        }
+        assert!(
+            shot_started.elapsed() < Duration::from_secs(10),
+            "F12 wrote no PNG"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    std::thread::sleep(Duration::from_millis(300));
+    let png = image::open(&shot)
+        .expect("the screenshot is a PNG")
+        .to_rgb8();
+    assert_eq!(png.dimensions(), (1600, 900), "{}", shot.display());
+    let png_pixels: Vec<[u8; 3]> = png.pixels().map(|p| p.0).collect();
+    assert!(distinct(&png_pixels) > 200, "the screenshot is blank");
 
     // Close the window as a window manager would: WM_DELETE_WINDOW.
     let protocols = conn

@@ -164,7 +164,11 @@ impl Running {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        log::info!("window on {} with {format:?}", gpu.adapter_name());
+        log::info!(
+            "window on {} with {format:?}, surface usages {:?}",
+            gpu.adapter_name(),
+            caps.usages
+        );
         let renderer = FrameRenderer::new(&gpu.device, format);
         let builder = FrameBuilder::new(&scenario.name);
         let egui_winit = egui_winit::State::new(

@@ -280,6 +280,36 @@ fn controller_section(ui: &mut Ui, session: &mut Session) {
                 edits.push(format!("controller.{}={v}", gain.key));
             }
         }
+        let pairs = [
+            (
+                "phi0",
+                "φ0",
+                g.phi0,
+                0.0..=5.0,
+                "(B30): initial oscillator amplitudes",
+            ),
+            (
+                "alpha",
+                "α",
+                g.alpha,
+                0.0..=5.0,
+                "(B30): amplitude decay rates [1/s]",
+            ),
+            ("eps", "ε", g.eps, 0.001..=1.0, "(B30): final amplitudes"),
+        ];
+        for (key, symbol, mut value, range, tip) in pairs {
+            let mut changed = false;
+            for (i, v) in value.iter_mut().enumerate() {
+                let label = format!("{symbol}{}", i + 1);
+                if let Some(new) = slider(ui, &label, *v, range.clone(), "", tip, false) {
+                    *v = new;
+                    changed = true;
+                }
+            }
+            if changed {
+                edits.push(format!("controller.{key}={}", list(&value)));
+            }
+        }
         let mut vs = g.velocity_scaling;
         if ui.checkbox(&mut vs, "velocity scaling (B35)").changed() {
             edits.push(format!("controller.velocity_scaling={vs}"));
@@ -310,11 +340,52 @@ fn controller_section(ui: &mut Ui, session: &mut Session) {
             edits.push(format!("controller.value={}", list(&value)));
         }
     }
+    if s.plant.kind == PlantKind::Rapier
+        && matches!(
+            c.kind,
+            ControllerKind::Oscillator | ControllerKind::Kanayama | ControllerKind::OpenLoop
+        )
+    {
+        servo_section(ui, &s.servo, &mut edits);
+    }
     for edit in edits {
         session.edit(edit);
     }
     if let Some(error) = &session.edit_error {
         ui.colored_label(crate::render::palette::VERMILLION, error);
+    }
+}
+
+/// The velocity servo's rate limiter (SPEC E), for velocity-level controllers on the rapier plant.
+fn servo_section(ui: &mut Ui, servo: &crate::scenario::ServoConfig, edits: &mut Vec<String>) {
+    ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
+    let mut limiter = servo.rate_limiter.unwrap_or(true);
+    if ui.checkbox(&mut limiter, "rate limiter (E2)").changed() {
+        edits.push(format!("servo.rate_limiter={limiter}"));
+    }
+    let a = servo.a_max.unwrap_or(6.0);
+    if let Some(v) = slider(
+        ui,
+        "a_max",
+        a,
+        0.1..=50.0,
+        " m/s²",
+        "(E2): acceleration limit",
+        true,
+    ) {
+        edits.push(format!("servo.a_max={v}"));
+    }
+    let alpha = servo.alpha_max.unwrap_or(60.0);
+    if let Some(v) = slider(
+        ui,
+        "α_max",
+        alpha,
+        1.0..=500.0,
+        " rad/s²",
+        "(E2): yaw-acceleration limit",
+        true,
+    ) {
+        edits.push(format!("servo.alpha_max={v}"));
     }
 }
 
