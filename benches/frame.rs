@@ -20,10 +20,10 @@ fn input(size: [f32; 2]) -> egui::RawInput {
 
 fn frame(c: &mut Criterion) {
     let s = scenario::load("ellipse_ice", &["duration=60".into()]).expect("built-in scenario");
+    let mut builder = FrameBuilder::new(&s);
     let mut session = Session::new(s);
     session.run_until(60.0);
     assert!(session.history().len() > 59_000);
-    let mut builder = FrameBuilder::new("ellipse_ice");
     builder.ui.plots = PlotKind::ALL.to_vec();
     builder.ui.window = skidpad::ui::TimeWindow::All;
     // Warm up: fonts, layout and the plots' memory settle in the first passes.
@@ -56,5 +56,29 @@ fn frame(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, frame);
+/// One offscreen 1280×720 frame with the overlay, rendered and read back (the part of
+/// `skidpad shot` after the simulation).
+fn shot(c: &mut Criterion) {
+    let Ok(mut shooter) = skidpad::app::Shooter::new() else {
+        eprintln!("no GPU adapter: shot not measured");
+        return;
+    };
+    let s = scenario::load("seed000_s1", &[]).expect("built-in scenario");
+    let mut session = Session::new(s);
+    session.run_until(10.0);
+    let mut group = c.benchmark_group("shot");
+    group.sample_size(10);
+    group.bench_function("render_1280x720_with_overlay", |b| {
+        b.iter(|| {
+            std::hint::black_box(
+                shooter
+                    .render(&mut session, [1280, 720], true)
+                    .expect("renders"),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, frame, shot);
 criterion_main!(benches);

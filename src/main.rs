@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, OpenArgs, RunArgs};
+use cli::{CheckArgs, CliError, OpenArgs, RunArgs, ShotArgs};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
@@ -24,6 +24,8 @@ enum Command {
     Open(OpenArgs),
     /// Simulate a scenario headless at full speed, print a summary and optionally write CSV.
     Run(RunArgs),
+    /// Simulate headless to a time and write the frame the window would show as PNG.
+    Shot(ShotArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
     Check(CheckArgs),
     /// List the built-in scenarios.
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
         None => cli::open(&OpenArgs::default_scenario()),
         Some(Command::Open(args)) => cli::open(&args),
         Some(Command::Run(args)) => cli::run(&args),
+        Some(Command::Shot(args)) => cli::shot(&args),
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();
@@ -51,6 +54,10 @@ fn main() -> ExitCode {
         }
         Err(CliError::Diverged(d)) => {
             eprintln!("error: the simulation {d}");
+            ExitCode::from(1)
+        }
+        Err(CliError::DivergedAt(why)) => {
+            eprintln!("error: the simulation {why}");
             ExitCode::from(1)
         }
     }

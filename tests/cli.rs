@@ -208,3 +208,55 @@ fn divergence_exits_1_and_keeps_the_csv_up_to_it() {
         "the kept rows are sane: v = {last_v}"
     );
 }
+
+#[test]
+fn shot_writes_the_frame_as_png() {
+    let out = temp_path("shot.png");
+    let _ = std::fs::remove_file(&out);
+    let run = skidpad(&[
+        "shot",
+        "seed001_gamma8",
+        "--at",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "640x360",
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let image = image::open(&out).expect("a PNG");
+    assert_eq!((image.width(), image.height()), (640, 360));
+    let text = String::from_utf8_lossy(&run.stdout).into_owned();
+    assert!(text.contains("t = 2.000 s"), "{text}");
+}
+
+#[test]
+fn shot_rejects_bad_arguments_with_the_allowed_values() {
+    let out = temp_path("bad.png");
+    let path = out.to_str().unwrap();
+    assert_bad_input(
+        &["shot", S1, "--at", "99", "--out", path],
+        "--at",
+        "allowed 0 to duration = 20 s",
+    );
+    assert_bad_input(
+        &["shot", S1, "--at", "-1", "--out", path],
+        "--at",
+        "outside the run",
+    );
+    assert_bad_input(
+        &["shot", S1, "--at", "1", "--out", "x.jpg"],
+        "--out",
+        "must end in .png",
+    );
+    assert_bad_input(
+        &["shot", S1, "--at", "1", "--out", path, "--size", "10x10"],
+        "--size",
+        "16 to 8192",
+    );
+    assert_bad_input(
+        &["shot", S1, "--at", "1", "--out", "/no/such/dir/a.png"],
+        "/no/such/dir/a.png",
+        "cannot write",
+    );
+}

@@ -30,7 +30,7 @@ pub struct FrameBuilder {
 
 impl FrameBuilder {
     /// A light, projector-friendly theme with animations off, so that frames are reproducible.
-    pub fn new(scenario_name: &str) -> Self {
+    pub fn new(scenario: &scenario::Scenario) -> Self {
         let ctx = egui::Context::default();
         ctx.set_theme(egui::Theme::Light);
         ctx.all_styles_mut(|style| {
@@ -38,7 +38,7 @@ impl FrameBuilder {
         });
         Self {
             ctx,
-            ui: UiState::new(scenario_name),
+            ui: UiState::new(scenario),
             mesh: Mesh::new(),
         }
     }
@@ -86,11 +86,36 @@ impl FrameBuilder {
         }
     }
 
+    /// Replaces the scene mesh with the scene alone filling `viewport`, fitted to the scenario
+    /// (for scene-only shots).
+    pub fn scene_only(&mut self, session: &mut Session, viewport: &Viewport) {
+        session.fit(viewport);
+        self.paint_scene(session, viewport);
+    }
+
+    fn paint_scene(&mut self, session: &Session, viewport: &Viewport) {
+        self.mesh.clear();
+        let view = session.view();
+        let robots = [RobotLayer {
+            view: &view,
+            trail: session.trail(),
+            color: palette::ORANGE,
+        }];
+        scene::paint(
+            &mut self.mesh,
+            &robots,
+            &session.camera,
+            viewport,
+            self.ui.layers,
+        );
+    }
+
     fn handle_requests(&mut self, session: &mut Session, viewport: &Viewport) {
         if let Some(name) = self.ui.load_request.take() {
             match scenario::load(&name, &[]) {
                 Ok(s) => {
                     self.ui.save_path = format!("{}_edited.toml", s.name);
+                    self.ui.plots = ui::default_plots(&s);
                     session.load(s, viewport);
                     self.ui.message = None;
                 }

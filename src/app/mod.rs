@@ -3,8 +3,10 @@
 
 mod frame;
 mod session;
+mod shot;
 mod window;
 
 pub use frame::{Frame, FrameBuilder};
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status};
+pub use shot::Shooter;
 pub use window::{WindowError, open};

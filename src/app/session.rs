@@ -6,7 +6,7 @@ use std::time::Instant;
 use glam::DVec2;
 
 use crate::render::{Camera, Viewport};
-use crate::scenario::{ReferenceConfig, Scenario, ScenarioError};
+use crate::scenario::{ObstacleConfig, PatchConfig, ReferenceConfig, Scenario, ScenarioError};
 use crate::sim::{EditEffect, History, ReferenceView, Row, SceneView, Sim};
 
 /// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
@@ -282,6 +282,27 @@ impl Session {
             ReferenceView::Target(t) => vec![[t[0], t[1]]],
         };
         points.push([scene.robot.pose[0], scene.robot.pose[1]]);
+        for patch in &scene.patches {
+            match patch {
+                PatchConfig::Rect { min, max, .. } => points.extend([*min, *max]),
+                PatchConfig::Circle { center, radius, .. } => points.extend([
+                    [center[0] - radius, center[1] - radius],
+                    [center[0] + radius, center[1] + radius],
+                ]),
+                PatchConfig::Polygon { points: p, .. } => points.extend(p.iter().copied()),
+            }
+        }
+        for obstacle in &scene.obstacles {
+            let (c, [hx, hy]) = match obstacle {
+                ObstacleConfig::Box {
+                    center,
+                    half_extents,
+                    ..
+                } => (*center, [half_extents[0].hypot(half_extents[1]); 2]),
+                ObstacleConfig::Circle { center, radius } => (*center, [*radius; 2]),
+            };
+            points.extend([[c[0] - hx, c[1] - hy], [c[0] + hx, c[1] + hy]]);
+        }
         if let ReferenceConfig::Point(_) = self.scenario.reference {
             // Regulation moves little: keep at least a 2 m box around it.
             let c = points[0];

@@ -170,7 +170,7 @@ impl Running {
             caps.usages
         );
         let renderer = FrameRenderer::new(&gpu.device, format);
-        let builder = FrameBuilder::new(&scenario.name);
+        let builder = FrameBuilder::new(&scenario);
         let egui_winit = egui_winit::State::new(
             builder.ctx.clone(),
             egui::ViewportId::ROOT,

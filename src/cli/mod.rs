@@ -2,10 +2,12 @@
 
 mod progress;
 mod run;
+mod shot;
 
 use clap::Args;
 
 pub use run::{RunArgs, run};
+pub use shot::{ShotArgs, shot};
 
 use skidpad::scenario::{self, BUILTIN, Scenario};
 use skidpad::sim::Divergence;
@@ -17,6 +19,8 @@ pub enum CliError {
     BadInput(anyhow::Error),
     /// The simulation diverged (exit code 1).
     Diverged(Divergence),
+    /// The simulation diverged, as the session reported it (exit code 1).
+    DivergedAt(String),
 }
 
 impl<E: Into<anyhow::Error>> From<E> for CliError {

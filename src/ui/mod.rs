@@ -16,7 +16,7 @@ use crate::app::Session;
 use crate::render::Viewport;
 use crate::render::palette;
 use crate::render::scene::Layers;
-use crate::scenario::PatchConfig;
+use crate::scenario::{PatchConfig, PlantKind, RobotConfig, Scenario};
 
 /// Which patch shape a drag in the scene paints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,8 +71,8 @@ pub struct UiState {
 }
 
 impl UiState {
-    /// Defaults: panels shown, tracking error, disturbance and torque plots, last 10 s.
-    pub fn new(scenario_name: &str) -> Self {
+    /// Defaults: panels shown, the plots that suit the scenario, last 10 s.
+    pub fn new(scenario: &Scenario) -> Self {
         Self {
             panels: true,
             help: false,
@@ -86,12 +86,37 @@ impl UiState {
             paint: PaintTool::None,
             paint_mu: 0.15,
             paint_start: None,
-            save_path: format!("{scenario_name}_edited.toml"),
+            save_path: format!("{}_edited.toml", scenario.name),
             message: None,
             screenshot_request: false,
             load_request: None,
             fit_request: true,
             ui_scale: 1.0,
+        }
+    }
+}
+
+/// The plots that show what a scenario is about: the disturbance estimate and torques for the
+/// diff-drive robot, the ICR and |v_x ω| for the skid-steering one (and slips on rapier).
+pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
+    match (&s.robot, s.plant.kind) {
+        (RobotConfig::DiffDrive(_), _) => {
+            vec![
+                PlotKind::TrackingError,
+                PlotKind::Disturbance,
+                PlotKind::Torque,
+            ]
+        }
+        (RobotConfig::SkidSteer(_), PlantKind::Ideal) => {
+            vec![PlotKind::TrackingError, PlotKind::Icr, PlotKind::Gamma]
+        }
+        (RobotConfig::SkidSteer(_), PlantKind::Rapier) => {
+            vec![
+                PlotKind::TrackingError,
+                PlotKind::Icr,
+                PlotKind::Gamma,
+                PlotKind::Slip,
+            ]
         }
     }
 }

@@ -2,6 +2,8 @@
 
 #![allow(dead_code)] // each test binary uses its own subset of these helpers
 
+pub mod golden;
+
 use skidpad::scenario;
 use skidpad::sim::{Row, Sim};
 

@@ -1,0 +1,98 @@
+//! Offscreen frames of a session: the same overlay and scene the window shows, rendered into a
+//! texture and read back. `skidpad shot` and the image tests use it; so can anyone's own tests:
+//!
+//! ```no_run
+//! use skidpad::app::{Session, Shooter};
+//!
+//! let scenario = skidpad::scenario::load("seed000_s1", &[]).unwrap();
+//! let mut session = Session::new(scenario);
+//! session.run_until(5.0);
+//! let mut shooter = Shooter::new().unwrap(); // honours WGPU_BACKEND and WGPU_ADAPTER_NAME
+//! let image = shooter.render(&mut session, [1280, 720], true).unwrap();
+//! image.save("seed000_s1_5s.png").unwrap();
+//! ```
+
+use super::{FrameBuilder, Session};
+use crate::render::{
+    EguiFrame, FrameRenderer, Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, Viewport,
+};
+
+/// Passes run before the one that is read back, so that panels and plots settle their layout.
+const WARM_UP_PASSES: usize = 3;
+
+/// Renders sessions offscreen on one GPU device.
+pub struct Shooter {
+    gpu: Gpu,
+    renderer: FrameRenderer,
+}
+
+impl Shooter {
+    /// Opens a device on the adapter `WGPU_BACKEND` / `WGPU_ADAPTER_NAME` choose (any by default).
+    pub fn new() -> Result<Self, GpuError> {
+        Self::with_instance(Gpu::instance())
+    }
+
+    /// Opens a device on one backend, such as `wgpu::Backends::GL`.
+    pub fn with_backends(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        Self::with_instance(wgpu::Instance::new(desc))
+    }
+
+    fn with_instance(instance: wgpu::Instance) -> Result<Self, GpuError> {
+        let gpu = Gpu::new(instance, None)?;
+        let renderer = FrameRenderer::new(&gpu.device, OFFSCREEN_FORMAT);
+        Ok(Self { gpu, renderer })
+    }
+
+    /// "name (backend)" of the adapter in use.
+    pub fn adapter_name(&self) -> String {
+        self.gpu.adapter_name()
+    }
+
+    /// The frame the window would show for `session` at `size` pixels: the scene with the
+    /// overlay and its plots, or the scene alone when `ui` is false.
+    pub fn render(
+        &mut self,
+        session: &mut Session,
+        size: [u32; 2],
+        ui: bool,
+    ) -> Result<image::RgbaImage, String> {
+        let target = OffscreenTarget::new(&self.gpu, size);
+        let mut builder = FrameBuilder::new(&session.scenario);
+        builder.ui.panels = ui;
+        let input = || egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(size[0] as f32, size[1] as f32),
+            )),
+            time: Some(0.0),
+            ..Default::default()
+        };
+        for pass in 0..=WARM_UP_PASSES {
+            let frame = if ui {
+                builder.build(input(), session)
+            } else {
+                let view = Viewport {
+                    x: 0.0,
+                    y: 0.0,
+                    width: f64::from(size[0]),
+                    height: f64::from(size[1]),
+                };
+                let mut frame = builder.build(input(), session);
+                builder.scene_only(session, &view);
+                frame.egui = EguiFrame {
+                    primitives: Vec::new(),
+                    ..frame.egui
+                };
+                frame
+            };
+            if pass < WARM_UP_PASSES {
+                target.draw(&self.gpu, &mut self.renderer, &builder.mesh, frame.egui);
+            } else {
+                return target.render(&self.gpu, &mut self.renderer, &builder.mesh, frame.egui);
+            }
+        }
+        unreachable!("the last pass returns")
+    }
+}
