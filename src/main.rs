@@ -30,6 +30,8 @@ enum Command {
     Check(CheckArgs),
     /// List the built-in scenarios.
     Scenarios,
+    /// List the teaching scenarios with what each one shows.
+    Lessons,
 }
 
 fn main() -> ExitCode {
@@ -43,6 +45,10 @@ fn main() -> ExitCode {
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();
+            Ok(())
+        }
+        Some(Command::Lessons) => {
+            cli::list_lessons();
             Ok(())
         }
     };

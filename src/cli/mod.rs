@@ -1,5 +1,14 @@
 //! Subcommands of the `skidpad` binary and their exit codes: 0 ok, 1 diverged, 2 bad input.
 
+/// Prints a line to stdout like `println!`, but a closed pipe (`skidpad lessons | head`) only
+/// ends the output instead of panicking.
+macro_rules! emit {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod progress;
 mod run;
 mod shot;
@@ -93,11 +102,11 @@ pub struct CheckArgs {
 /// `skidpad check`: validates and prints what the scenario sets up.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let s = args.scenario.load(&[])?;
-    println!(
-        "{}: ok — {} robot on the {:?} plant, {} controller, {} reference, {} s at dt = {} s",
+    emit!(
+        "{}: ok — {} robot on the {} plant, {} controller, {} reference, {} s at dt = {} s",
         s.name,
         s.robot.kind_name(),
-        s.plant.kind,
+        s.plant.kind.name(),
         s.controller.kind.name(),
         s.reference.kind_name(),
         s.duration,
@@ -106,12 +115,26 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// `skidpad lessons`: the built-in scenarios that teach something, with their lesson.
+pub fn list_lessons() {
+    for (name, _) in BUILTIN {
+        if let Ok(s) = scenario::load(name, &[])
+            && !s.lesson.is_empty()
+        {
+            emit!(
+                "{name}\n  {}\n  open it with: skidpad open {name}\n",
+                s.lesson
+            );
+        }
+    }
+}
+
 /// `skidpad scenarios`: the built-in scenarios with their descriptions.
 pub fn list_scenarios() {
     for (name, _) in BUILTIN {
         let description = scenario::load(name, &[])
             .map(|s| s.description)
             .unwrap_or_else(|e| format!("(invalid: {e})"));
-        println!("{name:<22} {description}");
+        emit!("{name:<22} {description}");
     }
 }

@@ -72,7 +72,7 @@ pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
     image
         .save(&args.out)
         .with_context(|| format!("cannot write the PNG file {}", args.out.display()))?;
-    println!(
+    emit!(
         "wrote {} ({}×{} at t = {:.3} s, {}) in {:.2} s",
         args.out.display(),
         args.size[0],

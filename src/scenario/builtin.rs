@@ -19,6 +19,9 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "circle_test",
     "ssmr_rapier_gamma8",
     "ssmr_rapier_gamma40",
+    "lesson_tracking",
+    "lesson_observer",
+    "lesson_turn_in_place",
 );
 
 /// The TOML text of the built-in scenario `name` (with or without `.toml`).

@@ -18,6 +18,9 @@ pub struct Scenario {
     /// One or two sentences on what the scenario shows.
     #[serde(default)]
     pub description: String,
+    /// For teaching: what to watch, what to try, which slider to move (shown in a side panel).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub lesson: String,
     /// Fixed integration step [s].
     #[serde(default = "default_dt")]
     pub dt: f64,

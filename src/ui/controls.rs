@@ -112,6 +112,14 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     if !session.scenario.description.is_empty() {
         ui.label(egui::RichText::new(&session.scenario.description).small());
     }
+    if !session.scenario.lesson.is_empty() {
+        egui::Frame::group(ui.style())
+            .fill(crate::render::palette::YELLOW.gamma_multiply(0.25))
+            .show(ui, |ui| {
+                ui.label(egui::RichText::new("Lesson").strong());
+                ui.label(&session.scenario.lesson);
+            });
+    }
     ui.horizontal(|ui| {
         ui.label("save as");
         ui.text_edit_singleline(&mut state.save_path);

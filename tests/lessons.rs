@@ -1,0 +1,187 @@
+//! Every lesson: the claim its text makes, checked headless, and its golden screenshot.
+
+mod common;
+
+use common::golden::{assert_golden, render};
+use common::{peak, pose_error_norm, rms, run};
+use skidpad::app::Shooter;
+use skidpad::scenario::{self, BUILTIN};
+
+/// The built-in scenarios with a lesson text.
+fn lessons() -> Vec<&'static str> {
+    BUILTIN
+        .iter()
+        .map(|(name, _)| *name)
+        .filter(|name| !scenario::load(name, &[]).unwrap().lesson.is_empty())
+        .collect()
+}
+
+#[test]
+fn there_are_at_least_eight_lessons_and_each_has_a_golden() {
+    let lessons = lessons();
+    assert!(lessons.len() >= 8, "{lessons:?}");
+    for name in lessons {
+        let golden = golden_name(name);
+        assert!(
+            std::path::Path::new(&format!("tests/snapshots/{golden}.png")).exists(),
+            "lesson {name} has no golden {golden}"
+        );
+    }
+}
+
+/// The golden of each lesson, and the time it shows.
+fn golden_frame(name: &str) -> (&'static str, f64) {
+    match name {
+        "ellipse_ice" => ("ellipse_ice_5s", 5.0),
+        "seed001_gamma40" => ("seed001_gamma40_10s", 10.0),
+        "lesson_tracking" => ("lesson_tracking_10s", 10.0),
+        "ellipse_ice_skid" => ("lesson_ellipse_ice_skid_6s", 6.0),
+        "lesson_observer" => ("lesson_observer_10s", 10.0),
+        "seed000_seed_gains" => ("lesson_seed_gains_5s", 5.0),
+        "brake_test" => ("lesson_brake_2s", 2.0),
+        "circle_test" => ("lesson_circle_40s", 40.0),
+        "lesson_turn_in_place" => ("lesson_turn_in_place_4s", 4.0),
+        other => panic!("lesson {other} has no golden frame listed"),
+    }
+}
+
+fn golden_name(name: &str) -> &'static str {
+    golden_frame(name).0
+}
+
+#[test]
+fn lesson_goldens() {
+    let mut shooter = Shooter::new().expect("a GPU adapter (apt-get install mesa-vulkan-drivers)");
+    for name in lessons() {
+        let (golden, t) = golden_frame(name);
+        if matches!(name, "ellipse_ice" | "seed001_gamma40") {
+            continue; // checked by tests/snapshots.rs
+        }
+        let image = render(&mut shooter, name, &[], t, true);
+        assert_golden(&image, golden, &shooter.adapter_name());
+    }
+}
+
+#[test]
+fn tracking_with_no_slip_stays_at_millimetres_with_rolling_wheels() {
+    let rows = run("lesson_tracking", &[]);
+    let e = peak(&rows[2000..], |r| r.e_pos);
+    assert!(e < 0.005, "peak error after 2 s: {e} m");
+    let slip = peak(&rows[1000..], |r| {
+        r.slips[0].unwrap().max(r.slips[1].unwrap())
+    });
+    assert!(slip < 0.05, "peak slip {slip} rad/s");
+}
+
+#[test]
+fn on_ice_the_geso_wins() {
+    let geso = rms(&run("ellipse_ice", &[]), 5.0, 20.0, |r| r.e_pos);
+    let base = rms(
+        &run("ellipse_ice", &["controller.kind=computed_torque"]),
+        5.0,
+        20.0,
+        |r| r.e_pos,
+    );
+    assert!(
+        geso < 0.01 && base > 10.0 * geso,
+        "GESO {geso} m, baseline {base} m"
+    );
+}
+
+#[test]
+fn when_traction_runs_out_the_geso_is_lost_and_the_baseline_recovers() {
+    let geso = run("ellipse_ice_skid", &[]);
+    let base = run("ellipse_ice_skid", &["controller.kind=computed_torque"]);
+    assert!(geso.last().unwrap().e_pos > 1.0);
+    assert!(base.last().unwrap().e_pos < 0.01);
+    let runaway = peak(&geso, |r| r.disturbance_estimate.unwrap()[0]);
+    let truth = peak(&base, |r| r.disturbance.unwrap_or([0.0; 2])[0]);
+    assert!(
+        runaway > 2.0 * truth,
+        "f̂ runs away: {runaway} against a true peak of {truth}"
+    );
+}
+
+#[test]
+fn the_observer_bandwidth_has_a_sweet_spot() {
+    let late = |w: &str| {
+        rms(
+            &run("lesson_observer", &[&format!("controller.omega_o={w}")]),
+            10.0,
+            20.0,
+            |r| r.e_pos,
+        )
+    };
+    let (slow, good, fast) = (late("10"), late("100"), late("1000"));
+    assert!(slow > 5.0 * good, "ω_o = 10: {slow} m vs 100: {good} m");
+    assert!(fast > 5.0 * good, "ω_o = 1000: {fast} m vs 100: {good} m");
+}
+
+#[test]
+fn the_seed_gains_saturate_the_wheels() {
+    let share = |rows: &[skidpad::sim::Row]| {
+        rows.iter()
+            .filter(|r| r.torque.unwrap().iter().any(|t| t.abs() >= 250.0))
+            .count() as f64
+            / rows.len() as f64
+    };
+    let seed = share(&run("seed000_seed_gains", &[]));
+    let recommended = share(&run("seed000_seed_gains", &["controller.k=[1,1,2]"]));
+    assert!(
+        seed > 3.0 * recommended,
+        "saturated {seed} vs {recommended}"
+    );
+}
+
+fn icr_inside(rows: &[skidpad::sim::Row]) -> f64 {
+    let turning: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.omega.abs() > 0.05)
+        .map(|r| -r.v_lat / r.omega)
+        .collect();
+    turning.iter().filter(|x| x.abs() < 0.039 + 0.05).count() as f64 / turning.len() as f64
+}
+
+#[test]
+fn gamma_40_takes_the_icr_off_the_axles() {
+    let fast = run("seed001_gamma40", &[]);
+    let slow = run("seed001_gamma40", &["controller.gamma=8"]);
+    assert!(icr_inside(&fast) < 0.85 && icr_inside(&slow) >= 0.93);
+    assert!(peak(&fast, |r| r.v_lat) > 5.0 * peak(&slow, |r| r.v_lat));
+}
+
+#[test]
+fn braking_stops_after_v0_squared_over_two_mu_g() {
+    let rows = run("brake_test", &[]);
+    let expected = 5.0 * 5.0 / (2.0 * 0.5 * 9.81);
+    let x = rows.last().unwrap().pose[0];
+    assert!((x / expected - 1.0).abs() < 0.02, "{x} m vs {expected} m");
+}
+
+#[test]
+fn cornering_loses_grip_near_the_yaw_balanced_limit() {
+    let rows = run("circle_test", &[]);
+    let onset = rows
+        .iter()
+        .find(|r| r.v_lat.abs() > 0.05)
+        .expect("it skids");
+    let limit = 0.5 * 9.81 / (1.0 + (0.28125f64 / 0.15).powi(2)).sqrt();
+    let a = onset.v * onset.v / 5.0;
+    assert!((a / limit - 1.0).abs() < 0.10, "v²/R = {a} vs {limit}");
+}
+
+#[test]
+fn turning_in_place_pivots_about_the_centroid() {
+    let rows = run("lesson_turn_in_place", &[]);
+    let icr = rows
+        .iter()
+        .filter(|r| r.t > 1.0)
+        .filter_map(|r| r.icr)
+        .map(|[x, y]| x.hypot(y))
+        .fold(0.0, f64::max);
+    assert!(icr < 0.01, "ICR {icr} m from the centroid");
+    assert!(
+        pose_error_norm(rows.last().unwrap()) > 10.0,
+        "it did turn: θ grows"
+    );
+}
