@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, OpenArgs, RunArgs, ShotArgs};
+use cli::{CheckArgs, CliError, OpenArgs, ReplayArgs, RunArgs, ShotArgs};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
@@ -26,6 +26,8 @@ enum Command {
     Run(RunArgs),
     /// Simulate headless to a time and write the frame the window would show as PNG.
     Shot(ShotArgs),
+    /// Replay a saved session (scenario and edits) bit for bit, optionally writing CSV.
+    Replay(ReplayArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
     Check(CheckArgs),
     /// List the built-in scenarios.
@@ -42,6 +44,7 @@ fn main() -> ExitCode {
         Some(Command::Open(args)) => cli::open(&args),
         Some(Command::Run(args)) => cli::run(&args),
         Some(Command::Shot(args)) => cli::shot(&args),
+        Some(Command::Replay(args)) => cli::replay(&args),
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();

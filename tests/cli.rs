@@ -260,3 +260,46 @@ fn shot_rejects_bad_arguments_with_the_allowed_values() {
         "cannot write",
     );
 }
+
+#[test]
+fn a_saved_session_replays_to_the_same_csv() {
+    let scenario = skidpad::scenario::load("seed000_s1", &[]).unwrap();
+    let mut session = skidpad::app::Session::new(scenario);
+    session.run_until(1.0);
+    session.edit("controller.k=[1,2,2]".into());
+    session.run_until(2.0);
+    let file = temp_path("replay.session.toml");
+    std::fs::write(&file, session.record().to_toml().unwrap()).unwrap();
+    let (a, b) = (temp_path("replay_a.csv"), temp_path("replay_b.csv"));
+    for csv in [&a, &b] {
+        let out = skidpad(&[
+            "replay",
+            file.to_str().unwrap(),
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("replayed 1 edits"));
+    }
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert!(text == std::fs::read_to_string(&b).unwrap());
+    let rows = text.lines().count() - 1;
+    assert_eq!(
+        rows,
+        session.history().len(),
+        "the replay has every row of the session"
+    );
+    let last: f64 = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((last - 2.0).abs() < 1e-9);
+    let bad = temp_path("bad.session.toml");
+    std::fs::write(&bad, "until = 1.0\n[scenario]\ndt = -1\n").unwrap();
+    assert_bad_input(&["replay", bad.to_str().unwrap()], "dt", "out of range");
+}

@@ -7,6 +7,8 @@ mod shot;
 mod window;
 
 pub use frame::{Frame, FrameBuilder};
-pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status};
+pub use session::{
+    MAX_STEPS_PER_FRAME, RecordedEdit, SPEED_FACTORS, Session, SessionRecord, Speed, Status,
+};
 pub use shot::Shooter;
 pub use window::{WindowError, open};

@@ -46,6 +46,12 @@ pub enum Status {
 pub struct Session {
     /// The scenario with every edit so far (what a save writes and a reset runs).
     pub scenario: Scenario,
+    /// The scenario the running simulation started from.
+    start: Scenario,
+    /// Every live edit since `start`, with the step it applies before. After a seek back the
+    /// simulation has applied only a prefix of it, and replays the rest as it passes their
+    /// steps, until a new edit rewrites the future.
+    timeline: Vec<(u64, String)>,
     sim: Sim,
     history: History,
     trail: Vec<[f64; 2]>,
@@ -68,6 +74,8 @@ pub struct Session {
     /// Real-time factor over the last frames.
     pub measured_rtf: f64,
     owed: f64,
+    /// Furthest simulated time reached on the current timeline [s].
+    horizon: f64,
 }
 
 impl Session {
@@ -75,6 +83,8 @@ impl Session {
     pub fn new(scenario: Scenario) -> Self {
         let mut session = Self {
             sim: Sim::new(&scenario),
+            start: scenario.clone(),
+            timeline: Vec::new(),
             scenario,
             history: History::new(),
             trail: Vec::new(),
@@ -88,6 +98,7 @@ impl Session {
             follow: false,
             measured_rtf: 0.0,
             owed: 0.0,
+            horizon: 0.0,
         };
         session.sample();
         session
@@ -110,6 +121,9 @@ impl Session {
 
     /// Restarts from t = 0 with the current scenario (edits kept).
     pub fn reset(&mut self) {
+        self.start = self.scenario.clone();
+        self.timeline.clear();
+        self.horizon = 0.0;
         self.sim = Sim::new(&self.scenario);
         self.history = History::new();
         self.trail.clear();
@@ -172,6 +186,74 @@ impl Session {
         }
     }
 
+    /// Time travel: goes back (or forward) to simulated time `t` [s] by replaying the run from
+    /// its start, step for step, with the recorded edits. Pressing play continues the recorded
+    /// run; a new edit from there on rewrites its future.
+    pub fn seek(&mut self, t: f64) {
+        let target = (t / self.scenario.dt).round().max(0.0) as u64;
+        self.rebuild_from_start();
+        self.replay_to(target);
+        self.playing = false;
+        if !matches!(self.status, Status::Diverged(_) | Status::Finished) {
+            self.status = Status::Paused;
+        }
+    }
+
+    /// Starts the simulation again from `start`, with an empty history; the timeline stays.
+    fn rebuild_from_start(&mut self) {
+        self.scenario = self.start.clone();
+        self.sim = Sim::new(&self.start);
+        self.history = History::new();
+        self.trail.clear();
+        self.pending.clear();
+        self.reset_needed = false;
+        self.status = Status::Paused;
+        self.owed = 0.0;
+        self.sample();
+    }
+
+    /// Steps until the sample of step `last` is recorded (or the run ends).
+    fn replay_to(&mut self, last: u64) {
+        while self.sim.step_index() <= last
+            && !matches!(self.status, Status::Finished | Status::Diverged(_))
+        {
+            self.step();
+        }
+    }
+
+    /// Simulated time the recorded run reaches [s] (the end of the timeline after a seek back).
+    pub fn horizon(&self) -> f64 {
+        self.horizon.max(self.time())
+    }
+
+    /// What replays this session bit for bit: its start, its edits and how far it ran.
+    pub fn record(&self) -> SessionRecord {
+        SessionRecord {
+            until: self.horizon(),
+            scenario: self.start.clone(),
+            edits: self
+                .timeline
+                .iter()
+                .map(|(step, edit)| RecordedEdit {
+                    step: *step,
+                    edit: edit.clone(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Replays a recorded session: the same rows, bit for bit.
+    pub fn replay_record(record: &SessionRecord) -> Self {
+        let mut session = Self::new(record.scenario.clone());
+        session.timeline = record
+            .edits
+            .iter()
+            .map(|e| (e.step, e.edit.clone()))
+            .collect();
+        session.seek(record.until);
+        session
+    }
+
     /// Steps at full speed until simulated time `t` [s], the end, or a divergence.
     pub fn run_until(&mut self, t: f64) {
         while self.time() + 0.5 * self.scenario.dt < t
@@ -219,17 +301,36 @@ impl Session {
 
     /// Applies the pending edits, then runs one step and records it.
     fn step(&mut self) {
+        // Recorded edits that fall on this step (when replaying after a seek).
+        while let Some((step, edit)) = self.timeline.get(self.sim.edits().len()).cloned()
+            && step == self.sim.step_index()
+        {
+            if let Ok(updated) = self.scenario.with_overrides(std::slice::from_ref(&edit)) {
+                self.scenario = updated;
+            }
+            self.apply(&edit);
+        }
         for edit in std::mem::take(&mut self.pending) {
-            match self.sim.apply_edit(&edit) {
-                Ok(EditEffect::Live) => {}
-                Ok(EditEffect::NeedsReset) => self.reset_needed = true,
-                Err(e) => self.edit_error = Some(e.to_string()),
+            // A new edit rewrites the recorded future.
+            self.timeline.truncate(self.sim.edits().len());
+            self.apply(&edit);
+            if let Some(last) = self.sim.edits().get(self.timeline.len()) {
+                self.timeline.push(last.clone());
             }
         }
         self.sim_step();
+        self.horizon = self.horizon.max(self.time());
         if self.sim.is_finished() && !matches!(self.status, Status::Diverged(_)) {
             self.status = Status::Finished;
             self.playing = false;
+        }
+    }
+
+    fn apply(&mut self, edit: &str) {
+        match self.sim.apply_edit(edit) {
+            Ok(EditEffect::Live) => {}
+            Ok(EditEffect::NeedsReset) => self.reset_needed = true,
+            Err(e) => self.edit_error = Some(e.to_string()),
         }
     }
 
@@ -243,7 +344,7 @@ impl Session {
             return;
         }
         match self.sim.step() {
-            Ok(row) => self.record(row),
+            Ok(row) => self.keep(row),
             Err(d) => {
                 self.status = Status::Diverged(d.to_string());
                 self.playing = false;
@@ -251,7 +352,7 @@ impl Session {
         }
     }
 
-    fn record(&mut self, row: Row) {
+    fn keep(&mut self, row: Row) {
         let last = self.trail.last().copied();
         let here = [row.pose[0], row.pose[1]];
         let due = self
@@ -339,6 +440,45 @@ impl Session {
     }
 }
 
+/// One edit of a recorded session: applied before step `step`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedEdit {
+    /// The step index the edit took effect before.
+    pub step: u64,
+    /// The `key=value` edit.
+    pub edit: String,
+}
+
+/// A saved session: the scenario it started from, every edit with its step, and its end time.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SessionRecord {
+    /// Simulated time the session had reached [s].
+    pub until: f64,
+    /// The scenario at t = 0.
+    pub scenario: Scenario,
+    /// The edits, in order.
+    #[serde(default)]
+    pub edits: Vec<RecordedEdit>,
+}
+
+impl SessionRecord {
+    /// As TOML text.
+    pub fn to_toml(&self) -> Result<String, String> {
+        toml::to_string(self).map_err(|e| format!("cannot write the session as TOML: {e}"))
+    }
+
+    /// Reads a session file; errors name the file and the key.
+    pub fn from_toml(origin: &str, text: &str) -> Result<Self, ScenarioError> {
+        let record: Self = toml::from_str(text)
+            .map_err(|e| ScenarioError::single(origin, "", e.to_string().trim_end()))?;
+        // Validate the scenario as a scenario file would be.
+        let scenario = record.scenario.with_overrides(&[])?;
+        Ok(Self { scenario, ..record })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -410,6 +550,68 @@ mod tests {
         let t = session.time();
         session.advance(1.0);
         assert_eq!(session.time(), t, "paused");
+    }
+
+    #[test]
+    fn seeking_back_replays_the_run_and_a_new_edit_rewrites_its_future() {
+        let mut session = open_loop();
+        session.run_until(0.2);
+        session.edit("controller.value=[5, 5]".into());
+        session.run_until(0.5);
+        session.edit("controller.value=[-2, 2]".into());
+        session.run_until(1.0);
+        let before: Vec<_> = session.history().rows().collect();
+        session.seek(0.6);
+        assert!((session.time() - 0.6).abs() < 1e-9);
+        let after: Vec<_> = session.history().rows().collect();
+        assert_eq!(
+            &before[..after.len()],
+            &after[..],
+            "the replay is the same run"
+        );
+        assert_eq!(
+            session.sim().edits().len(),
+            2,
+            "both edits were before 0.6 s"
+        );
+        session.seek(0.3);
+        assert_eq!(
+            session.sim().edits().len(),
+            1,
+            "the edit at 0.5 s is not reached yet"
+        );
+        assert_eq!(session.scenario.controller.value, Some([5.0, 5.0]));
+        // Playing on replays the recorded future …
+        session.run_until(1.0);
+        let replayed: Vec<_> = session.history().rows().collect();
+        assert_eq!(replayed, before, "the same run again");
+        // … until a new edit rewrites it.
+        session.seek(0.3);
+        session.edit("controller.value=[1, 1]".into());
+        session.run_until(1.0);
+        assert_eq!(session.sim().edits().len(), 2);
+        assert_eq!(session.history().last().unwrap().torque, Some([1.0, 1.0]));
+    }
+
+    #[test]
+    fn a_saved_session_replays_bit_for_bit() {
+        let mut session = open_loop();
+        session.run_until(0.25);
+        session.edit("controller.value=[9, 1]".into());
+        session.edit("terrain.mu=0.3".into());
+        session.run_until(0.7);
+        let text = session.record().to_toml().unwrap();
+        let record = SessionRecord::from_toml("test", &text).unwrap();
+        let replay = Session::replay_record(&record);
+        let a: Vec<_> = session.history().rows().collect();
+        let b: Vec<_> = replay.history().rows().collect();
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(
+                x.cells().map(|c| c.map(f64::to_bits)),
+                y.cells().map(|c| c.map(f64::to_bits))
+            );
+        }
     }
 
     #[test]

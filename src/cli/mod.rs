@@ -10,11 +10,13 @@ macro_rules! emit {
 }
 
 mod progress;
+mod replay;
 mod run;
 mod shot;
 
 use clap::Args;
 
+pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
 

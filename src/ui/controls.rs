@@ -128,6 +128,14 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         if ui.button("Save TOML").clicked() {
             state.message = Some(save_scenario(session, &state.save_path));
         }
+        if ui
+            .button("Save session")
+            .on_hover_text("the scenario with every edit, for replay")
+            .clicked()
+        {
+            let path = state.save_path.replace(".toml", ".session.toml");
+            state.message = Some(save_session(session, &path));
+        }
         if ui.button("Export CSV").clicked() {
             let path = state.save_path.replace(".toml", ".csv");
             state.message = Some(export_csv(session, &path));
@@ -149,6 +157,17 @@ pub fn save_scenario(session: &Session, path: &str) -> String {
     match session.scenario_toml() {
         Ok(text) => match std::fs::write(path, text) {
             Ok(()) => format!("saved {path}"),
+            Err(e) => format!("cannot save {path}: {e}"),
+        },
+        Err(e) => format!("cannot save: {e}"),
+    }
+}
+
+/// Writes the session record (start, edits, end time), which `skidpad replay` runs bit for bit.
+pub fn save_session(session: &Session, path: &str) -> String {
+    match session.record().to_toml() {
+        Ok(text) => match std::fs::write(path, text) {
+            Ok(()) => format!("saved the session to {path}"),
             Err(e) => format!("cannot save {path}: {e}"),
         },
         Err(e) => format!("cannot save: {e}"),

@@ -6,7 +6,7 @@ mod overlay;
 mod plots;
 mod top_bar;
 
-pub use controls::{export_csv, patches_edit, save_scenario};
+pub use controls::{export_csv, patches_edit, save_scenario, save_session};
 pub use plots::PlotKind;
 
 use egui::{Key, Rect, Sense};

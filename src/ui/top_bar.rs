@@ -36,6 +36,15 @@ pub fn show(ui: &mut Ui, session: &mut Session) {
             });
         ui.separator();
         ui.monospace(format!("t = {:8.3} s", session.time()));
+        // Time travel: release the slider to go back (or forward again) to that moment.
+        let horizon = session.horizon().max(session.scenario.dt);
+        let mut t = session.time();
+        let response = ui
+            .add(egui::Slider::new(&mut t, 0.0..=horizon).show_value(false))
+            .on_hover_text("timeline: drag and release to travel back to that moment");
+        if response.drag_stopped() || (response.changed() && !response.dragged()) {
+            session.seek(t);
+        }
         ui.monospace(format!("RTF {:6.2}×", session.measured_rtf));
         ui.separator();
         let (text, color) = match &session.status {

@@ -1,0 +1,49 @@
+//! `skidpad replay`: runs a saved session (scenario, edits, end time) again, bit for bit.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+
+use skidpad::app::{Session, SessionRecord};
+use skidpad::sim::CsvWriter;
+
+use super::CliError;
+
+/// Arguments of `skidpad replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// A session file saved from the window ("Save session").
+    session: PathBuf,
+    /// Write the replayed telemetry to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+}
+
+/// Replays the session and writes its CSV.
+pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
+    let origin = args.session.display().to_string();
+    let text = std::fs::read_to_string(&args.session)
+        .with_context(|| format!("cannot read the session file {origin}"))?;
+    let record = SessionRecord::from_toml(&origin, &text)?;
+    let session = Session::replay_record(&record);
+    if let Some(path) = &args.csv {
+        let file = File::create(path)
+            .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
+        let mut w = CsvWriter::new(BufWriter::new(file)).context("cannot write the CSV header")?;
+        for row in session.history().rows() {
+            w.write(&row).context("writing the CSV file failed")?;
+        }
+        w.flush().context("cannot flush the CSV file")?;
+    }
+    emit!(
+        "{}: replayed {} edits to t = {:.3} s ({} rows)",
+        record.scenario.name,
+        record.edits.len(),
+        session.time(),
+        session.history().len()
+    );
+    Ok(())
+}
