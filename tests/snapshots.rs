@@ -49,6 +49,20 @@ fn scene_only() {
     golden("ellipse_ice_scene_5s", "ellipse_ice", 5.0, false);
 }
 
+/// Side by side: GESO (orange) against the baseline (sky blue, dashed in the plots).
+#[test]
+fn comparison_of_two_controllers() {
+    let mut shooter = shooter();
+    let s = skidpad::scenario::load("ellipse_ice", &[]).unwrap();
+    let mut session = skidpad::app::Session::new(s);
+    session
+        .compare(vec!["controller.kind=computed_torque".into()])
+        .unwrap();
+    session.run_until(8.0);
+    let image = shooter.render(&mut session, SIZE, true).unwrap();
+    assert_golden(&image, "compare_ellipse_ice_8s", &shooter.adapter_name());
+}
+
 /// The other software backend passes against the same goldens and tolerance.
 #[test]
 fn the_gl_backend_matches_the_goldens() {

@@ -21,30 +21,33 @@ impl Drop for Guard {
     }
 }
 
-fn start_xvfb(display: u32) -> Guard {
-    let child = Command::new("Xvfb")
-        .args([
-            &format!(":{display}"),
-            "-screen",
-            "0",
-            "1600x900x24",
-            "-nolisten",
-            "tcp",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("Xvfb runs (apt-get install xvfb; .ci/run installs it)");
-    let socket = PathBuf::from(format!("/tmp/.X11-unix/X{display}"));
-    let started = Instant::now();
-    while !socket.exists() {
-        assert!(
-            started.elapsed() < Duration::from_secs(15),
-            "Xvfb did not start"
-        );
-        std::thread::sleep(Duration::from_millis(50));
+/// Starts Xvfb on the first free display from :60 and returns it with its number.
+fn start_xvfb() -> (Guard, u32) {
+    for display in 60..100 {
+        if PathBuf::from(format!("/tmp/.X{display}-lock")).exists() {
+            continue;
+        }
+        let child = Command::new("Xvfb")
+            .args([&format!(":{display}"), "-screen", "0", "1600x900x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb runs (apt-get install xvfb; .ci/run installs it)");
+        let mut guard = Guard(child);
+        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{display}"));
+        let started = Instant::now();
+        while started.elapsed() < Duration::from_secs(15) {
+            if let Ok(Some(_)) = guard.0.try_wait() {
+                break; // this display was taken after all: try the next one
+            }
+            if socket.exists() && x11rb::connect(Some(&format!(":{display}"))).is_ok() {
+                return (guard, display);
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        drop(guard);
     }
-    Guard(child)
+    panic!("Xvfb did not start on any display from :60 to :99");
 }
 
 /// The top-level window whose name contains "skidpad".
@@ -98,8 +101,7 @@ fn press_key(conn: &impl Connection, root: Window, keysym: u32, at: (u16, u16)) 
 
 #[test]
 fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
-    let display = 60 + std::process::id() % 30;
-    let _xvfb = start_xvfb(display);
+    let (_xvfb, display) = start_xvfb();
     let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime");
     std::fs::create_dir_all(&runtime).unwrap();
     #[cfg(unix)]

@@ -8,6 +8,9 @@ use crate::ui::{self, UiState};
 
 use super::Session;
 
+/// Colour of the second robot of a comparison, in the scene and in the plots.
+pub const VARIANT_COLOR: egui::Color32 = palette::SKY;
+
 /// A frame ready to render, and what egui asks of the platform.
 pub struct Frame {
     /// egui's shapes and texture changes.
@@ -59,20 +62,7 @@ impl FrameBuilder {
         });
         self.handle_requests(session, &viewport);
         session.update_follow();
-        self.mesh.clear();
-        let view = session.view();
-        let robots = [RobotLayer {
-            view: &view,
-            trail: session.trail(),
-            color: palette::ORANGE,
-        }];
-        scene::paint(
-            &mut self.mesh,
-            &robots,
-            &session.camera,
-            &viewport,
-            self.ui.layers,
-        );
+        self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;
         let primitives = self.ctx.tessellate(output.shapes, pixels_per_point);
         Frame {
@@ -96,11 +86,19 @@ impl FrameBuilder {
     fn paint_scene(&mut self, session: &Session, viewport: &Viewport) {
         self.mesh.clear();
         let view = session.view();
-        let robots = [RobotLayer {
+        let mut robots = vec![RobotLayer {
             view: &view,
             trail: session.trail(),
             color: palette::ORANGE,
         }];
+        let variant_view = session.variant().map(|v| v.view());
+        if let (Some(v), Some(view)) = (session.variant(), variant_view.as_ref()) {
+            robots.push(RobotLayer {
+                view,
+                trail: v.trail(),
+                color: VARIANT_COLOR,
+            });
+        }
         scene::paint(
             &mut self.mesh,
             &robots,

@@ -5,17 +5,16 @@ use std::time::Instant;
 
 use glam::DVec2;
 
+use super::track::Track;
 use crate::render::{Camera, Viewport};
 use crate::scenario::{ObstacleConfig, PatchConfig, ReferenceConfig, Scenario, ScenarioError};
-use crate::sim::{EditEffect, History, ReferenceView, Row, SceneView, Sim};
+use crate::sim::{EditEffect, History, ReferenceView, SceneView, Sim, Summary};
 
 /// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
 /// dt = 1 ms).
 pub const MAX_STEPS_PER_FRAME: usize = 2000;
 /// Wall-clock budget of one frame in "as fast as possible" mode [s].
 const FAST_BUDGET: f64 = 0.012;
-/// Simulated time between trail points [s].
-const TRAIL_SPACING: f64 = 0.01;
 
 /// Playback speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,8 +52,9 @@ pub struct Session {
     /// steps, until a new edit rewrites the future.
     timeline: Vec<(u64, String)>,
     sim: Sim,
-    history: History,
-    trail: Vec<[f64; 2]>,
+    track: Track,
+    /// A second robot running the same scenario with other values, side by side.
+    variant: Option<Variant>,
     /// Edits waiting for the next step.
     pending: Vec<String>,
     /// True while edits wait for a reset (they change the robot, plant or start).
@@ -81,13 +81,14 @@ pub struct Session {
 impl Session {
     /// A session at t = 0, paused, with the first row recorded.
     pub fn new(scenario: Scenario) -> Self {
+        let track = Track::new(&scenario);
         let mut session = Self {
             sim: Sim::new(&scenario),
             start: scenario.clone(),
             timeline: Vec::new(),
             scenario,
-            history: History::new(),
-            trail: Vec::new(),
+            track,
+            variant: None,
             pending: Vec::new(),
             reset_needed: false,
             playing: false,
@@ -111,12 +112,12 @@ impl Session {
 
     /// Every row so far.
     pub fn history(&self) -> &History {
-        &self.history
+        self.track.history()
     }
 
     /// Simulated time [s] of the last row.
     pub fn time(&self) -> f64 {
-        self.history.last().map_or(0.0, |r| r.t)
+        self.track.history().last().map_or(0.0, |r| r.t)
     }
 
     /// Restarts from t = 0 with the current scenario (edits kept).
@@ -125,8 +126,8 @@ impl Session {
         self.timeline.clear();
         self.horizon = 0.0;
         self.sim = Sim::new(&self.scenario);
-        self.history = History::new();
-        self.trail.clear();
+        self.track = Track::new(&self.scenario);
+        self.rebuild_variant();
         self.pending.clear();
         self.reset_needed = false;
         self.status = if self.playing {
@@ -203,8 +204,8 @@ impl Session {
     fn rebuild_from_start(&mut self) {
         self.scenario = self.start.clone();
         self.sim = Sim::new(&self.start);
-        self.history = History::new();
-        self.trail.clear();
+        self.track = Track::new(&self.start);
+        self.rebuild_variant();
         self.pending.clear();
         self.reset_needed = false;
         self.status = Status::Paused;
@@ -327,6 +328,9 @@ impl Session {
     }
 
     fn apply(&mut self, edit: &str) {
+        if let Some(v) = self.variant.as_mut() {
+            v.apply(edit);
+        }
         match self.sim.apply_edit(edit) {
             Ok(EditEffect::Live) => {}
             Ok(EditEffect::NeedsReset) => self.reset_needed = true,
@@ -340,11 +344,14 @@ impl Session {
     }
 
     fn sim_step(&mut self) {
+        if let Some(v) = self.variant.as_mut() {
+            v.step();
+        }
         if self.sim.is_finished() {
             return;
         }
         match self.sim.step() {
-            Ok(row) => self.keep(row),
+            Ok(row) => self.track.keep(row),
             Err(d) => {
                 self.status = Status::Diverged(d.to_string());
                 self.playing = false;
@@ -352,27 +359,58 @@ impl Session {
         }
     }
 
-    fn keep(&mut self, row: Row) {
-        let last = self.trail.last().copied();
-        let here = [row.pose[0], row.pose[1]];
-        let due = self
-            .history
-            .last()
-            .is_none_or(|prev| (row.t / TRAIL_SPACING).floor() > (prev.t / TRAIL_SPACING).floor());
-        if due || last.is_none() {
-            self.trail.push(here);
-        }
-        self.history.push(row);
-    }
-
     /// The robot's trail.
     pub fn trail(&self) -> &[[f64; 2]] {
-        &self.trail
+        self.track.trail()
+    }
+
+    /// Running metrics of the robot.
+    pub fn summary(&self) -> &Summary {
+        self.track.summary()
     }
 
     /// What the scene shows now.
     pub fn view(&self) -> SceneView {
-        self.sim.view(self.history.last().and_then(|r| r.icr))
+        self.sim
+            .view(self.track.history().last().and_then(|r| r.icr))
+    }
+
+    /// Runs a second robot beside this one with `overrides` (such as
+    /// `controller.kind=computed_torque`); both restart from t = 0. The variant lives in its own
+    /// world, so the two never collide.
+    pub fn compare(&mut self, overrides: Vec<String>) -> Result<(), ScenarioError> {
+        let variant = self.scenario.with_overrides(&overrides)?;
+        self.variant = Some(Variant {
+            overrides,
+            sim: Sim::new(&variant),
+            track: Track::new(&variant),
+            diverged: None,
+        });
+        self.reset();
+        Ok(())
+    }
+
+    /// Stops the side-by-side comparison.
+    pub fn stop_comparing(&mut self) {
+        self.variant = None;
+    }
+
+    /// The second robot, while comparing.
+    pub fn variant(&self) -> Option<&Variant> {
+        self.variant.as_ref()
+    }
+
+    /// Restarts the variant from the scenario the main robot starts from, plus its overrides.
+    fn rebuild_variant(&mut self) {
+        if let Some(v) = self.variant.as_mut() {
+            let start = self
+                .start
+                .with_overrides(&v.overrides)
+                .unwrap_or_else(|_| self.start.clone());
+            v.sim = Sim::new(&start);
+            v.track = Track::new(&start);
+            v.diverged = None;
+        }
     }
 
     /// Points the camera at the whole scenario: the reference, the robot's start and the patches.
@@ -426,7 +464,7 @@ impl Session {
     /// Keeps the robot centred while `follow` is on.
     pub fn update_follow(&mut self) {
         if self.follow
-            && let Some(row) = self.history.last()
+            && let Some(row) = self.track.history().last()
             && row.pose[0].is_finite()
             && row.pose[1].is_finite()
         {
@@ -437,6 +475,64 @@ impl Session {
     /// The current scenario as TOML, for saving.
     pub fn scenario_toml(&self) -> Result<String, ScenarioError> {
         self.scenario.to_toml()
+    }
+}
+
+/// The second robot of a side-by-side comparison.
+pub struct Variant {
+    /// What differs from the main robot, as `key=value` overrides.
+    pub overrides: Vec<String>,
+    sim: Sim,
+    track: Track,
+    /// Why it stopped, if it diverged.
+    pub diverged: Option<String>,
+}
+
+impl Variant {
+    /// "key=value, …" for legends.
+    pub fn label(&self) -> String {
+        self.overrides.join(", ")
+    }
+
+    /// Its history.
+    pub fn history(&self) -> &History {
+        self.track.history()
+    }
+
+    /// Its trail.
+    pub fn trail(&self) -> &[[f64; 2]] {
+        self.track.trail()
+    }
+
+    /// Its running metrics.
+    pub fn summary(&self) -> &Summary {
+        self.track.summary()
+    }
+
+    /// What the scene shows of it now.
+    pub fn view(&self) -> SceneView {
+        self.sim
+            .view(self.track.history().last().and_then(|r| r.icr))
+    }
+
+    fn step(&mut self) {
+        if self.diverged.is_some() || self.sim.is_finished() {
+            return;
+        }
+        match self.sim.step() {
+            Ok(row) => self.track.keep(row),
+            Err(d) => self.diverged = Some(d.to_string()),
+        }
+    }
+
+    /// A user edit reaches the variant too, unless it sets a key the variant overrides.
+    fn apply(&mut self, edit: &str) {
+        let key = |kv: &str| kv.split('=').next().unwrap_or("").trim().to_string();
+        if self.overrides.iter().any(|o| key(o) == key(edit)) {
+            return;
+        }
+        // A refused edit leaves the variant as it is; the main robot reports why.
+        let _ = self.sim.apply_edit(edit);
     }
 }
 
@@ -612,6 +708,33 @@ mod tests {
                 y.cells().map(|c| c.map(f64::to_bits))
             );
         }
+    }
+
+    #[test]
+    fn a_variant_runs_beside_in_its_own_world_and_shares_edits() {
+        let mut session = open_loop();
+        session
+            .compare(vec!["controller.value=[3, 3]".into()])
+            .unwrap();
+        session.run_until(0.5);
+        let v = session.variant().unwrap();
+        assert_eq!(v.history().len(), session.history().len(), "lockstep");
+        assert_eq!(v.history().last().unwrap().torque, Some([3.0, 3.0]));
+        assert_eq!(session.history().last().unwrap().torque, Some([1.0, 1.0]));
+        // Both robots start at the same pose: in one world they would collide.
+        assert!(v.history().last().unwrap().pose[0] > session.history().last().unwrap().pose[0]);
+        // A terrain edit reaches both; an edit of the variant's own key only the main robot.
+        session.edit("terrain.mu=0.2".into());
+        session.edit("controller.value=[2, 2]".into());
+        session.run_until(0.6);
+        assert_eq!(
+            session.variant().unwrap().history().last().unwrap().torque,
+            Some([3.0, 3.0])
+        );
+        assert_eq!(session.history().last().unwrap().torque, Some([2.0, 2.0]));
+        assert!(session.compare(vec!["robot.mc=-1".into()]).is_err());
+        session.stop_comparing();
+        assert!(session.variant().is_none());
     }
 
     #[test]

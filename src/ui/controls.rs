@@ -90,6 +90,8 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         ui.separator();
         controller_section(ui, session);
         ui.separator();
+        compare_section(ui, state, session);
+        ui.separator();
         terrain_section(ui, state, session);
         ui.separator();
         view_section(ui, state, session);
@@ -413,6 +415,42 @@ fn servo_section(ui: &mut Ui, servo: &crate::scenario::ServoConfig, edits: &mut 
         true,
     ) {
         edits.push(format!("servo.alpha_max={v}"));
+    }
+}
+
+/// Side by side: a second robot with other values, in its own world.
+fn compare_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
+    ui.heading("Compare");
+    ui.horizontal(|ui| {
+        ui.label("variant");
+        ui.text_edit_singleline(&mut state.compare)
+            .on_hover_text("key=value overrides, separated by ';', e.g. controller.omega_o=10");
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .button("Compare")
+            .on_hover_text("restart both robots from t = 0")
+            .clicked()
+        {
+            let overrides: Vec<String> = state
+                .compare
+                .split(';')
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+                .collect();
+            if let Err(e) = session.compare(overrides) {
+                session.edit_error = Some(e.to_string());
+            }
+        }
+        if session.variant().is_some() && ui.button("Stop comparing").clicked() {
+            session.stop_comparing();
+        }
+    });
+    if let Some(v) = session.variant() {
+        ui.colored_label(crate::app::VARIANT_COLOR, format!("variant: {}", v.label()));
+        if let Some(why) = &v.diverged {
+            ui.colored_label(crate::render::palette::VERMILLION, format!("variant {why}"));
+        }
     }
 }
 

@@ -17,6 +17,7 @@ use crate::render::Viewport;
 use crate::render::palette;
 use crate::render::scene::Layers;
 use crate::scenario::{PatchConfig, PlantKind, RobotConfig, Scenario};
+use crate::sim::Summary;
 
 /// Which patch shape a drag in the scene paints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,6 +69,8 @@ pub struct UiState {
     pub fit_request: bool,
     /// UI scale for projectors.
     pub ui_scale: f32,
+    /// What the comparison's second robot changes, `key=value[; key=value]`.
+    pub compare: String,
 }
 
 impl UiState {
@@ -92,6 +95,7 @@ impl UiState {
             load_request: None,
             fit_request: true,
             ui_scale: 1.0,
+            compare: "controller.kind=computed_torque".to_string(),
         }
     }
 }
@@ -221,14 +225,54 @@ fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
         TimeWindow::Last(span) => ((now - span).max(0.0), now.max(span)),
         TimeWindow::All => (0.0, now.max(1.0)),
     };
+    if let Some(v) = session.variant() {
+        comparison_table(ui, session.summary(), v.summary(), &v.label());
+    }
+    let variant = session.variant().map(|v| v.history());
+    let scenario = session.sim().scenario();
     plots::show(
         ui,
         &state.plots,
         session.history(),
-        session.sim().scenario(),
+        variant,
+        scenario,
         from,
         to,
     );
+}
+
+/// How a comparison row turns a summary into text.
+type Metric = fn(&Summary) -> String;
+
+/// Metrics of the two robots of a comparison, side by side.
+fn comparison_table(ui: &mut egui::Ui, base: &Summary, other: &Summary, label: &str) {
+    egui::Grid::new("comparison").striped(true).show(ui, |ui| {
+        ui.label("");
+        ui.colored_label(palette::ORANGE, "scenario");
+        ui.colored_label(crate::app::VARIANT_COLOR, label);
+        ui.end_row();
+        let rows: [(&str, Metric); 4] = [
+            ("RMS error [m]", |s| {
+                format!("{:.4}", s.rms_position_error())
+            }),
+            ("max error [m]", |s| {
+                format!("{:.4}", s.max_position_error())
+            }),
+            ("error now [m]", |s| {
+                format!("{:.4}", s.final_position_error())
+            }),
+            ("saturation [%]", |s| {
+                s.saturation_percent()
+                    .map_or("n/a".into(), |p| format!("{p:.2}"))
+            }),
+        ];
+        for (name, value) in rows {
+            ui.label(name);
+            ui.monospace(value(base));
+            ui.monospace(value(other));
+            ui.end_row();
+        }
+    });
 }
 
 /// Pan (drag), zoom about the cursor (wheel), and paint patches.

@@ -136,10 +136,12 @@ fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
 }
 
 /// Draws the enabled plots over [from, to] seconds, sharing one linked time axis and cursor.
+/// A variant's series are drawn dashed in the same colours (the table above names it).
 pub fn show(
     ui: &mut egui::Ui,
     kinds: &[PlotKind],
     history: &History,
+    variant: Option<&History>,
     scenario: &Scenario,
     from: f64,
     to: f64,
@@ -165,6 +167,18 @@ pub fn show(
                 plot.set_plot_bounds_x(from..=to);
                 guides(kind, scenario, plot);
                 for (name, quantity, color) in series(kind) {
+                    if let Some(other) = variant {
+                        let mut points = other.decimate(from, to, columns, quantity);
+                        points.retain(|p| p[1].is_finite());
+                        if !points.is_empty() {
+                            plot.line(
+                                Line::new(format!("{name} variant"), PlotPoints::from(points))
+                                    .color(color)
+                                    .width(2.0)
+                                    .style(egui_plot::LineStyle::dashed_dense()),
+                            );
+                        }
+                    }
                     let mut points = history.decimate(from, to, columns, quantity);
                     points.retain(|p| p[1].is_finite());
                     if !points.is_empty() {

@@ -1,0 +1,58 @@
+//! What a session keeps of one simulated robot: its telemetry history, trail and summary.
+
+use crate::scenario::{RobotConfig, Scenario};
+use crate::sim::{History, Row, Summary};
+
+/// Simulated time between trail points [s].
+const TRAIL_SPACING: f64 = 0.01;
+
+/// History, trail and running metrics of one robot.
+#[derive(Debug, Clone)]
+pub struct Track {
+    history: History,
+    trail: Vec<[f64; 2]>,
+    summary: Summary,
+}
+
+impl Track {
+    /// An empty track for a scenario's robot (its torque limit counts as saturation).
+    pub fn new(scenario: &Scenario) -> Self {
+        let tau_max = match &scenario.robot {
+            RobotConfig::DiffDrive(r) => Some(r.tau_max),
+            RobotConfig::SkidSteer(_) => None,
+        };
+        Self {
+            history: History::new(),
+            trail: Vec::new(),
+            summary: Summary::new(tau_max),
+        }
+    }
+
+    /// Records a row; a trail point every 10 ms of simulated time.
+    pub fn keep(&mut self, row: Row) {
+        let due = self
+            .history
+            .last()
+            .is_none_or(|prev| (row.t / TRAIL_SPACING).floor() > (prev.t / TRAIL_SPACING).floor());
+        if due {
+            self.trail.push([row.pose[0], row.pose[1]]);
+        }
+        self.summary.add(&row);
+        self.history.push(row);
+    }
+
+    /// Every row so far.
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    /// The trail, world points [m].
+    pub fn trail(&self) -> &[[f64; 2]] {
+        &self.trail
+    }
+
+    /// Running metrics.
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+}
