@@ -3,7 +3,7 @@
 mod common;
 
 use common::golden::{assert_golden, render};
-use common::{peak, pose_error_norm, rms, run};
+use common::{icr_reach_after, peak, pose_error_norm, rms, run};
 use skidpad::app::Shooter;
 use skidpad::scenario::{self, BUILTIN};
 
@@ -173,12 +173,7 @@ fn cornering_loses_grip_near_the_yaw_balanced_limit() {
 #[test]
 fn turning_in_place_pivots_about_the_centroid() {
     let rows = run("lesson_turn_in_place", &[]);
-    let icr = rows
-        .iter()
-        .filter(|r| r.t > 1.0)
-        .filter_map(|r| r.icr)
-        .map(|[x, y]| x.hypot(y))
-        .fold(0.0, f64::max);
+    let icr = icr_reach_after(&rows, 1.0);
     assert!(icr < 0.01, "ICR {icr} m from the centroid");
     assert!(
         pose_error_norm(rows.last().unwrap()) > 10.0,

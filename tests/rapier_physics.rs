@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{peak, run};
+use common::{icr_reach_after, peak, run};
 use skidpad::control::{Command, Measurement};
 use skidpad::plant::Plant;
 use skidpad::plant::rapier::RapierPlant;
@@ -123,12 +123,7 @@ fn turn_in_place(mu_wheel: &str) -> (f64, f64) {
             "duration=8",
         ],
     );
-    let icr = rows
-        .iter()
-        .filter(|r| r.t > 1.0)
-        .filter_map(|r| r.icr)
-        .map(|[x, y]| x.hypot(y))
-        .fold(0.0, f64::max);
+    let icr = icr_reach_after(&rows, 1.0);
     let last = rows.last().unwrap();
     let turn_start = rows
         .iter()

@@ -28,7 +28,14 @@ fn start_xvfb() -> (Guard, u32) {
             continue;
         }
         let child = Command::new("Xvfb")
-            .args([&format!(":{display}"), "-screen", "0", "1600x900x24", "-nolisten", "tcp"])
+            .args([
+                &format!(":{display}"),
+                "-screen",
+                "0",
+                "1600x900x24",
+                "-nolisten",
+                "tcp",
+            ])
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()

@@ -371,8 +371,7 @@ impl Session {
 
     /// What the scene shows now.
     pub fn view(&self) -> SceneView {
-        self.sim
-            .view(self.track.history().last().and_then(|r| r.icr))
+        self.track.view(&self.sim)
     }
 
     /// Runs a second robot beside this one with `overrides` (such as
@@ -511,8 +510,7 @@ impl Variant {
 
     /// What the scene shows of it now.
     pub fn view(&self) -> SceneView {
-        self.sim
-            .view(self.track.history().last().and_then(|r| r.icr))
+        self.track.view(&self.sim)
     }
 
     fn step(&mut self) {

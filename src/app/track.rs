@@ -1,7 +1,7 @@
 //! What a session keeps of one simulated robot: its telemetry history, trail and summary.
 
 use crate::scenario::{RobotConfig, Scenario};
-use crate::sim::{History, Row, Summary};
+use crate::sim::{History, Row, SceneView, Sim, Summary};
 
 /// Simulated time between trail points [s].
 const TRAIL_SPACING: f64 = 0.01;
@@ -54,5 +54,10 @@ impl Track {
     /// Running metrics.
     pub fn summary(&self) -> &Summary {
         &self.summary
+    }
+
+    /// What the scene shows of `sim`, whose rows this track keeps (the ICR of its last row).
+    pub fn view(&self, sim: &Sim) -> SceneView {
+        sim.view(self.history.last().and_then(|r| r.icr))
     }
 }

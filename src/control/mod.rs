@@ -18,7 +18,7 @@ pub use kanayama::{Kanayama, KanayamaGains, TrackingCommand, tracking_command};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
-pub use servo::{CascadeGains, Servoed};
+pub use servo::{CascadeGains, DEFAULT_A_MAX, DEFAULT_ALPHA_MAX, Servoed};
 
 use crate::robot::DiffDriveModel;
 use crate::scenario::{ControllerKind, PlantKind, RobotConfig, Scenario};

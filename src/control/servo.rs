@@ -96,11 +96,19 @@ pub struct Servoed {
     velocity_loop: VelocityLoop,
 }
 
-/// Whether the rate limiter (E2) runs, and its limits [a_max, α_max]: 6 m/s², 60 rad/s² by default.
+/// Default acceleration limit of the rate limiter, a_max [m/s²] (E2).
+pub const DEFAULT_A_MAX: f64 = 6.0;
+/// Default yaw-acceleration limit of the rate limiter, α_max [rad/s²] (E2).
+pub const DEFAULT_ALPHA_MAX: f64 = 60.0;
+
+/// Whether the rate limiter (E2) runs, and its limits [a_max, α_max].
 fn rate_limits(c: &ServoConfig) -> (bool, [f64; 2]) {
     (
         c.rate_limiter.unwrap_or(true),
-        [c.a_max.unwrap_or(6.0), c.alpha_max.unwrap_or(60.0)],
+        [
+            c.a_max.unwrap_or(DEFAULT_A_MAX),
+            c.alpha_max.unwrap_or(DEFAULT_ALPHA_MAX),
+        ],
     )
 }
 

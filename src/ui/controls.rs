@@ -392,7 +392,7 @@ fn servo_section(ui: &mut Ui, servo: &crate::scenario::ServoConfig, edits: &mut 
     if ui.checkbox(&mut limiter, "rate limiter (E2)").changed() {
         edits.push(format!("servo.rate_limiter={limiter}"));
     }
-    let a = servo.a_max.unwrap_or(6.0);
+    let a = servo.a_max.unwrap_or(crate::control::DEFAULT_A_MAX);
     if let Some(v) = slider(
         ui,
         "a_max",
@@ -404,7 +404,7 @@ fn servo_section(ui: &mut Ui, servo: &crate::scenario::ServoConfig, edits: &mut 
     ) {
         edits.push(format!("servo.a_max={v}"));
     }
-    let alpha = servo.alpha_max.unwrap_or(60.0);
+    let alpha = servo.alpha_max.unwrap_or(crate::control::DEFAULT_ALPHA_MAX);
     if let Some(v) = slider(
         ui,
         "α_max",

@@ -38,3 +38,12 @@ pub fn peak(rows: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
 pub fn pose_error_norm(row: &Row) -> f64 {
     row.error.iter().map(|e| e * e).sum::<f64>().sqrt()
 }
+
+/// Largest distance of the ICR (B2) from the reference point over rows after `t` [m].
+pub fn icr_reach_after(rows: &[Row], t: f64) -> f64 {
+    rows.iter()
+        .filter(|r| r.t > t)
+        .filter_map(|r| r.icr)
+        .map(|[x, y]| x.hypot(y))
+        .fold(0.0, f64::max)
+}
