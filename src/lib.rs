@@ -12,4 +12,5 @@ pub mod render;
 pub mod robot;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod ui;

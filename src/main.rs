@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, OpenArgs, ReplayArgs, RunArgs, ShotArgs};
+use cli::{CheckArgs, CliError, OpenArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
@@ -26,6 +26,8 @@ enum Command {
     Run(RunArgs),
     /// Simulate headless to a time and write the frame the window would show as PNG.
     Shot(ShotArgs),
+    /// Run a grid of parameter values in parallel (one metrics row per run), or merge shards.
+    Sweep(SweepArgs),
     /// Replay a saved session (scenario and edits) bit for bit, optionally writing CSV.
     Replay(ReplayArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => cli::run(&args),
         Some(Command::Shot(args)) => cli::shot(&args),
         Some(Command::Replay(args)) => cli::replay(&args),
+        Some(Command::Sweep(args)) => cli::sweep(&args),
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();

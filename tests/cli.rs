@@ -303,3 +303,51 @@ fn a_saved_session_replays_to_the_same_csv() {
     std::fs::write(&bad, "until = 1.0\n[scenario]\ndt = -1\n").unwrap();
     assert_bad_input(&["replay", bad.to_str().unwrap()], "dt", "out of range");
 }
+
+#[test]
+fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
+    let out = temp_path("sweep.csv");
+    let run = skidpad(&[
+        "sweep",
+        "seed001_gamma8",
+        "--vary",
+        "controller.gamma=4:8:3",
+        "--set",
+        "duration=1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.starts_with("index,controller.gamma,rms_e_pos,"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 4);
+    assert!(stderr(&run).contains("3 runs"));
+    assert_bad_input(
+        &["sweep", S1, "--vary", "terrain.mu=1:2"],
+        "--vary",
+        "key=start:stop:count",
+    );
+    assert_bad_input(
+        &["sweep", S1, "--vary", "terrain.mu=1:2:3", "--shard", "4/3"],
+        "--shard",
+        "K/N",
+    );
+    assert_bad_input(
+        &["sweep", S1, "--vary", "terrain.muu=1:2:2"],
+        "terrain.muu",
+        "unknown field",
+    );
+    assert_bad_input(
+        &["sweep", S1, "--vary", "terrain.mu=-1:2:2"],
+        "terrain.mu",
+        "out of range",
+    );
+    assert_bad_input(
+        &["sweep", "--merge", "/no/such.csv"],
+        "/no/such.csv",
+        "cannot read",
+    );
+}

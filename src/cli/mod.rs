@@ -13,12 +13,14 @@ mod progress;
 mod replay;
 mod run;
 mod shot;
+mod sweep;
 
 use clap::Args;
 
 pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
+pub use sweep::{SweepArgs, sweep};
 
 use skidpad::scenario::{self, BUILTIN, Scenario};
 use skidpad::sim::Divergence;

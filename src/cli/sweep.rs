@@ -1,0 +1,102 @@
+//! `skidpad sweep`: run a grid of parameter values in parallel, or merge shard files.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, anyhow};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use skidpad::sweep::{self, Grid, Shard, Vary};
+
+use super::{CliError, ScenarioArgs};
+
+/// Arguments of `skidpad sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The scenario (omit with --merge).
+    #[arg(required_unless_present = "merge")]
+    scenario: Option<String>,
+    /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// A varied key: key=start:stop:count (repeat for a grid; the first varies slowest).
+    #[arg(long, value_name = "KEY=START:STOP:COUNT", value_parser = Vary::parse)]
+    vary: Vec<Vary>,
+    /// Run only the K-th of N deterministic slices of the combinations.
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    /// Join these shard CSV files into --out instead of running.
+    #[arg(long, num_args = 1.., value_name = "FILE.csv", conflicts_with_all = ["vary", "shard"])]
+    merge: Vec<PathBuf>,
+    /// Where the table goes (standard output if omitted).
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+}
+
+/// Runs or merges.
+pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    if !args.merge.is_empty() {
+        return merge(args);
+    }
+    let name = args.scenario.clone().unwrap_or_default();
+    let scenario = ScenarioArgs {
+        scenario: name.clone(),
+        set: args.set.clone(),
+    }
+    .load(&[])?;
+    if args.vary.is_empty() {
+        return Err(anyhow!("give at least one --vary key=start:stop:count").into());
+    }
+    let grid = Grid {
+        axes: args.vary.clone(),
+    };
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let total = (0..grid.len()).filter(|i| shard.contains(*i)).count();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40.cyan/blue} {pos}/{len} runs ({elapsed}, ~{eta} left)",
+        )
+        .expect("the template is valid"),
+    );
+    let started = Instant::now();
+    let rows = sweep::run(&scenario, &grid, shard, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    match &args.out {
+        Some(path) => {
+            let file = File::create(path)
+                .with_context(|| format!("cannot write the sweep table {}", path.display()))?;
+            sweep::write_rows(BufWriter::new(file), &grid, &rows)
+                .with_context(|| format!("writing {} failed", path.display()))?;
+        }
+        None => sweep::write_rows(std::io::stdout(), &grid, &rows)
+            .context("writing the table failed")?,
+    }
+    let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
+    eprintln!(
+        "{name}: {} runs (shard {shard} of {} combinations) in {wall:.2} s, {:.1} runs/s, {diverged} diverged",
+        rows.len(),
+        grid.len(),
+        rows.len() as f64 / wall.max(1e-9)
+    );
+    Ok(())
+}
+
+fn merge(args: &SweepArgs) -> Result<(), CliError> {
+    let inputs: Vec<&std::path::Path> = args.merge.iter().map(PathBuf::as_path).collect();
+    let count = match &args.out {
+        Some(path) => {
+            let file = File::create(path)
+                .with_context(|| format!("cannot write the merged table {}", path.display()))?;
+            sweep::merge(&inputs, BufWriter::new(file))
+        }
+        None => sweep::merge(&inputs, std::io::stdout()),
+    }
+    .map_err(|e| anyhow!(e))?;
+    eprintln!("merged {count} rows from {} files", inputs.len());
+    Ok(())
+}

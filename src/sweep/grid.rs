@@ -1,0 +1,185 @@
+//! The grid of a sweep: `key=start:stop:count` axes, their combinations, and shards.
+
+use std::fmt;
+
+/// One varied key: `count` values from `start` to `stop`, evenly spaced, ends included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// Dotted scenario key, e.g. `terrain.mu`.
+    pub key: String,
+    /// Values in order.
+    pub values: Vec<f64>,
+}
+
+impl Vary {
+    /// Parses `key=start:stop:count`; the message names the argument and the expected form.
+    pub fn parse(arg: &str) -> Result<Self, String> {
+        let err = |why: &str| {
+            format!(
+                "--vary {arg:?}: {why}; expected key=start:stop:count, e.g. terrain.mu=0.05:1.5:30"
+            )
+        };
+        let (key, range) = arg.split_once('=').ok_or_else(|| err("no '='"))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [start, stop, count] = parts[..] else {
+            return Err(err("the range needs three parts"));
+        };
+        let number = |s: &str, what: &str| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| err(&format!("{what} {s:?} is not a finite number")))
+        };
+        let (start, stop) = (number(start, "start")?, number(stop, "stop")?);
+        let count: usize = count
+            .trim()
+            .parse()
+            .ok()
+            .filter(|c| (1..=100_000).contains(c))
+            .ok_or_else(|| err("count must be a whole number from 1 to 100000"))?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(err("the key is empty"));
+        }
+        let values = (0..count)
+            .map(|i| {
+                if count == 1 {
+                    start
+                } else {
+                    start + (stop - start) * i as f64 / (count - 1) as f64
+                }
+            })
+            .collect();
+        Ok(Self {
+            key: key.to_string(),
+            values,
+        })
+    }
+}
+
+/// The axes of a sweep; the first varies slowest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// The axes.
+    pub axes: Vec<Vary>,
+}
+
+impl Grid {
+    /// Number of combinations.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    /// True without axes.
+    pub fn is_empty(&self) -> bool {
+        self.axes.is_empty()
+    }
+
+    /// Every combination with its index, in a fixed order (the last axis varies fastest).
+    pub fn combinations(&self) -> impl Iterator<Item = (usize, Vec<f64>)> + '_ {
+        (0..self.len()).map(move |index| {
+            let mut rest = index;
+            let mut values = vec![0.0; self.axes.len()];
+            for (slot, axis) in values.iter_mut().zip(&self.axes).rev() {
+                let n = axis.values.len();
+                *slot = axis.values[rest % n];
+                rest /= n;
+            }
+            (index, values)
+        })
+    }
+
+    /// The `--set` overrides of one combination.
+    pub fn overrides(&self, values: &[f64]) -> Vec<String> {
+        self.axes
+            .iter()
+            .zip(values)
+            .map(|(axis, v)| format!("{}={v}", axis.key))
+            .collect()
+    }
+}
+
+/// The K-th of N deterministic slices of a sweep: the combinations with index ≡ K − 1 (mod N).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// 1-based slice number.
+    pub k: usize,
+    /// Number of slices.
+    pub n: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { k: 1, n: 1 };
+
+    /// Parses `K/N` with 1 ≤ K ≤ N.
+    pub fn parse(arg: &str) -> Result<Self, String> {
+        let err = || format!("--shard {arg:?}: expected K/N with 1 ≤ K ≤ N, e.g. 3/8");
+        let (k, n) = arg.split_once('/').ok_or_else(err)?;
+        let k: usize = k.trim().parse().map_err(|_| err())?;
+        let n: usize = n.trim().parse().map_err(|_| err())?;
+        if k == 0 || n == 0 || k > n {
+            return Err(err());
+        }
+        Ok(Self { k, n })
+    }
+
+    /// True if combination `index` belongs to this slice.
+    pub fn contains(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.k, self.n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_spaces_values_evenly_with_both_ends() {
+        let v = Vary::parse("terrain.mu=0.05:1.5:30").unwrap();
+        assert_eq!(v.values.len(), 30);
+        assert_eq!(v.values[0], 0.05);
+        assert!((v.values[29] - 1.5).abs() < 1e-15);
+        assert_eq!(Vary::parse("a=2:9:1").unwrap().values, vec![2.0]);
+        for bad in [
+            "mu",
+            "mu=1:2",
+            "mu=a:2:3",
+            "mu=1:2:0",
+            "=1:2:3",
+            "mu=1:inf:2",
+        ] {
+            assert!(Vary::parse(bad).unwrap_err().contains("--vary"), "{bad}");
+        }
+    }
+
+    #[test]
+    fn combinations_are_a_fixed_order_and_shards_partition_them() {
+        let grid = Grid {
+            axes: vec![
+                Vary::parse("a=0:1:2").unwrap(),
+                Vary::parse("b=0:2:3").unwrap(),
+            ],
+        };
+        let all: Vec<_> = grid.combinations().collect();
+        assert_eq!(all.len(), 6);
+        assert_eq!(all[1], (1, vec![0.0, 1.0]), "the last axis varies fastest");
+        assert_eq!(all[5], (5, vec![1.0, 2.0]));
+        assert_eq!(grid.overrides(&all[4].1), vec!["a=1", "b=1"]);
+        let shards: Vec<Shard> = (1..=4).map(|k| Shard { k, n: 4 }).collect();
+        for (index, _) in &all {
+            assert_eq!(shards.iter().filter(|s| s.contains(*index)).count(), 1);
+        }
+        assert_eq!(Shard::parse("3/8").unwrap(), Shard { k: 3, n: 8 });
+        for bad in ["0/2", "3/2", "x", "1/0"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+}

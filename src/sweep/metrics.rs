@@ -1,0 +1,189 @@
+//! The metrics row of one sweep run, its CSV form, and the merging of shard files.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::scenario::{RobotConfig, Scenario};
+use crate::sim::{Divergence, ICR_MIN_YAW_RATE, Row, Summary};
+
+use super::Grid;
+
+/// What a sweep records of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// The combination's index in the grid.
+    pub index: usize,
+    /// The varied values, in axis order.
+    pub values: Vec<f64>,
+    /// RMS position error over the run [m].
+    pub rms_e_pos: f64,
+    /// Largest position error [m].
+    pub max_e_pos: f64,
+    /// Percentage of steps with a torque at its limit (torque plants only).
+    pub saturation: Option<f64>,
+    /// Largest |v_x ω| [m/s²].
+    pub max_v_omega: f64,
+    /// Fraction of turning time (|ω| ≥ 0.05 rad/s) with x_ICR in (−a, b) (skid-steer only).
+    pub icr_in_band: Option<f64>,
+    /// Time of a divergence, if the run diverged [s].
+    pub diverged_at: Option<f64>,
+}
+
+/// Collects the metrics while a run streams its rows.
+pub(super) struct Accumulator {
+    summary: Summary,
+    band: Option<(f64, f64)>,
+    turning: u64,
+    inside: u64,
+}
+
+impl Accumulator {
+    pub(super) fn new(s: &Scenario) -> Self {
+        let (tau_max, band) = match &s.robot {
+            RobotConfig::DiffDrive(r) => (Some(r.tau_max), None),
+            RobotConfig::SkidSteer(r) => (None, Some((-r.a, r.b))),
+        };
+        Self {
+            summary: Summary::new(tau_max),
+            band,
+            turning: 0,
+            inside: 0,
+        }
+    }
+
+    pub(super) fn add(&mut self, row: &Row) {
+        self.summary.add(row);
+        if let (Some((lo, hi)), Some([x, _])) = (self.band, row.icr)
+            && row.omega.abs() >= ICR_MIN_YAW_RATE
+        {
+            self.turning += 1;
+            if x > lo && x < hi {
+                self.inside += 1;
+            }
+        }
+    }
+
+    pub(super) fn finish(
+        self,
+        index: usize,
+        values: Vec<f64>,
+        divergence: Option<Divergence>,
+    ) -> SweepRow {
+        SweepRow {
+            index,
+            values,
+            rms_e_pos: self.summary.rms_position_error(),
+            max_e_pos: self.summary.max_position_error(),
+            saturation: self.summary.saturation_percent(),
+            max_v_omega: self.summary.max_velocity_product(),
+            icr_in_band: self
+                .band
+                .map(|_| self.inside as f64 / self.turning.max(1) as f64),
+            diverged_at: divergence.map(|d| d.t),
+        }
+    }
+}
+
+/// The header of a sweep CSV for `grid`.
+fn header(grid: &Grid) -> Vec<String> {
+    let mut h = vec!["index".to_string()];
+    h.extend(grid.axes.iter().map(|a| a.key.clone()));
+    h.extend(
+        [
+            "rms_e_pos",
+            "max_e_pos",
+            "saturation_pct",
+            "max_v_omega",
+            "icr_in_band",
+            "diverged",
+            "diverged_at",
+        ]
+        .map(String::from),
+    );
+    h
+}
+
+/// Writes the rows as CSV (shortest round-trip numbers; empty where a metric does not apply).
+pub fn write_rows(out: impl Write, grid: &Grid, rows: &[SweepRow]) -> csv::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(header(grid))?;
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for r in rows {
+        let mut record = vec![r.index.to_string()];
+        record.extend(r.values.iter().map(f64::to_string));
+        record.extend([
+            r.rms_e_pos.to_string(),
+            r.max_e_pos.to_string(),
+            opt(r.saturation),
+            r.max_v_omega.to_string(),
+            opt(r.icr_in_band),
+            r.diverged_at.is_some().to_string(),
+            opt(r.diverged_at),
+        ]);
+        w.write_record(record)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Reads a sweep CSV: its header and its records.
+pub fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
+    let name = path.display();
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| format!("{name}: {e}"))?
+        .iter()
+        .map(String::from)
+        .collect();
+    if header.first().map(String::as_str) != Some("index") {
+        return Err(format!(
+            "{name} is not a sweep CSV: its first column is not `index`"
+        ));
+    }
+    let records = r
+        .records()
+        .map(|rec| rec.map(|rec| rec.iter().map(String::from).collect()))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{name}: {e}"))?;
+    Ok((header, records))
+}
+
+/// Joins shard files into one table sorted by index; they must share a header and not overlap.
+pub fn merge(inputs: &[&Path], out: impl Write) -> Result<usize, String> {
+    let mut header: Option<(Vec<String>, String)> = None;
+    let mut all: Vec<(usize, Vec<String>)> = Vec::new();
+    for path in inputs {
+        let (h, records) = read_rows(path)?;
+        match &header {
+            None => header = Some((h, path.display().to_string())),
+            Some((first, from)) if *first != h => {
+                return Err(format!(
+                    "{} has other columns than {from}: shards of one sweep share a header",
+                    path.display()
+                ));
+            }
+            Some(_) => {}
+        }
+        for rec in records {
+            let index = rec[0]
+                .parse::<usize>()
+                .map_err(|_| format!("{}: index {:?} is not a number", path.display(), rec[0]))?;
+            all.push((index, rec));
+        }
+    }
+    let Some((header, _)) = header else {
+        return Err("nothing to merge: give the shard CSV files".into());
+    };
+    all.sort_by_key(|(i, _)| *i);
+    if let Some(w) = all.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(format!("combination {} appears in two shards", w[0].0));
+    }
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(&header).map_err(|e| e.to_string())?;
+    for (_, rec) in &all {
+        w.write_record(rec).map_err(|e| e.to_string())?;
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    Ok(all.len())
+}

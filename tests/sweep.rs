@@ -1,0 +1,103 @@
+//! Parameter sweeps: real metrics over a grid, deterministic shards that merge back to the whole.
+
+use skidpad::scenario;
+use skidpad::sweep::{self, Grid, Shard, SweepRow, Vary};
+
+fn grid(args: &[&str]) -> Grid {
+    Grid {
+        axes: args.iter().map(|a| Vary::parse(a).unwrap()).collect(),
+    }
+}
+
+fn run(name: &str, overrides: &[&str], g: &Grid, shard: Shard) -> Vec<SweepRow> {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let s = scenario::load(name, &overrides).unwrap();
+    sweep::run(&s, g, shard, &|| {}).unwrap()
+}
+
+/// The example: the GESO's and the baseline's error over μ; with the S1 model error the
+/// GESO is better wherever traction holds.
+#[test]
+fn geso_beats_the_baseline_across_friction() {
+    let g = grid(&["terrain.mu=0.3:1.5:3"]);
+    let common = ["terrain.patches=[]"];
+    let geso = run("ellipse_ice", &common, &g, Shard::ALL);
+    let base = run(
+        "ellipse_ice",
+        &[common[0], "controller.kind=computed_torque"],
+        &g,
+        Shard::ALL,
+    );
+    for (a, b) in geso.iter().zip(&base) {
+        assert_eq!(a.values, b.values);
+        assert!(
+            a.rms_e_pos < 0.2 * b.rms_e_pos,
+            "μ = {}: {} vs {}",
+            a.values[0],
+            a.rms_e_pos,
+            b.rms_e_pos
+        );
+    }
+}
+
+#[test]
+fn shards_merge_back_to_the_whole_sweep() {
+    let g = grid(&["terrain.mu=0.2:1.0:3", "controller.omega_o=50:150:2"]);
+    let write = |rows: &[SweepRow]| {
+        let mut out = Vec::new();
+        sweep::write_rows(&mut out, &g, rows).unwrap();
+        out
+    };
+    let whole = write(&run("seed000_s1", &["duration=2"], &g, Shard::ALL));
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let mut paths = Vec::new();
+    for k in 1..=4 {
+        let rows = run("seed000_s1", &["duration=2"], &g, Shard { k, n: 4 });
+        let path = dir.join(format!("shard_{k}.csv"));
+        std::fs::write(&path, write(&rows)).unwrap();
+        paths.push(path);
+    }
+    paths.reverse(); // order of the files does not matter
+    let mut merged = Vec::new();
+    let inputs: Vec<&std::path::Path> = paths.iter().map(|p| p.as_path()).collect();
+    assert_eq!(sweep::merge(&inputs, &mut merged).unwrap(), 6);
+    assert!(merged == whole, "merged shards differ from the whole sweep");
+    // A shard given twice is refused.
+    let twice = [inputs[0], inputs[0]];
+    assert!(
+        sweep::merge(&twice, Vec::new())
+            .unwrap_err()
+            .contains("appears in two shards")
+    );
+}
+
+#[test]
+fn a_diverging_run_is_marked_and_the_others_finish() {
+    let g = grid(&["robot.tau_max=10:100000:2"]);
+    let rows = run(
+        "seed000_s1",
+        &[
+            "controller.kind=open_loop",
+            "controller.value=[100000, 100000]",
+            "duration=1",
+        ],
+        &g,
+        Shard::ALL,
+    );
+    assert_eq!(rows[0].diverged_at, None, "10 N m cannot blow up in 1 s");
+    let t = rows[1].diverged_at.expect("100 kN m diverges");
+    assert!(t > 0.0 && t < 0.1, "diverged at {t} s");
+}
+
+#[test]
+fn the_icr_band_fraction_falls_with_gamma() {
+    let rows = run(
+        "seed001_gamma8",
+        &[],
+        &grid(&["controller.gamma=8:40:2"]),
+        Shard::ALL,
+    );
+    let (slow, fast) = (rows[0].icr_in_band.unwrap(), rows[1].icr_in_band.unwrap());
+    assert!(slow > fast + 0.1, "Γ = 8: {slow}, Γ = 40: {fast}");
+    assert!(rows[0].max_v_omega <= 8.0 * 1.01);
+}
