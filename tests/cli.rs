@@ -83,7 +83,11 @@ fn out_of_range_values_give_the_allowed_range() {
         "robot.mc",
         "allowed (0, 10000] kg",
     );
-    assert_bad_input(&["run", S1, "--set", "dt=0"], "dt", "allowed (0, 0.05] s");
+    assert_bad_input(
+        &["run", S1, "--set", "dt=0"],
+        "dt",
+        "allowed [0.00001, 0.05] s",
+    );
     assert_bad_input(&["run", S1, "--set", "dt=-0.001"], "dt", "out of range");
     assert_bad_input(
         &["check", S1, "--set", "robot.mc=nan"],

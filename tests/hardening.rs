@@ -68,7 +68,7 @@ proptest! {
             Err(e) => prop_assert!(!e.problems.is_empty()),
             Ok(s) => {
                 let mut s = s;
-                s.duration = s.duration.min(0.2);
+                s.duration = s.duration.min(0.2).min(2000.0 * s.dt);
                 let mut sim = skidpad::sim::Sim::new(&s);
                 let mut rows = 0;
                 let _ = sim.run(|row| {

@@ -61,6 +61,8 @@ struct Running {
     builder: FrameBuilder,
     session: Session,
     last_frame: Instant,
+    /// Set by wgpu when the GPU device is lost (driver reset, GPU removed).
+    device_lost: Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl ApplicationHandler for App {
@@ -88,7 +90,20 @@ impl ApplicationHandler for App {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => running.resize(size),
-            WindowEvent::RedrawRequested => running.redraw(),
+            WindowEvent::RedrawRequested => {
+                // A lost device cannot draw again: save nothing half-done, say why, exit.
+                let lost = running.device_lost.lock().ok().and_then(|l| l.clone());
+                if let Some(why) = lost {
+                    self.error = Some(WindowError::Platform(format!(
+                        "the GPU device was lost ({why}); the session ended at t = {:.3} s. \
+                         Restart skidpad, or use `skidpad run` headless",
+                        running.session.time()
+                    )));
+                    event_loop.exit();
+                } else {
+                    running.redraw();
+                }
+            }
             _ => {
                 if response.repaint {
                     running.window.request_redraw();
@@ -169,6 +184,14 @@ impl Running {
             gpu.adapter_name(),
             caps.usages
         );
+        let device_lost = Arc::new(std::sync::Mutex::new(None));
+        let lost = device_lost.clone();
+        gpu.device.set_device_lost_callback(move |reason, message| {
+            log::error!("GPU device lost ({reason:?}): {message}");
+            if let Ok(mut slot) = lost.lock() {
+                *slot = Some(format!("{reason:?}: {message}"));
+            }
+        });
         let renderer = FrameRenderer::new(&gpu.device, format);
         let builder = FrameBuilder::new(&scenario);
         let egui_winit = egui_winit::State::new(
@@ -191,6 +214,7 @@ impl Running {
             builder,
             session,
             last_frame: Instant::now(),
+            device_lost,
         })
     }
 

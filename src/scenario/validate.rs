@@ -114,7 +114,7 @@ const COORD: Allowed = Allowed::closed(-10_000.0, 10_000.0);
 /// Checks every field of `s` and the fit of its parts; returns all problems found.
 pub fn validate(s: &Scenario) -> Vec<Problem> {
     let mut c = Checker::default();
-    c.number("dt", s.dt, Allowed::positive(0.05), "s");
+    c.number("dt", s.dt, Allowed::closed(1e-5, 0.05), "s");
     c.number("duration", s.duration, Allowed::positive(86_400.0), "s");
     if s.dt.is_finite() && s.duration.is_finite() && s.dt > s.duration {
         c.fail(
@@ -337,25 +337,17 @@ fn check_obstacles(c: &mut Checker, obstacles: &[ObstacleConfig]) {
 }
 
 fn check_reference(c: &mut Checker, reference: &ReferenceConfig) {
-    let rate = Allowed::positive(10.0);
+    // Lower bounds keep v_r² and ω_r³ of (A21) from underflowing to 0/0.
+    let rate = Allowed::closed(1e-4, 10.0);
+    let size = Allowed::closed(1e-3, 10_000.0);
     match reference {
         ReferenceConfig::Ellipse(e) => {
-            c.numbers(
-                "reference.semi_axes",
-                &e.semi_axes,
-                Allowed::positive(10_000.0),
-                "m",
-            );
+            c.numbers("reference.semi_axes", &e.semi_axes, size, "m");
             c.number("reference.rate", e.rate, rate, "rad/s");
             c.numbers("reference.center", &e.center, COORD, "m");
         }
         ReferenceConfig::Circle(e) => {
-            c.number(
-                "reference.radius",
-                e.radius,
-                Allowed::positive(10_000.0),
-                "m",
-            );
+            c.number("reference.radius", e.radius, size, "m");
             c.number("reference.rate", e.rate, rate, "rad/s");
             c.numbers("reference.center", &e.center, COORD, "m");
         }
@@ -375,7 +367,7 @@ fn check_reference(c: &mut Checker, reference: &ReferenceConfig) {
             );
         }
         ReferenceConfig::Figure8(e) => {
-            c.numbers("reference.size", &e.size, Allowed::positive(10_000.0), "m");
+            c.numbers("reference.size", &e.size, size, "m");
             c.number("reference.rate", e.rate, rate, "rad/s");
             c.numbers("reference.center", &e.center, COORD, "m");
         }

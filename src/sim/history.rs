@@ -1,9 +1,16 @@
 //! The telemetry history a window plots: one column of f64 per CSV column (NaN where a cell is
 //! empty), so that a plot reads only the columns it draws, with min/max decimation per pixel
-//! column.
+//! column. Its memory is bounded: beyond the most recent rows, old rows are folded into an
+//! [`Archive`] of per-block extremes, which keeps every spike a plot can show.
 
 use super::Row;
+use super::archive::{ARCHIVE_BLOCK, Archive};
 use super::telemetry::COLUMNS;
+
+/// Rows kept at full resolution (about 2 minutes at 1 kHz).
+pub const RECENT_ROWS: usize = 131_072;
+/// Rows folded into the archive at a time.
+const COMPACT_ROWS: usize = 16_384;
 
 /// A plotted quantity: a telemetry column, or |a · b| of two columns (such as |v ω|).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,6 +23,8 @@ pub enum Series {
 
 /// Rows per block of the per-column extremes that speed up decimation.
 const BLOCK: usize = 8;
+const _: () =
+    assert!(COMPACT_ROWS.is_multiple_of(BLOCK) && COMPACT_ROWS.is_multiple_of(ARCHIVE_BLOCK));
 
 /// The smallest and largest value of a run of rows, with their row indices.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,14 +65,15 @@ impl Extremes {
 pub struct History {
     columns: Vec<Vec<f64>>,
     blocks: Vec<Vec<Extremes>>,
+    /// Older rows at block resolution: the CSV columns, then |v ω|.
+    archive: Archive,
+    /// Full-resolution rows to keep before folding old ones into the archive.
+    recent: usize,
 }
 
 impl Default for History {
     fn default() -> Self {
-        Self {
-            columns: vec![Vec::new(); COLUMNS.len()],
-            blocks: vec![Vec::new(); COLUMNS.len()],
-        }
+        Self::with_recent(RECENT_ROWS)
     }
 }
 
@@ -80,8 +90,64 @@ impl History {
         Self::default()
     }
 
+    /// An empty history keeping `recent` rows at full resolution (at least one compaction's).
+    pub fn with_recent(recent: usize) -> Self {
+        Self {
+            columns: vec![Vec::new(); COLUMNS.len()],
+            blocks: vec![Vec::new(); COLUMNS.len()],
+            archive: Archive::new(COLUMNS.len() + 1),
+            recent: recent.max(COMPACT_ROWS),
+        }
+    }
+
+    /// Bytes held by the columns, their block extremes and the archive.
+    pub fn bytes(&self) -> usize {
+        let columns: usize = self.columns.iter().map(|c| c.capacity() * 8).sum();
+        let blocks: usize = self
+            .blocks
+            .iter()
+            .map(|b| b.capacity() * std::mem::size_of::<Extremes>())
+            .sum();
+        columns + blocks + self.archive.bytes()
+    }
+
+    /// Simulated time of the oldest full-resolution row [s] (older rows live in the archive).
+    pub fn first_full_time(&self) -> Option<f64> {
+        self.columns[0].first().copied()
+    }
+
+    /// Folds the oldest `COMPACT_ROWS` rows into the archive.
+    fn compact(&mut self) {
+        let n = COMPACT_ROWS;
+        let t = self.columns[0][..n].to_vec();
+        let (v, w) = (column_index("v"), column_index("omega"));
+        let columns = &self.columns;
+        self.archive.append(&t, |c| {
+            if c < COLUMNS.len() {
+                columns[c][..n].to_vec()
+            } else {
+                (0..n)
+                    .map(|i| (columns[v][i] * columns[w][i]).abs())
+                    .collect()
+            }
+        });
+        for column in &mut self.columns {
+            column.drain(..n);
+        }
+        for blocks in &mut self.blocks {
+            blocks.drain(..n / BLOCK);
+            for b in blocks.iter_mut() {
+                b.lo.1 = b.lo.1.saturating_sub(n);
+                b.hi.1 = b.hi.1.saturating_sub(n);
+            }
+        }
+    }
+
     /// Appends a row (rows arrive in time order).
     pub fn push(&mut self, row: Row) {
+        if self.len() >= self.recent + COMPACT_ROWS {
+            self.compact();
+        }
         let i = self.len();
         for ((column, blocks), cell) in self
             .columns
@@ -100,7 +166,7 @@ impl History {
         }
     }
 
-    /// Number of rows.
+    /// Number of full-resolution rows (the archive holds the older ones).
     pub fn len(&self) -> usize {
         self.columns[0].len()
     }
@@ -123,7 +189,7 @@ impl History {
         self.len().checked_sub(1).map(|i| self.row(i))
     }
 
-    /// Every row, in order.
+    /// Every full-resolution row, in order.
     pub fn rows(&self) -> impl Iterator<Item = Row> + '_ {
         (0..self.len()).map(|i| self.row(i))
     }
@@ -140,6 +206,21 @@ impl History {
     /// column keeps its minimum and its maximum, in the order they occur, so that spikes survive
     /// any zoom. Empty cells are skipped.
     pub fn decimate(&self, from: f64, to: f64, columns: usize, series: Series) -> Vec<[f64; 2]> {
+        let mut out = Vec::new();
+        let archived_until = self.first_full_time().unwrap_or(f64::INFINITY);
+        if !self.archive.is_empty() && from < archived_until {
+            let c = match series {
+                Series::Column(name) => column_index(name),
+                Series::AbsProduct(..) => COLUMNS.len(),
+            };
+            out = self.archive.decimate(c, from, to, columns, archived_until);
+        }
+        out.extend(self.decimate_full(from, to, columns, series));
+        out
+    }
+
+    /// Decimation of the full-resolution rows only.
+    fn decimate_full(&self, from: f64, to: f64, columns: usize, series: Series) -> Vec<[f64; 2]> {
         let range = self.window(from, to);
         let t = &self.columns[0][range.clone()];
         match series {
@@ -327,6 +408,37 @@ mod tests {
         );
         let product = h.decimate(0.0, 1.0, 500, Series::AbsProduct("v", "omega"));
         assert!((product[50][1] - 2.0 * 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn old_rows_fold_into_the_archive_and_their_spikes_survive() {
+        let mut h = History::with_recent(COMPACT_ROWS);
+        let n = 5 * COMPACT_ROWS;
+        for i in 0..n {
+            let t = i as f64 * 1e-3;
+            h.push(Row {
+                t,
+                e_pos: if i == 777 { 9.0 } else { (t * 3.0).sin() },
+                v: 1.0,
+                omega: if i == 900 { -7.0 } else { 0.5 },
+                ..Default::default()
+            });
+        }
+        assert!(h.len() <= 2 * COMPACT_ROWS, "{} full rows kept", h.len());
+        assert!(
+            h.first_full_time().unwrap() > 1.0,
+            "the first rows are archived"
+        );
+        let points = h.decimate(0.0, n as f64 * 1e-3, 400, E_POS);
+        assert!(points.len() <= 2 * 400 + 4, "{} points", points.len());
+        assert!(
+            points.iter().any(|p| p[1] == 9.0),
+            "the archived spike survives"
+        );
+        assert!(points.windows(2).all(|w| w[0][0] <= w[1][0]), "time order");
+        let product = h.decimate(0.0, 1.0, 100, Series::AbsProduct("v", "omega"));
+        assert!(product.iter().any(|p| p[1] == 7.0), "|v ω| is archived too");
+        assert_eq!(h.last().unwrap().t, (n - 1) as f64 * 1e-3);
     }
 
     #[test]

@@ -1,12 +1,13 @@
 //! The fixed-step simulation loop: plant, controller and reference, sampled every `dt`, with
 //! divergence detection and one telemetry [`Row`] per step.
 
+mod archive;
 mod history;
 mod summary;
 mod telemetry;
 mod view;
 
-pub use history::{History, Series, decimate};
+pub use history::{History, RECENT_ROWS, Series, decimate};
 pub use summary::Summary;
 pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};

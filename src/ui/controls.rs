@@ -187,7 +187,13 @@ pub fn export_csv(session: &Session, path: &str) -> String {
         w.flush()?;
         Ok(())
     };
+    let first = session.history().first_full_time().unwrap_or(0.0);
     match write() {
+        Ok(()) if first > 0.0 => format!(
+            "exported {} rows from t = {first:.1} s to {path} (older rows are kept only for the \
+             plots; `skidpad run --csv` writes the whole run)",
+            session.history().len()
+        ),
         Ok(()) => format!("exported {} rows to {path}", session.history().len()),
         Err(e) => format!("cannot export {path}: {e}"),
     }
