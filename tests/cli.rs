@@ -329,6 +329,24 @@ fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
     );
     assert_eq!(text.lines().count(), 4);
     assert!(stderr(&run).contains("3 runs"));
+    let chart = temp_path("sweep.png");
+    let run = skidpad(&[
+        "sweep",
+        "seed001_gamma8",
+        "--vary",
+        "controller.gamma=4:8:3",
+        "--set",
+        "duration=1",
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+        chart.to_str().unwrap(),
+        "--metric",
+        "max_v_omega",
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let image = image::open(&chart).expect("the chart is a PNG");
+    assert_eq!((image.width(), image.height()), (1200, 700));
     assert_bad_input(
         &["sweep", S1, "--vary", "terrain.mu=1:2"],
         "--vary",

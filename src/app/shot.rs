@@ -50,6 +50,43 @@ impl Shooter {
         self.gpu.adapter_name()
     }
 
+    /// Any egui content alone, such as a chart, rendered offscreen at `size` pixels.
+    pub fn render_ui(
+        &mut self,
+        size: [u32; 2],
+        mut content: impl FnMut(&mut egui::Ui),
+    ) -> Result<image::RgbaImage, String> {
+        let target = OffscreenTarget::new(&self.gpu, size);
+        let ctx = egui::Context::default();
+        ctx.set_theme(egui::Theme::Light);
+        ctx.all_styles_mut(|style| style.animation_time = 0.0);
+        let mesh = crate::render::Mesh::new();
+        for pass in 0..=WARM_UP_PASSES {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(size[0] as f32, size[1] as f32),
+                )),
+                time: Some(0.0),
+                ..Default::default()
+            };
+            let output = ctx.run_ui(input, |ui| {
+                egui::CentralPanel::default().show(ui, |ui| content(ui));
+            });
+            let frame = EguiFrame {
+                primitives: ctx.tessellate(output.shapes, output.pixels_per_point),
+                textures: output.textures_delta,
+                pixels_per_point: output.pixels_per_point,
+            };
+            if pass < WARM_UP_PASSES {
+                target.draw(&self.gpu, &mut self.renderer, &mesh, frame);
+            } else {
+                return target.render(&self.gpu, &mut self.renderer, &mesh, frame);
+            }
+        }
+        unreachable!("the last pass returns")
+    }
+
     /// The frame the window would show for `session` at `size` pixels: the scene with the
     /// overlay and its plots, or the scene alone when `ui` is false.
     pub fn render(

@@ -34,6 +34,12 @@ pub struct SweepArgs {
     /// Where the table goes (standard output if omitted).
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    /// Also draw a chart of --metric against the first varied key into this PNG.
+    #[arg(long, value_name = "FILE.png", conflicts_with = "merge")]
+    plot: Option<PathBuf>,
+    /// The metric the chart shows.
+    #[arg(long, default_value = "rms_e_pos", value_parser = ["rms_e_pos", "max_e_pos", "saturation_pct", "max_v_omega", "icr_in_band"])]
+    metric: String,
 }
 
 /// Runs or merges.
@@ -76,6 +82,9 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         None => sweep::write_rows(std::io::stdout(), &grid, &rows)
             .context("writing the table failed")?,
     }
+    if let Some(path) = &args.plot {
+        plot(path, &grid, &rows, &args.metric, &name)?;
+    }
     let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
     eprintln!(
         "{name}: {} runs (shard {shard} of {} combinations) in {wall:.2} s, {:.1} runs/s, {diverged} diverged",
@@ -83,6 +92,80 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         grid.len(),
         rows.len() as f64 / wall.max(1e-9)
     );
+    Ok(())
+}
+
+/// Draws `metric` against the first varied key (one line per value of the other keys' combination)
+/// through the offscreen renderer.
+fn plot(
+    path: &std::path::Path,
+    grid: &Grid,
+    rows: &[sweep::SweepRow],
+    metric: &str,
+    name: &str,
+) -> Result<(), CliError> {
+    let value = |r: &sweep::SweepRow| match metric {
+        "rms_e_pos" => Some(r.rms_e_pos),
+        "max_e_pos" => Some(r.max_e_pos),
+        "saturation_pct" => r.saturation,
+        "max_v_omega" => Some(r.max_v_omega),
+        _ => r.icr_in_band,
+    };
+    let inner = grid.len() / grid.axes[0].values.len();
+    let mut lines: Vec<Vec<[f64; 2]>> = vec![Vec::new(); inner.max(1)];
+    for r in rows {
+        if let Some(v) = value(r).filter(|v| v.is_finite()) {
+            lines[r.index % inner.max(1)].push([r.values[0], v]);
+        }
+    }
+    let key = grid.axes[0].key.clone();
+    let unit = match metric {
+        "rms_e_pos" | "max_e_pos" => "[m]",
+        "saturation_pct" => "[%]",
+        "max_v_omega" => "[m/s²]",
+        _ => "[fraction of turning time]",
+    };
+    let y_label = format!("{metric} {unit}");
+    let title = format!("{name}: {metric} against {key}");
+    let mut shooter = skidpad::app::Shooter::new()?;
+    let image = shooter
+        .render_ui([1200, 700], |ui| {
+            ui.heading(&title);
+            egui_plot::Plot::new("sweep")
+                .x_axis_label(key.as_str())
+                .y_axis_label(y_label.as_str())
+                .legend(egui_plot::Legend::default())
+                .show(ui, |p| {
+                    for (i, points) in lines.iter().enumerate() {
+                        let label = if inner > 1 {
+                            format!("combination {}", i + 1)
+                        } else {
+                            metric.to_string()
+                        };
+                        let color = skidpad::render::palette::SERIES[i % 6];
+                        p.line(
+                            egui_plot::Line::new(
+                                label.clone(),
+                                egui_plot::PlotPoints::from(points.clone()),
+                            )
+                            .color(color)
+                            .width(2.5),
+                        );
+                        p.points(
+                            egui_plot::Points::new(
+                                label,
+                                egui_plot::PlotPoints::from(points.clone()),
+                            )
+                            .color(color)
+                            .radius(4.0),
+                        );
+                    }
+                });
+        })
+        .map_err(|e| anyhow!("drawing the chart failed: {e}"))?;
+    image
+        .save(path)
+        .with_context(|| format!("cannot write the chart {}", path.display()))?;
     Ok(())
 }
 
