@@ -161,3 +161,16 @@ fn the_comparison_catches_small_changes() {
         "a plot drawn in another colour must fail"
     );
 }
+
+/// A lost device is noticed (the window then ends with a message instead of drawing again).
+#[test]
+fn a_lost_gpu_device_is_reported() {
+    let gpu =
+        skidpad::render::Gpu::new(skidpad::render::Gpu::instance(), None).expect("an adapter");
+    let lost = gpu.watch_device_lost();
+    assert_eq!(lost.reason(), None);
+    gpu.device.destroy();
+    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    let reason = lost.reason().expect("the loss is reported");
+    assert!(reason.contains("Destroyed"), "{reason}");
+}

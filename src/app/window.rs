@@ -11,7 +11,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::{FrameBuilder, Session};
-use crate::render::{FrameRenderer, Gpu, GpuError, OffscreenTarget};
+use crate::render::{DeviceLost, FrameRenderer, Gpu, GpuError, OffscreenTarget};
 use crate::scenario::Scenario;
 
 /// Why the window could not run.
@@ -62,7 +62,7 @@ struct Running {
     session: Session,
     last_frame: Instant,
     /// Set by wgpu when the GPU device is lost (driver reset, GPU removed).
-    device_lost: Arc<std::sync::Mutex<Option<String>>>,
+    device_lost: DeviceLost,
 }
 
 impl ApplicationHandler for App {
@@ -92,8 +92,7 @@ impl ApplicationHandler for App {
             WindowEvent::Resized(size) => running.resize(size),
             WindowEvent::RedrawRequested => {
                 // A lost device cannot draw again: save nothing half-done, say why, exit.
-                let lost = running.device_lost.lock().ok().and_then(|l| l.clone());
-                if let Some(why) = lost {
+                if let Some(why) = running.device_lost.reason() {
                     self.error = Some(WindowError::Platform(format!(
                         "the GPU device was lost ({why}); the session ended at t = {:.3} s. \
                          Restart skidpad, or use `skidpad run` headless",
@@ -184,14 +183,7 @@ impl Running {
             gpu.adapter_name(),
             caps.usages
         );
-        let device_lost = Arc::new(std::sync::Mutex::new(None));
-        let lost = device_lost.clone();
-        gpu.device.set_device_lost_callback(move |reason, message| {
-            log::error!("GPU device lost ({reason:?}): {message}");
-            if let Ok(mut slot) = lost.lock() {
-                *slot = Some(format!("{reason:?}: {message}"));
-            }
-        });
+        let device_lost = gpu.watch_device_lost();
         let renderer = FrameRenderer::new(&gpu.device, format);
         let builder = FrameBuilder::new(&scenario);
         let egui_winit = egui_winit::State::new(

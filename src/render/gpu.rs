@@ -23,6 +23,17 @@ pub enum GpuError {
     },
 }
 
+/// Set when the GPU device is lost; see [`Gpu::watch_device_lost`].
+#[derive(Debug, Clone, Default)]
+pub struct DeviceLost(std::sync::Arc<std::sync::Mutex<Option<String>>>);
+
+impl DeviceLost {
+    /// Why the device was lost, once it has been.
+    pub fn reason(&self) -> Option<String> {
+        self.0.lock().ok().and_then(|r| r.clone())
+    }
+}
+
 /// An adapter, device and queue.
 pub struct Gpu {
     /// The instance the adapter came from (a window surface needs it).
@@ -77,6 +88,21 @@ impl Gpu {
             device,
             queue,
         })
+    }
+
+    /// Watches for the device being lost (driver reset, GPU removed): the returned flag holds
+    /// wgpu's reason once it happens.
+    pub fn watch_device_lost(&self) -> DeviceLost {
+        let lost = DeviceLost::default();
+        let slot = lost.0.clone();
+        self.device
+            .set_device_lost_callback(move |reason, message| {
+                log::error!("GPU device lost ({reason:?}): {message}");
+                if let Ok(mut slot) = slot.lock() {
+                    *slot = Some(format!("{reason:?}: {message}"));
+                }
+            });
+        lost
     }
 
     /// "name (backend)" of the adapter, for messages and test reports.

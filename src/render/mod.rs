@@ -11,6 +11,6 @@ pub mod scene;
 
 pub use camera::{Camera, Viewport};
 pub use frame::{EguiFrame, FrameRenderer};
-pub use gpu::{Gpu, GpuError, ScenePipeline};
+pub use gpu::{DeviceLost, Gpu, GpuError, ScenePipeline};
 pub use mesh::{Mesh, Vertex};
 pub use offscreen::{FORMAT as OFFSCREEN_FORMAT, OffscreenTarget};
