@@ -15,7 +15,12 @@ fn contact(offset: (f64, f64), heading: f64, spin: usize, capacity: f64) -> Cont
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        // A fixed seed keeps CI deterministic; change it to explore new inputs.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5151_0002),
+        ..ProptestConfig::default()
+    })]
 
     /// |F| ≤ μN, the impulse never adds energy (P·s⁺ ≤ 0), and u⁺ satisfies the momentum
     /// balance M (u⁺ − u*) = Σ G_iᵀ P_i that makes it the minimiser of (D9).

@@ -51,7 +51,12 @@ fn value() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        // A fixed seed keeps CI deterministic; change it to explore new inputs.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5151_0001),
+        ..ProptestConfig::default()
+    })]
 
     /// Arbitrary text as a scenario file: an error or a scenario, never a panic.
     #[test]

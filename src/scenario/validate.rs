@@ -104,9 +104,10 @@ impl Checker {
     }
 }
 
-const LENGTH: Allowed = Allowed::positive(100.0);
-const MASS: Allowed = Allowed::positive(10_000.0);
-const INERTIA: Allowed = Allowed::positive(10_000.0);
+// Lower bounds well above round-off: tiny lengths, masses or inertias make the models 0/0.
+const LENGTH: Allowed = Allowed::closed(1e-3, 100.0);
+const MASS: Allowed = Allowed::closed(1e-3, 10_000.0);
+const INERTIA: Allowed = Allowed::closed(1e-7, 10_000.0);
 const GAIN: Allowed = Allowed::closed(0.0, 10_000.0);
 const RATE: Allowed = Allowed::positive(10_000.0);
 const COORD: Allowed = Allowed::closed(-10_000.0, 10_000.0);
@@ -164,7 +165,7 @@ fn check_robot(c: &mut Checker, robot: &RobotConfig) {
             c.number("robot.mc", r.mc, MASS, "kg");
             c.number("robot.mw", r.mw, Allowed::closed(0.0, 1000.0), "kg");
             c.number("robot.ic", r.ic, INERTIA, "kg m²");
-            c.number("robot.iw", r.iw, Allowed::positive(100.0), "kg m²");
+            c.number("robot.iw", r.iw, Allowed::closed(1e-7, 100.0), "kg m²");
             c.number("robot.im", r.im, Allowed::closed(0.0, 100.0), "kg m²");
             c.number("robot.r", r.r, LENGTH, "m");
             c.number("robot.b", r.b, LENGTH, "m");
@@ -172,7 +173,7 @@ fn check_robot(c: &mut Checker, robot: &RobotConfig) {
             c.number(
                 "robot.tau_max",
                 r.tau_max,
-                Allowed::positive(100_000.0),
+                Allowed::closed(1e-6, 100_000.0),
                 "N m",
             );
         }
@@ -183,12 +184,12 @@ fn check_robot(c: &mut Checker, robot: &RobotConfig) {
             c.number("robot.m", r.m, MASS, "kg");
             c.number("robot.i", r.i, INERTIA, "kg m²");
             c.number("robot.r", r.r, LENGTH, "m");
-            c.number("robot.iw", r.iw, Allowed::positive(100.0), "kg m²");
+            c.number("robot.iw", r.iw, Allowed::closed(1e-7, 100.0), "kg m²");
             c.numbers("robot.mu_wheel", &r.mu_wheel, Allowed::closed(0.0, 2.0), "");
             c.number(
                 "robot.tau_max",
                 r.tau_max,
-                Allowed::positive(100_000.0),
+                Allowed::closed(1e-6, 100_000.0),
                 "N m",
             );
         }
@@ -199,8 +200,8 @@ const MU: Allowed = Allowed::closed(0.0, 3.0);
 
 fn check_terrain(c: &mut Checker, t: &TerrainConfig) {
     c.number("terrain.mu", t.mu, MU, "");
-    c.scalar("terrain.k_f", t.k_f, Allowed::positive(10_000.0), "s/m");
-    c.number("terrain.g", t.g, Allowed::positive(100.0), "m/s²");
+    c.scalar("terrain.k_f", t.k_f, Allowed::closed(1e-3, 10_000.0), "s/m");
+    c.number("terrain.g", t.g, Allowed::closed(1e-3, 100.0), "m/s²");
     for (i, patch) in t.patches.iter().enumerate() {
         let key = format!("terrain.patches[{i}]");
         c.number(&format!("{key}.mu"), patch.mu(), MU, "");
@@ -394,7 +395,7 @@ fn check_controller(c: &mut Checker, k: &ControllerConfig, dt: f64) {
     c.scalar("controller.k1", k.k1, Allowed::positive(1000.0), "1/s");
     c.scalar("controller.k2", k.k2, Allowed::positive(1000.0), "1/s");
     c.scalar("controller.rho", k.rho, Allowed::closed(0.0, 100.0), "m/s");
-    c.scalar("controller.eps3", k.eps3, Allowed::positive(100.0), "");
+    c.scalar("controller.eps3", k.eps3, Allowed::closed(1e-6, 100.0), "");
     c.optional("controller.phi0", k.phi0, Allowed::closed(0.0, 100.0), "");
     c.optional(
         "controller.alpha",
@@ -402,7 +403,7 @@ fn check_controller(c: &mut Checker, k: &ControllerConfig, dt: f64) {
         Allowed::closed(0.0, 100.0),
         "1/s",
     );
-    c.optional("controller.eps", k.eps, Allowed::positive(100.0), "");
+    c.optional("controller.eps", k.eps, Allowed::closed(1e-6, 100.0), "");
     c.optional("controller.xi0", k.xi0, Allowed::closed(-100.0, 100.0), "");
     if let Some([a, b]) = k.xi0
         && a.hypot(b) < 1e-9
@@ -445,7 +446,7 @@ fn check_disturbance(c: &mut Checker, d: &DisturbanceConfig) {
     c.number(
         "disturbance.window",
         d.window,
-        Allowed::positive(1000.0),
+        Allowed::closed(1e-3, 1000.0),
         "s",
     );
     let amplitude = Allowed::closed(0.0, 100.0);
