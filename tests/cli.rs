@@ -81,7 +81,7 @@ fn out_of_range_values_give_the_allowed_range() {
     assert_bad_input(
         &["check", S1, "--set", "robot.mc=-30"],
         "robot.mc",
-        "allowed (0, 10000] kg",
+        "allowed [0.001, 10000] kg",
     );
     assert_bad_input(
         &["run", S1, "--set", "dt=0"],
