@@ -373,3 +373,19 @@ fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
         "cannot read",
     );
 }
+
+#[test]
+fn shot_without_an_adapter_names_the_fix() {
+    let out = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["shot", "seed001_gamma8", "--at", "1", "--out"])
+        .arg(temp_path("no_adapter.png"))
+        .env("WGPU_BACKEND", "metal") // not compiled in on Linux: no adapter at all
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
+}
