@@ -257,11 +257,7 @@ impl Session {
 
     /// Steps at full speed until simulated time `t` [s], the end, or a divergence.
     pub fn run_until(&mut self, t: f64) {
-        while self.time() + 0.5 * self.scenario.dt < t
-            && !matches!(self.status, Status::Finished | Status::Diverged(_))
-        {
-            self.step();
-        }
+        self.replay_to((t / self.scenario.dt).round().max(0.0) as u64);
     }
 
     /// Advances by `wall` seconds of real time at the playback speed, capped per frame.
@@ -415,7 +411,7 @@ impl Session {
     /// Points the camera at the whole scenario: the reference, the robot's start and the patches.
     pub fn fit(&mut self, view: &Viewport) {
         let scene = self.view();
-        let mut points: Vec<[f64; 2]> = match &scene.reference {
+        let mut points: Vec<[f64; 2]> = match scene.reference.as_ref() {
             ReferenceView::Path(p) => p.clone(),
             ReferenceView::Target(t) => vec![[t[0], t[1]]],
         };

@@ -1,6 +1,6 @@
 //! What a session keeps of one simulated robot: its telemetry history, trail and summary.
 
-use crate::scenario::{RobotConfig, Scenario};
+use crate::scenario::Scenario;
 use crate::sim::{History, Row, SceneView, Sim, Summary};
 
 /// Simulated time between trail points [s].
@@ -17,14 +17,10 @@ pub struct Track {
 impl Track {
     /// An empty track for a scenario's robot (its torque limit counts as saturation).
     pub fn new(scenario: &Scenario) -> Self {
-        let tau_max = match &scenario.robot {
-            RobotConfig::DiffDrive(r) => Some(r.tau_max),
-            RobotConfig::SkidSteer(_) => None,
-        };
         Self {
             history: History::new(),
             trail: Vec::new(),
-            summary: Summary::new(tau_max),
+            summary: Summary::for_scenario(scenario),
         }
     }
 

@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 
-use skidpad::scenario::{RobotConfig, Scenario};
+use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, Sim, Summary};
 
 use super::progress::Progress;
@@ -96,12 +96,8 @@ fn simulate(scenario: &Scenario, csv_path: Option<&Path>) -> Result<Outcome, Cli
         }
         None => None,
     };
-    let tau_max = match &scenario.robot {
-        RobotConfig::DiffDrive(r) => Some(r.tau_max),
-        RobotConfig::SkidSteer(_) => None,
-    };
     let mut sim = Sim::new(scenario);
-    let mut summary = Summary::new(tau_max);
+    let mut summary = Summary::for_scenario(scenario);
     let mut progress = Progress::new(sim.total_steps() + 1);
     let mut write_error = None;
     let started = Instant::now();

@@ -88,7 +88,7 @@ pub fn paint(
         paint_patch(mesh, patch, camera, view);
     }
     paint_grid(mesh, camera, view);
-    match &world.reference {
+    match world.reference.as_ref() {
         ReferenceView::Path(points) => {
             let pts = screen_path(points, camera, view);
             mesh.polyline(&pts, 2.0, palette::BLUE.gamma_multiply(0.8), false);

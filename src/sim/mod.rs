@@ -56,7 +56,7 @@ pub struct Sim {
     step_index: u64,
     total_steps: u64,
     /// The reference trajectory sampled for drawing.
-    path: ReferenceView,
+    path: std::sync::Arc<ReferenceView>,
     /// Edits applied so far, with the step index before which each took effect.
     edits: Vec<(u64, String)>,
 }
@@ -109,7 +109,7 @@ impl Sim {
         let controller = make(plant.as_ref());
         let reference = Reference::new(&scenario.reference);
         Self {
-            path: sample_path(scenario, &reference),
+            path: std::sync::Arc::new(sample_path(scenario, &reference)),
             scenario: scenario.clone(),
             plant,
             controller,

@@ -30,6 +30,15 @@ impl Summary {
         }
     }
 
+    /// An empty summary for a scenario's robot: the diff-drive torque limit counts as
+    /// saturation; the skid-steer robot has none to report.
+    pub fn for_scenario(s: &crate::scenario::Scenario) -> Self {
+        Self::new(match &s.robot {
+            crate::scenario::RobotConfig::DiffDrive(r) => Some(r.tau_max),
+            crate::scenario::RobotConfig::SkidSteer(_) => None,
+        })
+    }
+
     /// Adds one row.
     pub fn add(&mut self, row: &Row) {
         self.rows += 1;

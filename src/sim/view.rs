@@ -44,8 +44,8 @@ pub struct SceneView {
     pub t: f64,
     /// The robot.
     pub robot: RobotView,
-    /// The reference trajectory or target.
-    pub reference: ReferenceView,
+    /// The reference trajectory or target (shared with the sim: a view copies no points).
+    pub reference: std::sync::Arc<ReferenceView>,
     /// Where the reference is now [x, y, θ].
     pub reference_now: [f64; 3],
     /// ICR in world coordinates, when |ω| ≥ 0.05 rad/s.

@@ -39,12 +39,12 @@ pub(super) struct Accumulator {
 
 impl Accumulator {
     pub(super) fn new(s: &Scenario) -> Self {
-        let (tau_max, band) = match &s.robot {
-            RobotConfig::DiffDrive(r) => (Some(r.tau_max), None),
-            RobotConfig::SkidSteer(r) => (None, Some((-r.a, r.b))),
+        let band = match &s.robot {
+            RobotConfig::DiffDrive(_) => None,
+            RobotConfig::SkidSteer(r) => Some((-r.a, r.b)),
         };
         Self {
-            summary: Summary::new(tau_max),
+            summary: Summary::for_scenario(s),
             band,
             turning: 0,
             inside: 0,

@@ -158,7 +158,12 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
         })
         .inner;
     overlay::help(&ctx, &mut state.help);
-    let ppp = f64::from(ctx.pixels_per_point());
+    viewport_of(rect, ctx.pixels_per_point())
+}
+
+/// An egui rectangle [points] as a viewport in physical pixels.
+fn viewport_of(rect: Rect, pixels_per_point: f32) -> Viewport {
+    let ppp = f64::from(pixels_per_point);
     Viewport {
         x: f64::from(rect.left()) * ppp,
         y: f64::from(rect.top()) * ppp,
@@ -278,13 +283,8 @@ fn comparison_table(ui: &mut egui::Ui, base: &Summary, other: &Summary, label: &
 /// Pan (drag), zoom about the cursor (wheel), and paint patches.
 fn scene_input(ui: &mut egui::Ui, rect: Rect, state: &mut UiState, session: &mut Session) {
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let view = viewport_of(rect, ui.ctx().pixels_per_point());
     let ppp = f64::from(ui.ctx().pixels_per_point());
-    let view = Viewport {
-        x: f64::from(rect.left()) * ppp,
-        y: f64::from(rect.top()) * ppp,
-        width: f64::from(rect.width()) * ppp,
-        height: f64::from(rect.height()) * ppp,
-    };
     let to_px = |p: egui::Pos2| DVec2::new(f64::from(p.x) * ppp, f64::from(p.y) * ppp);
     if response.hovered() {
         let scroll = ui.input(|i| i.smooth_scroll_delta.y);
