@@ -222,3 +222,25 @@ fn kanayama_drives_the_diff_drive_robot_through_the_servo() {
     let e = rms(&rows, 10.0, 20.0, |r| r.e_pos);
     assert!(e < 0.05, "RMS error {e} m");
 }
+
+/// The side torques of the skid-steer robot on this plant count towards saturation: none with
+/// the rate limiter, plenty without it.
+#[test]
+fn skid_steer_saturation_is_reported_on_the_torque_plant() {
+    let saturation = |overrides: &[&str]| {
+        let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        let s = scenario::load("ssmr_rapier_gamma8", &overrides).unwrap();
+        let mut summary = skidpad::sim::Summary::for_scenario(&s);
+        Sim::new(&s).run(|r| summary.add(r)).unwrap();
+        summary
+            .saturation_percent()
+            .expect("torques drive this plant")
+    };
+    assert_eq!(saturation(&[]), 0.0);
+    assert!(saturation(&["servo.rate_limiter=false"]) > 5.0);
+    let ideal = scenario::load("seed001_gamma8", &[]).unwrap();
+    assert_eq!(
+        skidpad::sim::Summary::for_scenario(&ideal).saturation_percent(),
+        None
+    );
+}

@@ -30,12 +30,14 @@ impl Summary {
         }
     }
 
-    /// An empty summary for a scenario's robot: the diff-drive torque limit counts as
-    /// saturation; the skid-steer robot has none to report.
+    /// An empty summary for a scenario's robot: its torque limit counts as saturation wherever
+    /// torques drive it (not on the ideal skid-steer plant, which takes velocities).
     pub fn for_scenario(s: &crate::scenario::Scenario) -> Self {
-        Self::new(match &s.robot {
-            crate::scenario::RobotConfig::DiffDrive(r) => Some(r.tau_max),
-            crate::scenario::RobotConfig::SkidSteer(_) => None,
+        use crate::scenario::{PlantKind, RobotConfig};
+        Self::new(match (&s.robot, s.plant.kind) {
+            (RobotConfig::DiffDrive(r), _) => Some(r.tau_max),
+            (RobotConfig::SkidSteer(r), PlantKind::Rapier) => Some(r.tau_max),
+            (RobotConfig::SkidSteer(_), PlantKind::Ideal) => None,
         })
     }
 
