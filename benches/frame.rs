@@ -3,9 +3,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use skidpad::app::{FrameBuilder, Session};
+use skidpad::app::FrameBuilder;
 use skidpad::render::{Gpu, Mesh, OFFSCREEN_FORMAT};
 use skidpad::scenario;
+use skidpad::sim::Session;
 use skidpad::ui::PlotKind;
 
 fn input(size: [f32; 2]) -> egui::RawInput {

@@ -111,6 +111,30 @@ fn a_controller_that_does_not_fit_the_robot_is_rejected() {
     );
 }
 
+/// The ideal diff-drive plant (SPEC A.4) has no ground model: a terrain key there would do
+/// nothing, so `check` refuses it and names the plant that has one.
+#[test]
+fn a_key_the_plant_ignores_is_refused() {
+    assert_bad_input(
+        &["check", S1, "--set", "terrain.mu=0.1"],
+        "terrain.mu",
+        "no ground friction model (use plant.kind = rapier)",
+    );
+    assert_bad_input(
+        &["check", "ellipse_ice", "--set", "disturbance.enabled=true"],
+        "disturbance.enabled",
+        "only the ideal diff-drive plant injects skid and slip",
+    );
+    assert_bad_input(
+        &["check", "seed001_gamma8", "--set", "servo.a_max=3"],
+        "servo.a_max",
+        "only the rapier plant has a velocity servo",
+    );
+    // The same key where the plant reads it is fine.
+    let ok = skidpad(&["check", "ellipse_ice", "--set", "terrain.mu=0.1"]);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+}
+
 #[test]
 fn missing_files_and_unwritable_outputs_are_named() {
     assert_bad_input(
@@ -268,7 +292,7 @@ fn shot_rejects_bad_arguments_with_the_allowed_values() {
 #[test]
 fn a_saved_session_replays_to_the_same_csv() {
     let scenario = skidpad::scenario::load("seed000_s1", &[]).unwrap();
-    let mut session = skidpad::app::Session::new(scenario);
+    let mut session = skidpad::sim::Session::new(scenario);
     session.run_until(1.0);
     session.edit("controller.k=[1,2,2]".into());
     session.run_until(2.0);

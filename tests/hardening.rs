@@ -2,8 +2,8 @@
 //! files that cannot be written.
 
 use proptest::prelude::*;
-use skidpad::app::{Session, Status};
 use skidpad::scenario;
+use skidpad::sim::{Session, Status};
 
 /// Keys a user can set, with the sliders' sections among them.
 const KEYS: [&str; 24] = [

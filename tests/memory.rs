@@ -1,6 +1,6 @@
 //! Bounded memory: one hour of simulated time at 1 kHz through the window's recorder.
 
-use skidpad::app::Session;
+use skidpad::sim::Session;
 
 /// Resident set size of this process [bytes], from /proc/self/status.
 fn rss() -> usize {

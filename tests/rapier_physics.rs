@@ -147,12 +147,21 @@ fn a_skid_steer_robot_turns_in_place_about_its_centroid() {
 
 #[test]
 fn rapier_and_ideal_plants_agree_on_high_friction() {
-    let common = ["terrain.patches=[]", "disturbance.model_error=false"];
-    let mut rapier = common.to_vec();
-    rapier.extend(["terrain.mu=1.5", "terrain.k_f=1000"]);
-    let mut ideal = common.to_vec();
-    ideal.push("plant.kind=ideal");
-    let (a, b) = (run("ellipse_ice", &rapier), run("ellipse_ice", &ideal));
+    let rapier = [
+        "terrain.patches=[]",
+        "disturbance.model_error=false",
+        "terrain.mu=1.5",
+        "terrain.k_f=1000",
+    ];
+    // The same robot, reference and start on the seed's ODE plant, which has no terrain keys.
+    let ideal = [
+        "disturbance.enabled=false",
+        "reference.rate=0.3",
+        "initial.pose=[10, 0, 1.5707963267948966]",
+        "initial.v=1.8",
+        "initial.omega=0.5",
+    ];
+    let (a, b) = (run("ellipse_ice", &rapier), run("seed000_s0", &ideal));
     assert_eq!(a.len(), b.len());
     let gap = a
         .iter()

@@ -54,7 +54,7 @@ fn scene_only() {
 fn comparison_of_two_controllers() {
     let mut shooter = shooter();
     let s = skidpad::scenario::load("ellipse_ice", &[]).unwrap();
-    let mut session = skidpad::app::Session::new(s);
+    let mut session = skidpad::sim::Session::new(s);
     session
         .compare(vec!["controller.kind=computed_torque".into()])
         .unwrap();
@@ -115,7 +115,7 @@ fn the_comparison_catches_small_changes() {
     assert!(accepted(&image, name), "the unchanged frame must pass");
     // Move the robot: shift a 40 px box around it by 3 px to the right.
     let s = skidpad::scenario::load("ellipse_ice", &[]).unwrap();
-    let mut session = skidpad::app::Session::new(s);
+    let mut session = skidpad::sim::Session::new(s);
     session.run_until(5.0);
     let view = skidpad::render::Viewport {
         x: 0.0,
@@ -123,9 +123,10 @@ fn the_comparison_catches_small_changes() {
         width: 1280.0,
         height: 720.0,
     };
-    session.fit(&view);
+    let mut camera = skidpad::ui::SceneCamera::default();
+    camera.fit(&session, &view);
     let row = session.history().last().unwrap();
-    let p = session.camera.to_screen([row.pose[0], row.pose[1]], &view);
+    let p = camera.camera.to_screen([row.pose[0], row.pose[1]], &view);
     let (cx, cy) = (p.x as i64, p.y as i64);
     let mut moved = image.clone();
     for y in (cy - 20).max(0)..(cy + 20).min(719) {

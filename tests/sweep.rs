@@ -42,7 +42,10 @@ fn geso_beats_the_baseline_across_friction() {
 
 #[test]
 fn shards_merge_back_to_the_whole_sweep() {
-    let g = grid(&["terrain.mu=0.2:1.0:3", "controller.omega_o=50:150:2"]);
+    let g = grid(&[
+        "disturbance.skid_amplitude=0.1:0.3:3",
+        "controller.omega_o=50:150:2",
+    ]);
     let write = |rows: &[SweepRow]| {
         let mut out = Vec::new();
         sweep::write_rows(&mut out, &g, rows).unwrap();

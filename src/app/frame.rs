@@ -6,10 +6,7 @@ use crate::render::{EguiFrame, Mesh, Viewport, palette};
 use crate::scenario;
 use crate::ui::{self, UiState};
 
-use super::Session;
-
-/// Colour of the second robot of a comparison, in the scene and in the plots.
-pub const VARIANT_COLOR: egui::Color32 = palette::SKY;
+use crate::sim::Session;
 
 /// A frame ready to render, and what egui asks of the platform.
 pub struct Frame {
@@ -61,7 +58,7 @@ impl FrameBuilder {
             height: 1.0,
         });
         self.handle_requests(session, &viewport);
-        session.update_follow();
+        self.ui.camera.follow(session);
         self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;
         let primitives = self.ctx.tessellate(output.shapes, pixels_per_point);
@@ -79,7 +76,7 @@ impl FrameBuilder {
     /// Replaces the scene mesh with the scene alone filling `viewport`, fitted to the scenario
     /// (for scene-only shots).
     pub fn scene_only(&mut self, session: &mut Session, viewport: &Viewport) {
-        session.fit(viewport);
+        self.ui.camera.fit(session, viewport);
         self.paint_scene(session, viewport);
     }
 
@@ -96,13 +93,13 @@ impl FrameBuilder {
             robots.push(RobotLayer {
                 view,
                 trail: v.trail(),
-                color: VARIANT_COLOR,
+                color: palette::VARIANT,
             });
         }
         scene::paint(
             &mut self.mesh,
             &robots,
-            &session.camera,
+            &self.ui.camera.camera,
             viewport,
             self.ui.layers,
         );
@@ -114,7 +111,8 @@ impl FrameBuilder {
                 Ok(s) => {
                     self.ui.save_path = format!("{}_edited.toml", s.name);
                     self.ui.plots = ui::default_plots(&s);
-                    session.load(s, viewport);
+                    session.load(s);
+                    self.ui.fit_request = true;
                     self.ui.message = None;
                 }
                 Err(e) => self.ui.message = Some(e.to_string()),
@@ -122,7 +120,7 @@ impl FrameBuilder {
         }
         if self.ui.fit_request && viewport.width > 1.0 {
             self.ui.fit_request = false;
-            session.fit(viewport);
+            self.ui.camera.fit(session, viewport);
         }
     }
 }

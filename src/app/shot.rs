@@ -2,7 +2,8 @@
 //! texture and read back. `skidpad shot` and the image tests use it; so can anyone's own tests:
 //!
 //! ```no_run
-//! use skidpad::app::{Session, Shooter};
+//! use skidpad::app::Shooter;
+//! use skidpad::sim::Session;
 //!
 //! let scenario = skidpad::scenario::load("seed000_s1", &[]).unwrap();
 //! let mut session = Session::new(scenario);
@@ -12,10 +13,11 @@
 //! image.save("seed000_s1_5s.png").unwrap();
 //! ```
 
-use super::{FrameBuilder, Session};
+use super::FrameBuilder;
 use crate::render::{
     EguiFrame, FrameRenderer, Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, Viewport,
 };
+use crate::sim::Session;
 
 /// Passes run before the one that is read back, so that panels and plots settle their layout.
 const WARM_UP_PASSES: usize = 3;

@@ -10,9 +10,10 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
-use super::{FrameBuilder, Session};
+use super::FrameBuilder;
 use crate::render::{DeviceLost, FrameRenderer, Gpu, GpuError, OffscreenTarget};
 use crate::scenario::Scenario;
+use crate::sim::Session;
 
 /// Why the window could not run.
 #[derive(Debug, thiserror::Error)]

@@ -57,7 +57,7 @@ impl ScenarioArgs {
     pub fn load(&self, extra: &[String]) -> Result<Scenario, CliError> {
         let overrides: Vec<String> = self.set.iter().chain(extra).cloned().collect();
         let scenario = scenario::load(&self.scenario, &overrides)?;
-        for key in scenario.controller.unused_keys() {
+        for key in scenario.unused_keys() {
             eprintln!(
                 "warning: {key} is set but controller.kind = {} does not use it",
                 scenario.controller.kind.name()

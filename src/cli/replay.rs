@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use skidpad::app::{Session, SessionRecord};
 use skidpad::sim::CsvWriter;
+use skidpad::sim::{Session, SessionRecord};
 
 use super::CliError;
 

@@ -6,7 +6,8 @@ use std::time::Instant;
 use anyhow::{Context, anyhow};
 use clap::Args;
 
-use skidpad::app::{Session, Shooter, Status};
+use skidpad::app::Shooter;
+use skidpad::sim::{Session, Status};
 
 use super::{CliError, ScenarioArgs};
 

@@ -42,7 +42,7 @@ impl Controller for ComputedTorque {
     fn retune(&mut self, s: &Scenario) {
         let c = &s.controller;
         self.gains = KanayamaGains::from_config(c);
-        let lambda = c.lambda.unwrap_or(super::DEFAULT_LAMBDA);
+        let lambda = c.lambda;
         self.lambda = DMat2::from_diagonal(DVec2::from(lambda));
     }
 }

@@ -123,11 +123,7 @@ impl Controller for Geso {
 
     fn retune(&mut self, s: &Scenario) {
         let c = &s.controller;
-        self.set_gains(
-            KanayamaGains::from_config(c),
-            c.lambda.unwrap_or(super::DEFAULT_LAMBDA),
-            c.omega_o.unwrap_or(super::DEFAULT_OMEGA_O),
-        );
+        self.set_gains(KanayamaGains::from_config(c), c.lambda, c.omega_o);
     }
 }
 
@@ -142,7 +138,7 @@ mod tests {
         for lambda in [[20.0, 20.0], [5.0, 40.0], [1.0, 0.3]] {
             let geso = Geso::new(
                 model.clone(),
-                KanayamaGains(KanayamaGains::RECOMMENDED),
+                KanayamaGains::from_config(&crate::scenario::ControllerConfig::default()),
                 lambda,
                 100.0,
                 &Measurement::default(),
@@ -173,7 +169,7 @@ mod tests {
         let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
         let mut geso = Geso::new(
             model,
-            KanayamaGains(KanayamaGains::RECOMMENDED),
+            KanayamaGains::from_config(&crate::scenario::ControllerConfig::default()),
             [20.0, 20.0],
             100.0,
             &Measurement::default(),

@@ -9,12 +9,9 @@ use crate::scenario::{ControllerConfig, Scenario};
 pub struct KanayamaGains(pub [f64; 3]);
 
 impl KanayamaGains {
-    /// Recommended default (1, 1, 2): ω_n = v_r, ζ = 1 (SPEC A.7 [FIX]).
-    pub const RECOMMENDED: [f64; 3] = [1.0, 1.0, 2.0];
-
-    /// The gains a scenario sets, or the recommended ones.
+    /// The gains of a scenario (by default the recommended (1, 1, 2): ω_n = v_r, ζ = 1, SPEC A.7).
     pub fn from_config(c: &ControllerConfig) -> Self {
-        Self(c.k.unwrap_or(Self::RECOMMENDED))
+        Self(c.k)
     }
 }
 

@@ -4,7 +4,6 @@
 //! rates, time) and keeps its own state (observer, oscillator phase, scaled time).
 
 mod computed_torque;
-pub mod dixon;
 mod geso;
 mod kanayama;
 mod open_loop;
@@ -18,35 +17,11 @@ pub use kanayama::{Kanayama, KanayamaGains, TrackingCommand, tracking_command};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
-pub use servo::{CascadeGains, DEFAULT_A_MAX, DEFAULT_ALPHA_MAX, Servoed};
+pub use servo::{CascadeGains, Servoed};
 
 use crate::robot::DiffDriveModel;
-use crate::scenario::{ControllerKind, PlantKind, RobotConfig, Scenario};
-
-/// What a controller reads of the plant (SPEC F).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measurement {
-    /// Time [s].
-    pub t: f64,
-    /// Pose [x, y, θ] of the reference point; θ is not wrapped.
-    pub pose: [f64; 3],
-    /// Forward body velocity of the reference point [m/s].
-    pub v: f64,
-    /// Yaw rate [rad/s].
-    pub omega: f64,
-    /// Wheel spin rates [rad/s]: diff-drive [right, left], skid-steer [left, right]; the ideal
-    /// skid-steer plant has none and reports zeros.
-    pub wheel_rates: [f64; 2],
-}
-
-/// What a controller asks of the plant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Command {
-    /// Drive torques [τ_right, τ_left] [N m], already saturated (A15).
-    Torque([f64; 2]),
-    /// Body velocities [v, ω] [m/s, rad/s].
-    Velocity([f64; 2]),
-}
+pub use crate::robot::{Command, Measurement};
+use crate::scenario::{ControllerKind, Kinds, Scenario};
 
 /// A command together with the controller internals that the telemetry records.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,39 +58,30 @@ pub trait Controller {
     fn retune(&mut self, s: &Scenario);
 }
 
-/// Builds the controller a (validated) scenario names. On the rapier plant a velocity-level
-/// controller is wrapped in the servo of SPEC E.
+/// Builds the controller a (validated) scenario names. Where the plant has a velocity servo
+/// (SPEC E) the law is wrapped in it; torque commands pass through it unchanged.
 pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
-    let law: Box<dyn Controller> = match (&s.robot, c.kind) {
-        (RobotConfig::DiffDrive(robot), ControllerKind::Geso) => Box::new(Geso::new(
-            DiffDriveModel::nominal(robot),
+    let law: Box<dyn Controller> = match c.kind {
+        ControllerKind::Geso => Box::new(Geso::new(
+            DiffDriveModel::nominal_of(&s.robot),
             KanayamaGains::from_config(c),
-            c.lambda.unwrap_or(DEFAULT_LAMBDA),
-            c.omega_o.unwrap_or(DEFAULT_OMEGA_O),
+            c.lambda,
+            c.omega_o,
             initial,
         )),
-        (RobotConfig::DiffDrive(robot), ControllerKind::ComputedTorque) => {
-            Box::new(ComputedTorque::new(
-                DiffDriveModel::nominal(robot),
-                KanayamaGains::from_config(c),
-                c.lambda.unwrap_or(DEFAULT_LAMBDA),
-            ))
-        }
-        (_, ControllerKind::Oscillator) => {
-            Box::new(Oscillator::new(OscillatorGains::from_config(c)))
-        }
-        (_, ControllerKind::Kanayama) => Box::new(Kanayama::new(KanayamaGains::from_config(c))),
-        (robot, _) => Box::new(OpenLoop::from_config(c, robot)),
+        ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(
+            DiffDriveModel::nominal_of(&s.robot),
+            KanayamaGains::from_config(c),
+            c.lambda,
+        )),
+        ControllerKind::Oscillator => Box::new(Oscillator::new(OscillatorGains::from_config(c))),
+        ControllerKind::Kanayama => Box::new(Kanayama::new(KanayamaGains::from_config(c))),
+        ControllerKind::OpenLoop => Box::new(OpenLoop::from_config(c, &s.robot)),
     };
-    if s.plant.kind == PlantKind::Rapier {
+    if Kinds::of(s).plant_uses().servo {
         Box::new(Servoed::new(law, &s.robot, &s.servo, initial))
     } else {
         law
     }
 }
-
-/// Default velocity-loop poles Λ = 20·I [1/s] (A36).
-pub const DEFAULT_LAMBDA: [f64; 2] = [20.0, 20.0];
-/// Default observer bandwidth ω_o = 100 rad/s (A34).
-pub const DEFAULT_OMEGA_O: f64 = 100.0;

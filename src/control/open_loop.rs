@@ -21,7 +21,7 @@ impl OpenLoop {
         };
         Self {
             signal: c.signal.unwrap_or(default_signal),
-            value: c.value.unwrap_or([0.0, 0.0]),
+            value: c.value,
             schedule: c.schedule.clone().unwrap_or_default(),
         }
     }
@@ -59,7 +59,7 @@ mod tests {
     #[test]
     fn schedule_is_piecewise_constant() {
         let config = ControllerConfig {
-            value: Some([1.0, 1.0]),
+            value: [1.0, 1.0],
             schedule: Some(vec![
                 ScheduleStep {
                     t: 2.0,

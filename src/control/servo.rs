@@ -61,12 +61,12 @@ impl VelocityLoop {
         match robot {
             RobotConfig::SkidSteer(r) => Self::Cascade {
                 gains: CascadeGains {
-                    outer_kp: c.outer_kp.unwrap_or([0.5, 1.0]),
-                    outer_ki: c.outer_ki.unwrap_or([5.0, 5.0]),
-                    outer_limit: c.outer_limit.unwrap_or([1.0, 3.0]),
+                    outer_kp: c.outer_kp,
+                    outer_ki: c.outer_ki,
+                    outer_limit: c.outer_limit,
                     chi: c.chi.unwrap_or_else(|| default_chi(r.c)),
-                    inner_kp: c.inner_kp.unwrap_or(0.02),
-                    inner_ki: c.inner_ki.unwrap_or(0.5),
+                    inner_kp: c.inner_kp,
+                    inner_ki: c.inner_ki,
                     inner_limit: c.inner_limit.unwrap_or(r.tau_max),
                     half_track: r.c,
                     radius: r.r,
@@ -78,7 +78,7 @@ impl VelocityLoop {
             },
             RobotConfig::DiffDrive(r) => Self::ModelBased {
                 model: DiffDriveModel::nominal(r),
-                lambda: DMat2::from_diagonal(DVec2::from(c.lambda.unwrap_or([20.0, 20.0]))),
+                lambda: DMat2::from_diagonal(DVec2::from(c.lambda)),
             },
         }
     }
@@ -96,20 +96,9 @@ pub struct Servoed {
     velocity_loop: VelocityLoop,
 }
 
-/// Default acceleration limit of the rate limiter, a_max [m/s²] (E2).
-pub const DEFAULT_A_MAX: f64 = 6.0;
-/// Default yaw-acceleration limit of the rate limiter, α_max [rad/s²] (E2).
-pub const DEFAULT_ALPHA_MAX: f64 = 60.0;
-
 /// Whether the rate limiter (E2) runs, and its limits [a_max, α_max].
 fn rate_limits(c: &ServoConfig) -> (bool, [f64; 2]) {
-    (
-        c.rate_limiter.unwrap_or(true),
-        [
-            c.a_max.unwrap_or(DEFAULT_A_MAX),
-            c.alpha_max.unwrap_or(DEFAULT_ALPHA_MAX),
-        ],
-    )
+    (c.rate_limiter, [c.a_max, c.alpha_max])
 }
 
 /// χ = 2.3 for c = 0.034 m and 1.3 for c = 0.06 m (E4), interpolated linearly in c.
@@ -253,7 +242,7 @@ mod tests {
 
     fn servo(robot: RobotConfig, rate_limiter: bool) -> Servoed {
         let config = ServoConfig {
-            rate_limiter: Some(rate_limiter),
+            rate_limiter,
             ..Default::default()
         };
         Servoed::new(

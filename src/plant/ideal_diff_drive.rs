@@ -9,8 +9,8 @@ use super::rk4::rk4;
 use super::{
     POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, WheelState, YAW_RATE_BOUND,
 };
-use crate::control::{Command, Measurement};
 use crate::robot::DiffDriveModel;
+use crate::robot::{Command, Measurement};
 use crate::scenario::{DiffDriveConfig, DisturbanceConfig, InitialConfig, TerrainConfig};
 
 /// The ideal differential-drive plant.

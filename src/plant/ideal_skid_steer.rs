@@ -5,8 +5,8 @@
 
 use super::rk4::rk4;
 use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
-use crate::control::{Command, Measurement};
 use crate::robot::SkidSteerModel;
+use crate::robot::{Command, Measurement};
 use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
 
 /// The ideal skid-steering plant.

@@ -15,7 +15,7 @@ pub use ideal_diff_drive::IdealDiffDrive;
 pub use ideal_skid_steer::IdealSkidSteer;
 pub use injection::SkidSlipInjection;
 
-use crate::control::{Command, Measurement};
+use crate::robot::{Command, Measurement};
 use crate::scenario::{PlantKind, RobotConfig, Scenario, TerrainConfig};
 
 /// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F).

@@ -7,6 +7,8 @@ use egui::Color32;
 pub const ORANGE: Color32 = Color32::from_rgb(0xE6, 0x9F, 0x00);
 /// Okabe–Ito sky blue.
 pub const SKY: Color32 = Color32::from_rgb(0x56, 0xB4, 0xE9);
+/// The second robot of a comparison, in the scene and in the plots.
+pub const VARIANT: Color32 = SKY;
 /// Okabe–Ito bluish green: friction forces, estimates.
 pub const GREEN: Color32 = Color32::from_rgb(0x00, 0x9E, 0x73);
 /// Okabe–Ito blue: the reference.

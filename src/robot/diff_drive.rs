@@ -2,7 +2,7 @@
 
 use glam::{DMat2, DVec2};
 
-use crate::scenario::DiffDriveConfig;
+use crate::scenario::{DiffDriveConfig, RobotConfig};
 
 /// Builds a 2×2 matrix from its rows, the way the SPEC writes matrices.
 pub fn mat2_rows(r0: [f64; 2], r1: [f64; 2]) -> DMat2 {
@@ -65,6 +65,27 @@ impl DiffDriveModel {
     /// The nominal model of a scenario's robot (the seed values unless overridden).
     pub fn nominal(robot: &DiffDriveConfig) -> Self {
         Self::new(robot, robot.mc, robot.ic)
+    }
+
+    /// The nominal model of any robot: a skid-steering robot is taken as a diff-drive one with
+    /// its mass and inertia at P0 (d = 0), its half track c and the spin inertia of a side's two
+    /// wheels. (Validation offers the torque-level laws only for the diff-drive robot.)
+    pub fn nominal_of(robot: &RobotConfig) -> Self {
+        match robot {
+            RobotConfig::DiffDrive(r) => Self::nominal(r),
+            RobotConfig::SkidSteer(r) => Self::nominal(&DiffDriveConfig {
+                mc: r.m,
+                mw: 0.0,
+                ic: r.i,
+                iw: 2.0 * r.iw,
+                im: 0.0,
+                r: r.r,
+                b: r.c,
+                d: 0.0,
+                tau_max: r.tau_max,
+                caster_load: 0.0,
+            }),
+        }
     }
 
     /// B⁻¹ (A13).

@@ -5,9 +5,11 @@
 //! scenario fields. Nothing here integrates anything.
 
 mod diff_drive;
+mod io;
 mod outline;
 mod skid_steer;
 
 pub use diff_drive::DiffDriveModel;
+pub use io::{Command, Measurement};
 pub use outline::Outline;
-pub use skid_steer::{SEED_K_F, SkidSteerModel};
+pub use skid_steer::SkidSteerModel;

@@ -19,8 +19,7 @@ pub struct SkidSteerModel {
 }
 
 impl SkidSteerModel {
-    /// Evaluates (B5)–(B7) for a scenario's robot on its terrain; the seed's k_f = 10 s/m applies
-    /// when the terrain leaves k_f unset.
+    /// Evaluates (B5)–(B7) for a scenario's robot on its terrain.
     pub fn new(robot: &SkidSteerConfig, terrain: &TerrainConfig) -> Self {
         let (a, b, m, g) = (robot.a, robot.b, robot.m, terrain.g);
         let rear = m * g * b / (2.0 * (a + b)); // (B7)
@@ -30,7 +29,7 @@ impl SkidSteerModel {
             wheel_x: [-a, b, b, -a],
             mu: robot.mu_wheel.map(|k| k * terrain.mu),
             normal: [rear, front, front, rear],
-            k_f: terrain.k_f.unwrap_or(SEED_K_F),
+            k_f: terrain.k_f,
         }
     }
 
@@ -49,9 +48,6 @@ impl SkidSteerModel {
         (0..4).map(|i| self.mu[i] * self.normal[i]).sum::<f64>() / self.m
     }
 }
-
-/// The seed-001 smoothing gain of tanh(k_f s), 10 s/m [S].
-pub const SEED_K_F: f64 = 10.0;
 
 #[cfg(test)]
 mod tests {

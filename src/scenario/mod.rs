@@ -1,12 +1,14 @@
 //! Scenarios: the TOML schema, `--set` overrides, validation with clear errors, and the
 //! built-in scenario list.
 //!
-//! Loading goes text → TOML tree → overrides → typed [`Scenario`] → validation. Each stage names
-//! the dotted key of anything it rejects.
+//! Loading goes text → TOML tree → overrides → defaults from the parameter table → typed
+//! [`Scenario`] → validation. Each stage names the dotted key of anything it rejects.
 
 mod builtin;
 mod error;
+mod kinds;
 mod overrides;
+pub mod params;
 mod schema;
 mod validate;
 
@@ -14,9 +16,11 @@ use std::path::Path;
 
 pub use builtin::{BUILTIN, builtin_source};
 pub use error::{Problem, ScenarioError};
+pub use kinds::{
+    ControllerInfo, Kinds, PlantUses, ReferenceKind, RobotKind, Signal, controllers_for,
+};
 pub use overrides::Override;
 pub use schema::*;
-pub use validate::controllers_for;
 
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.
 pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
@@ -44,31 +48,46 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioErro
             ),
         ));
     };
-    let mut scenario = parse(&origin, &text, overrides)?;
-    if scenario.name.is_empty() {
-        scenario.name = stem;
-    }
-    Ok(scenario)
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| syntax_error(&origin, &e))?;
+    table
+        .entry("name")
+        .or_insert_with(|| toml::Value::String(stem));
+    parse_table(&origin, table, overrides)
+}
+
+fn syntax_error(origin: &str, e: &toml::de::Error) -> ScenarioError {
+    ScenarioError::single(origin, "", e.to_string().trim_end())
 }
 
 /// Parses scenario text, applies overrides and validates. `origin` names the source in errors.
 pub fn parse(origin: &str, text: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+    let table: toml::Table = text.parse().map_err(|e| syntax_error(origin, &e))?;
+    parse_table(origin, table, overrides)
+}
+
+/// Applies overrides to a scenario's TOML tree, fills the defaults, types and validates it.
+pub fn parse_table(
+    origin: &str,
+    mut source: toml::Table,
+    overrides: &[String],
+) -> Result<Scenario, ScenarioError> {
     let fail = |problems: Vec<Problem>| ScenarioError {
         origin: origin.to_string(),
         problems,
     };
-    let mut table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| fail(vec![Problem::new("", e.to_string().trim_end())]))?;
     let mut overridden = Vec::new();
     for arg in overrides {
         let o = Override::parse(arg).map_err(|p| fail(vec![p]))?;
-        o.apply(&mut table).map_err(|p| fail(vec![p]))?;
+        o.apply(&mut source).map_err(|p| fail(vec![p]))?;
         overridden.push(o.key);
     }
-    let scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
-        .map_err(|e| {
-            let key = typed_key(&table, &e);
+    let mut values = source.clone();
+    params::resolve(&mut values);
+    let mut scenario: Scenario =
+        serde_path_to_error::deserialize(toml::Value::Table(values.clone())).map_err(|e| {
+            let key = typed_key(&values, &e);
             let from_set = overridden.iter().any(|k| key.starts_with(k.as_str()));
             let hint = if from_set { " (from --set)" } else { "" };
             fail(vec![Problem::new(
@@ -76,7 +95,11 @@ pub fn parse(origin: &str, text: &str, overrides: &[String]) -> Result<Scenario,
                 format!("{}{hint}", e.inner().message()),
             )])
         })?;
-    let problems = validate::validate(&scenario);
+    let kinds = Kinds::of(&scenario);
+    let (mut problems, _) = params::check_explicit(&source, kinds);
+    params::check_ranges(&values, kinds, &mut problems);
+    problems.extend(validate::validate(&scenario));
+    scenario.source = source;
     if problems.is_empty() {
         Ok(scenario)
     } else {
@@ -140,67 +163,47 @@ fn probe_error<T: serde::de::DeserializeOwned>(
 }
 
 impl Scenario {
-    /// This scenario as TOML text, as a file would hold it (unset gains stay unset).
+    /// This scenario as a file holds it: every value that runs (the defaults filled in), the
+    /// keys it set explicitly, and none of the defaults that its kinds do not read.
     pub fn to_toml(&self) -> Result<String, ScenarioError> {
-        toml::to_string(self).map_err(|e| {
-            ScenarioError::single(&self.name, "", format!("cannot write as TOML: {e}"))
-        })
+        let fail =
+            |e: String| ScenarioError::single(&self.name, "", format!("cannot write as TOML: {e}"));
+        toml::to_string(&self.saved_table().map_err(fail)?).map_err(|e| fail(e.to_string()))
     }
 
-    /// A copy with `--set` style overrides applied and validated.
+    /// [`Self::to_toml`] as a tree.
+    pub fn saved_table(&self) -> Result<toml::Table, String> {
+        let mut table = toml::Table::try_from(self).map_err(|e| e.to_string())?;
+        let kinds = Kinds::of(self);
+        for p in params::PARAMS.iter().filter(|p| p.belongs(kinds)) {
+            let read = p.applies(kinds) == params::Applies::Used;
+            if !read
+                && params::lookup(&self.source, p.key).is_none()
+                && let Some(toml::Value::Table(section)) = table.get_mut(p.section())
+            {
+                section.remove(p.field());
+            }
+        }
+        Ok(table)
+    }
+
+    /// A copy with `--set` style overrides applied to what this scenario set, then defaults
+    /// filled and validated.
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Scenario, ScenarioError> {
-        parse(&self.name, &self.to_toml()?, overrides)
+        parse_table(&self.name, self.source.clone(), overrides)
+    }
+
+    /// The keys this scenario sets that its controller does not read (kept for a switch of
+    /// `controller.kind`), for a warning.
+    pub fn unused_keys(&self) -> Vec<String> {
+        params::check_explicit(&self.source, Kinds::of(self)).1
     }
 }
 
-impl ControllerConfig {
-    /// Names of the gains that are set but that `self.kind` does not read.
-    pub fn unused_keys(&self) -> Vec<&'static str> {
-        let kinematic = matches!(
-            self.kind,
-            ControllerKind::Geso | ControllerKind::ComputedTorque | ControllerKind::Kanayama
-        );
-        let dynamic = matches!(
-            self.kind,
-            ControllerKind::Geso | ControllerKind::ComputedTorque
-        );
-        let oscillator = self.kind == ControllerKind::Oscillator;
-        let open_loop = self.kind == ControllerKind::OpenLoop;
-        let fields: [(&'static str, bool, bool); 17] = [
-            ("controller.k", self.k.is_some(), kinematic),
-            ("controller.lambda", self.lambda.is_some(), dynamic),
-            (
-                "controller.omega_o",
-                self.omega_o.is_some(),
-                self.kind == ControllerKind::Geso,
-            ),
-            ("controller.k1", self.k1.is_some(), oscillator),
-            ("controller.k2", self.k2.is_some(), oscillator),
-            ("controller.rho", self.rho.is_some(), oscillator),
-            ("controller.eps3", self.eps3.is_some(), oscillator),
-            ("controller.phi0", self.phi0.is_some(), oscillator),
-            ("controller.alpha", self.alpha.is_some(), oscillator),
-            ("controller.eps", self.eps.is_some(), oscillator),
-            ("controller.xi0", self.xi0.is_some(), oscillator),
-            ("controller.gamma", self.gamma.is_some(), oscillator),
-            (
-                "controller.velocity_scaling",
-                self.velocity_scaling.is_some(),
-                oscillator,
-            ),
-            (
-                "controller.time_scaling",
-                self.time_scaling.is_some(),
-                oscillator,
-            ),
-            ("controller.signal", self.signal.is_some(), open_loop),
-            ("controller.value", self.value.is_some(), open_loop),
-            ("controller.schedule", self.schedule.is_some(), open_loop),
-        ];
-        fields
-            .into_iter()
-            .filter(|&(_, set, used)| set && !used)
-            .map(|(key, _, _)| key)
-            .collect()
+impl Default for Scenario {
+    /// Every default of the parameter table: the seed-000 robot on the ideal plant under the GESO.
+    fn default() -> Self {
+        parse("defaults", "", &[])
+            .unwrap_or_else(|e| panic!("the parameter table's defaults do not validate: {e}"))
     }
 }

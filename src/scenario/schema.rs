@@ -1,9 +1,10 @@
 //! The scenario file format: one TOML table per section, every field named as in SPEC.
 //!
-//! Unknown keys are rejected (`deny_unknown_fields`). Every field has the seed papers' value as its
-//! default, so a scenario names only what it changes. Controller gains are optional: their
-//! defaults depend on the controller kind (see [`crate::control`]), and a scenario that switches
-//! `controller.kind` keeps the gains it set.
+//! Unknown keys are rejected (`deny_unknown_fields`). A file names only what it changes: loading
+//! fills every other number from the parameter table ([`super::params`]) before the text is typed,
+//! so these structs hold no defaults of their own and every value in them is the one that runs.
+//! Gains that the chosen controller does not read are kept, so that a switch of
+//! `controller.kind` keeps the gains a scenario set.
 
 use serde::{Deserialize, Serialize};
 
@@ -22,49 +23,34 @@ pub struct Scenario {
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub lesson: String,
     /// Fixed integration step [s].
-    #[serde(default = "default_dt")]
     pub dt: f64,
     /// Simulated time [s].
-    #[serde(default = "default_duration")]
     pub duration: f64,
     /// The robot and its parameters.
-    #[serde(default)]
     pub robot: RobotConfig,
     /// Which plant model integrates the robot.
-    #[serde(default)]
     pub plant: PlantConfig,
     /// Ground friction and gravity.
-    #[serde(default)]
     pub terrain: TerrainConfig,
     /// The trajectory or target pose to follow.
-    #[serde(default)]
     pub reference: ReferenceConfig,
     /// The controller and its gains.
-    #[serde(default)]
     pub controller: ControllerConfig,
     /// Injected skid/slip (A.6) and model error (S1).
-    #[serde(default)]
     pub disturbance: DisturbanceConfig,
     /// Initial state of the robot.
-    #[serde(default)]
     pub initial: InitialConfig,
     /// Velocity servo for kinematic controllers on the torque-driven rapier plant (SPEC E).
-    #[serde(default)]
     pub servo: ServoConfig,
     /// Wheel drive mode: torque-driven, locked (a brake) or spinning at prescribed rates.
-    #[serde(default)]
     pub wheels: WheelsConfig,
     /// Walls and obstacles that collide with the chassis (rapier plant).
     #[serde(default)]
     pub obstacles: Vec<ObstacleConfig>,
-}
-
-fn default_dt() -> f64 {
-    1e-3
-}
-
-fn default_duration() -> f64 {
-    20.0
+    /// What the file and its `--set` overrides wrote, before defaults: what an edit is applied
+    /// to, and what tells a set key from a default.
+    #[serde(skip)]
+    pub(crate) source: toml::Table,
 }
 
 /// The robot: its kind selects the parameter set.
@@ -95,7 +81,7 @@ impl RobotConfig {
 
 /// Parameters of the differential-drive robot, SPEC A.1 (seed values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct DiffDriveConfig {
     /// Platform mass without wheels [kg].
     pub mc: f64,
@@ -119,26 +105,9 @@ pub struct DiffDriveConfig {
     pub caster_load: f64,
 }
 
-impl Default for DiffDriveConfig {
-    fn default() -> Self {
-        Self {
-            mc: 30.0,
-            mw: 1.0,
-            ic: 15.625,
-            iw: 0.005,
-            im: 0.0025,
-            r: 0.15,
-            b: 0.15,
-            d: 0.3,
-            tau_max: 250.0,
-            caster_load: 0.0,
-        }
-    }
-}
-
 /// Parameters of the skid-steering robot, SPEC B.2 and D (seed values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct SkidSteerConfig {
     /// COM to rear axle [m].
     pub a: f64,
@@ -159,22 +128,6 @@ pub struct SkidSteerConfig {
     pub mu_wheel: [f64; 4],
     /// Torque limit per side [N m].
     pub tau_max: f64,
-}
-
-impl Default for SkidSteerConfig {
-    fn default() -> Self {
-        Self {
-            a: 0.039,
-            b: 0.039,
-            c: 0.034,
-            m: 1.0,
-            i: 0.0036,
-            r: 0.0265,
-            iw: 2e-5,
-            mu_wheel: [1.0, 0.8, 0.8, 1.0],
-            tau_max: 0.5,
-        }
-    }
 }
 
 /// Which model integrates the robot.
@@ -209,31 +162,21 @@ impl PlantKind {
 
 /// Ground friction and gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct TerrainConfig {
     /// Friction coefficient of the ground outside every patch.
     pub mu: f64,
     /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
     /// (ideal skid-steer 10, rapier 100).
-    pub k_f: Option<f64>,
+    pub k_f: f64,
     /// Gravity [m/s²].
     pub g: f64,
     /// Patches with their own μ; where patches overlap, the last one listed wins.
+    #[serde(default)]
     pub patches: Vec<PatchConfig>,
     /// Changes of the ground's μ over time, in increasing `t` (for example ice to asphalt).
+    #[serde(default)]
     pub mu_schedule: Vec<MuStep>,
-}
-
-impl Default for TerrainConfig {
-    fn default() -> Self {
-        Self {
-            mu: 1.0,
-            k_f: None,
-            g: 9.81,
-            patches: Vec::new(),
-            mu_schedule: Vec::new(),
-        }
-    }
 }
 
 /// A region of the ground with its own friction coefficient; coordinates in metres.
@@ -323,10 +266,11 @@ pub enum WheelMode {
 }
 
 /// Wheel drive mode on the rapier plant.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WheelsConfig {
     /// Torque-driven, locked or prescribed.
+    #[serde(default)]
     pub mode: WheelMode,
     /// When the mode takes over from torque drive [s].
     pub from: f64,
@@ -335,31 +279,33 @@ pub struct WheelsConfig {
 }
 
 /// Gains of the cascade velocity servo (E1)–(E4). Unset values take the robot's defaults.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ServoConfig {
     /// Apply the rate limiter (E2).
-    pub rate_limiter: Option<bool>,
+    pub rate_limiter: bool,
     /// Acceleration limit of the rate limiter [m/s²] (E2).
-    pub a_max: Option<f64>,
+    pub a_max: f64,
     /// Yaw-acceleration limit of the rate limiter [rad/s²] (E2).
-    pub alpha_max: Option<f64>,
+    pub alpha_max: f64,
     /// Outer loop: proportional gains [on v, on ω] (E3).
-    pub outer_kp: Option<[f64; 2]>,
+    pub outer_kp: [f64; 2],
     /// Outer loop: integral gains [on v, on ω] [1/s] (E3).
-    pub outer_ki: Option<[f64; 2]>,
+    pub outer_ki: [f64; 2],
     /// Outer loop: integrator bounds [m/s, rad/s] (E3).
-    pub outer_limit: Option<[f64; 2]>,
+    pub outer_limit: [f64; 2],
     /// Effective track factor χ (E4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chi: Option<f64>,
     /// Inner wheel-rate loop: proportional gain [N m s/rad] (E4).
-    pub inner_kp: Option<f64>,
+    pub inner_kp: f64,
     /// Inner wheel-rate loop: integral gain [N m/rad] (E4).
-    pub inner_ki: Option<f64>,
+    pub inner_ki: f64,
     /// Inner wheel-rate loop: integrator bound [N m] (E4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inner_limit: Option<f64>,
     /// Diff-drive only: poles Λ of the model-based velocity loop [1/s].
-    pub lambda: Option<[f64; 2]>,
+    pub lambda: [f64; 2],
 }
 
 /// The reference: a trajectory to track, or a pose to stabilise.
@@ -399,7 +345,7 @@ impl ReferenceConfig {
 
 /// Ellipse reference (A20)–(A22).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct EllipseConfig {
     /// Semi-axes [A, B] along world x and y [m].
     pub semi_axes: [f64; 2],
@@ -409,19 +355,9 @@ pub struct EllipseConfig {
     pub center: [f64; 2],
 }
 
-impl Default for EllipseConfig {
-    fn default() -> Self {
-        Self {
-            semi_axes: [10.0, 6.0],
-            rate: 1.0,
-            center: [0.0, 0.0],
-        }
-    }
-}
-
 /// Circle reference, counter-clockwise from angle 0, optionally speeding up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct CircleConfig {
     /// Radius [m].
     pub radius: f64,
@@ -433,20 +369,9 @@ pub struct CircleConfig {
     pub center: [f64; 2],
 }
 
-impl Default for CircleConfig {
-    fn default() -> Self {
-        Self {
-            radius: 5.0,
-            rate: 0.5,
-            ramp: 0.0,
-            center: [0.0, 0.0],
-        }
-    }
-}
-
 /// Straight-line reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct LineConfig {
     /// Start point [m].
     pub start: [f64; 2],
@@ -456,19 +381,9 @@ pub struct LineConfig {
     pub speed: f64,
 }
 
-impl Default for LineConfig {
-    fn default() -> Self {
-        Self {
-            start: [0.0, 0.0],
-            heading: 0.0,
-            speed: 1.0,
-        }
-    }
-}
-
 /// Figure-eight reference (lemniscate of Gerono).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct Figure8Config {
     /// Half width A and height scale B [m].
     pub size: [f64; 2],
@@ -478,19 +393,9 @@ pub struct Figure8Config {
     pub center: [f64; 2],
 }
 
-impl Default for Figure8Config {
-    fn default() -> Self {
-        Self {
-            size: [6.0, 6.0],
-            rate: 0.3,
-            center: [0.0, 0.0],
-        }
-    }
-}
-
 /// Fixed target pose.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointConfig {
     /// Target [x, y, θ] [m, m, rad].
     pub pose: [f64; 3],
@@ -548,50 +453,52 @@ pub struct ScheduleStep {
 
 /// The controller and all gains. Unset gains take the defaults of the chosen kind; gains that the
 /// kind does not use are kept (so that switching kinds keeps them) and reported by `check`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
     /// Which controller runs.
     pub kind: ControllerKind,
     /// Kinematic gains [k1, k2, k3] of (A29).
-    pub k: Option<[f64; 3]>,
+    pub k: [f64; 3],
     /// Velocity-loop poles Λ = diag(λ_v, λ_ω) [1/s] (A36).
-    pub lambda: Option<[f64; 2]>,
+    pub lambda: [f64; 2],
     /// Observer bandwidth ω_o [rad/s] (A34).
-    pub omega_o: Option<f64>,
+    pub omega_o: f64,
     /// Oscillator: decay rate k1 of z* (B25) [1/s].
-    pub k1: Option<f64>,
+    pub k1: f64,
     /// Oscillator: decay rate k2 of z3 (B28) [1/s].
-    pub k2: Option<f64>,
+    pub k2: f64,
     /// Oscillator: disturbance bound ρ [m/s] (B28).
-    pub rho: Option<f64>,
+    pub rho: f64,
     /// Oscillator: Young's-inequality weight ε3 (B28).
-    pub eps3: Option<f64>,
+    pub eps3: f64,
     /// Oscillator: initial amplitudes φ_i0 (B30).
-    pub phi0: Option<[f64; 2]>,
+    pub phi0: [f64; 2],
     /// Oscillator: amplitude decay rates α_i [1/s] (B30).
-    pub alpha: Option<[f64; 2]>,
+    pub alpha: [f64; 2],
     /// Oscillator: final amplitudes ε_i (B30).
-    pub eps: Option<[f64; 2]>,
+    pub eps: [f64; 2],
     /// Oscillator: initial phase vector ξ(0) (B23); normalised to unit length.
-    pub xi0: Option<[f64; 2]>,
+    pub xi0: [f64; 2],
     /// Oscillator: velocity limit Γ on |v_x ω| [m/s²] (B34).
-    pub gamma: Option<f64>,
+    pub gamma: f64,
     /// Oscillator: scale (v_x, ω) so that |v_x ω| ≤ Γ (B35).
-    pub velocity_scaling: Option<bool>,
+    pub velocity_scaling: bool,
     /// Oscillator: run the oscillator in scaled time τ_s (B33), (B36).
-    pub time_scaling: Option<bool>,
+    pub time_scaling: bool,
     /// Open loop: what the output pair means.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub signal: Option<OpenLoopSignal>,
     /// Open loop: constant output pair (used before the first schedule step).
-    pub value: Option<[f64; 2]>,
+    pub value: [f64; 2],
     /// Open loop: piecewise-constant schedule, in increasing `t`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub schedule: Option<Vec<ScheduleStep>>,
 }
 
 /// Injected skid/slip (A23)–(A25) and the S1 model error (SPEC A.6), diff-drive ideal plant only.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct DisturbanceConfig {
     /// Inject the skid μ(t) and slips ζ_r(t), ζ_l(t) of (A24).
     pub enabled: bool,
@@ -615,26 +522,9 @@ pub struct DisturbanceConfig {
     pub true_beta: f64,
 }
 
-impl Default for DisturbanceConfig {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            window: 3.0,
-            skid_amplitude: 0.3,
-            skid_frequency: 2.5,
-            slip_amplitude: [1.0, 0.8],
-            slip_frequency: [2.0, 3.0],
-            model_error: false,
-            true_mc: 36.0,
-            true_ic: 18.75,
-            true_beta: 0.3,
-        }
-    }
-}
-
 /// Initial state.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InitialConfig {
     /// Pose [x, y, θ] of the reference point [m, m, rad].
     pub pose: [f64; 3],
@@ -642,4 +532,32 @@ pub struct InitialConfig {
     pub v: f64,
     /// Yaw rate [rad/s].
     pub omega: f64,
+}
+
+/// Implements `Default` from the parameter table: the defaults of a section for the kinds that
+/// `text` names.
+macro_rules! defaults_from_table {
+    ($($ty:ty => $text:literal, $section:literal;)*) => {$(
+        impl Default for $ty {
+            fn default() -> Self {
+                super::params::section_default($text, $section)
+            }
+        }
+    )*};
+}
+
+defaults_from_table! {
+    DiffDriveConfig => "", "robot";
+    SkidSteerConfig => "robot.kind = 'skid_steer'", "robot";
+    TerrainConfig => "plant.kind = 'rapier'", "terrain";
+    WheelsConfig => "", "wheels";
+    ServoConfig => "", "servo";
+    EllipseConfig => "", "reference";
+    CircleConfig => "reference.kind = 'circle'", "reference";
+    LineConfig => "reference.kind = 'line'", "reference";
+    Figure8Config => "reference.kind = 'figure8'", "reference";
+    PointConfig => "reference.kind = 'point'", "reference";
+    ControllerConfig => "", "controller";
+    DisturbanceConfig => "", "disturbance";
+    InitialConfig => "", "initial";
 }

@@ -3,11 +3,17 @@
 
 mod archive;
 mod history;
+mod record;
+mod run_log;
+mod session;
 mod summary;
 mod telemetry;
 mod view;
 
 pub use history::{History, RECENT_ROWS, Series, decimate};
+pub use record::{RecordedEdit, SessionRecord};
+pub use run_log::RunLog;
+pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
 pub use summary::Summary;
 pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};

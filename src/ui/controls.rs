@@ -6,46 +6,9 @@ use std::ops::RangeInclusive;
 use egui::Ui;
 
 use super::{PaintTool, UiState};
-use crate::app::Session;
-use crate::control::{DEFAULT_LAMBDA, DEFAULT_OMEGA_O, KanayamaGains, OscillatorGains};
-use crate::plant::rapier::DEFAULT_K_F;
-use crate::robot::SEED_K_F;
-use crate::scenario::{
-    BUILTIN, ControllerKind, PatchConfig, PlantKind, RobotConfig, controllers_for,
-};
-
-/// One oscillator gain's slider: key, value, range, unit, tooltip, logarithmic.
-struct Gain {
-    key: &'static str,
-    value: f64,
-    range: RangeInclusive<f64>,
-    unit: &'static str,
-    tip: &'static str,
-    log: bool,
-}
-
-impl Gain {
-    fn new(
-        key: &'static str,
-        value: f64,
-        range: RangeInclusive<f64>,
-        unit: &'static str,
-        tip: &'static str,
-    ) -> Self {
-        Self {
-            key,
-            value,
-            range,
-            unit,
-            tip,
-            log: false,
-        }
-    }
-
-    fn log(self) -> Self {
-        Self { log: true, ..self }
-    }
-}
+use crate::scenario::params::{self, Applies, MU, Param, Value};
+use crate::scenario::{BUILTIN, Kinds, PatchConfig, Scenario, controllers_for};
+use crate::sim::Session;
 
 /// A labelled slider with unit and tooltip; returns the new value when the user changed it.
 fn slider(
@@ -58,16 +21,92 @@ fn slider(
     log: bool,
 ) -> Option<f64> {
     let mut v = value;
+    let suffix = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
     let response = ui
         .add(
             egui::Slider::new(&mut v, range)
                 .text(label)
-                .suffix(unit)
+                .suffix(suffix)
                 .logarithmic(log)
                 .clamping(egui::SliderClamping::Always),
         )
         .on_hover_text(tip);
     (response.changed() && v.is_finite() && v != value).then_some(v)
+}
+
+/// The rows of `section` that the window offers for `s`: live, read by its kinds, and with a
+/// slider or a switch.
+pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
+    let kinds = Kinds::of(s);
+    params::PARAMS
+        .iter()
+        .filter(|p| p.section() == section && p.live && p.belongs(kinds))
+        .filter(|p| p.applies(kinds) == Applies::Used)
+        .filter(|p| p.slider.is_some() || matches!(p.default_for(kinds), Value::Flag(_)))
+        .collect()
+}
+
+/// The sliders and switches of one section, generated from the parameter table; each change
+/// becomes a `key=value` edit.
+fn table_controls(ui: &mut Ui, s: &Scenario, section: &str, edits: &mut Vec<String>) {
+    let Ok(values) = toml::Table::try_from(s) else {
+        return;
+    };
+    let kinds = Kinds::of(s);
+    for p in control_rows(s, section) {
+        let tip = p.tooltip(kinds);
+        // A unit that differs by element or by mode ("N m or m/s") stays in the tooltip.
+        let unit = if p.unit.contains(',') || p.unit.contains(" or ") {
+            ""
+        } else {
+            p.unit
+        };
+        match (params::lookup(&values, p.key), p.slider) {
+            (Some(toml::Value::Boolean(on)), _) => {
+                let mut on = *on;
+                if ui
+                    .checkbox(&mut on, p.labels[0])
+                    .on_hover_text(tip)
+                    .changed()
+                {
+                    edits.push(format!("{}={on}", p.key));
+                }
+            }
+            (Some(toml::Value::Float(v)), Some(range)) => {
+                if let Some(new) = slider(
+                    ui,
+                    p.labels[0],
+                    *v,
+                    range.lo..=range.hi,
+                    unit,
+                    &tip,
+                    range.log,
+                ) {
+                    edits.push(format!("{}={new}", p.key));
+                }
+            }
+            (Some(toml::Value::Array(items)), Some(range)) => {
+                let mut values: Vec<f64> = items.iter().filter_map(toml::Value::as_float).collect();
+                let mut changed = false;
+                for (v, label) in values.iter_mut().zip(p.labels) {
+                    if let Some(new) =
+                        slider(ui, label, *v, range.lo..=range.hi, unit, &tip, range.log)
+                    {
+                        *v = new;
+                        changed = true;
+                    }
+                }
+                if changed {
+                    edits.push(format!("{}={}", p.key, list(&values)));
+                }
+            }
+            _ => {}
+        }
+    }
 }
 
 fn list(values: &[f64]) -> String {
@@ -94,7 +133,7 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         ui.separator();
         terrain_section(ui, state, session);
         ui.separator();
-        view_section(ui, state, session);
+        view_section(ui, state);
     });
 }
 
@@ -202,11 +241,11 @@ pub fn export_csv(session: &Session, path: &str) -> String {
 fn controller_section(ui: &mut Ui, session: &mut Session) {
     ui.heading("Controller");
     let s = session.scenario.clone();
-    let kinds = controllers_for(&s.robot, s.plant.kind);
+    let kinds = controllers_for(s.robot.kind(), s.plant.kind);
     egui::ComboBox::from_id_salt("controller kind")
         .selected_text(s.controller.kind.name())
         .show_ui(ui, |ui| {
-            for &kind in kinds {
+            for kind in kinds {
                 if ui
                     .selectable_label(kind == s.controller.kind, kind.name())
                     .clicked()
@@ -215,212 +254,17 @@ fn controller_section(ui: &mut Ui, session: &mut Session) {
                 }
             }
         });
-    let c = &s.controller;
     let mut edits = Vec::new();
-    match c.kind {
-        ControllerKind::Geso | ControllerKind::ComputedTorque | ControllerKind::Kanayama => {
-            let mut k = KanayamaGains::from_config(c).0;
-            let tips = [
-                "(A29): v_c = v_r cos e3 + k1 e1",
-                "(A29): lateral gain",
-                "(A29): heading gain",
-            ];
-            let ranges = [0.0..=20.0, 0.0..=200.0, 0.0..=50.0];
-            let mut changed = false;
-            for i in 0..3 {
-                if let Some(v) = slider(
-                    ui,
-                    &format!("k{}", i + 1),
-                    k[i],
-                    ranges[i].clone(),
-                    "",
-                    tips[i],
-                    false,
-                ) {
-                    k[i] = v;
-                    changed = true;
-                }
-            }
-            if changed {
-                edits.push(format!("controller.k={}", list(&k)));
-            }
-        }
-        _ => {}
-    }
-    if matches!(
-        c.kind,
-        ControllerKind::Geso | ControllerKind::ComputedTorque
-    ) {
-        let mut lambda = c.lambda.unwrap_or(DEFAULT_LAMBDA);
-        let mut changed = false;
-        for (i, name) in ["λ_v", "λ_ω"].iter().enumerate() {
-            if let Some(v) = slider(
-                ui,
-                name,
-                lambda[i],
-                0.5..=200.0,
-                " 1/s",
-                "(A36): velocity-loop pole",
-                true,
-            ) {
-                lambda[i] = v;
-                changed = true;
-            }
-        }
-        if changed {
-            edits.push(format!("controller.lambda={}", list(&lambda)));
-        }
-    }
-    if c.kind == ControllerKind::Geso {
-        let limit = (1.0 / s.dt).min(1000.0);
-        let w = c.omega_o.unwrap_or(DEFAULT_OMEGA_O);
-        if let Some(v) = slider(
-            ui,
-            "ω_o",
-            w,
-            1.0..=limit,
-            " rad/s",
-            "(A34): observer bandwidth; ω_o·dt ≤ 1",
-            true,
-        ) {
-            edits.push(format!("controller.omega_o={v}"));
-        }
-    }
-    if c.kind == ControllerKind::Oscillator {
-        let g = OscillatorGains::from_config(c);
-        let rows = [
-            Gain::new("k1", g.k1, 0.1..=20.0, " 1/s", "(B25): decay of z*"),
-            Gain::new("k2", g.k2, 0.1..=20.0, " 1/s", "(B28): decay of z3"),
-            Gain::new(
-                "rho",
-                g.rho,
-                0.0..=5.0,
-                " m/s",
-                "(B28): disturbance bound ρ",
-            ),
-            Gain::new("eps3", g.eps3, 0.001..=5.0, "", "(B28): ε3").log(),
-            Gain::new(
-                "gamma",
-                g.gamma,
-                0.5..=100.0,
-                " m/s²",
-                "(B34): limit Γ on |v_x ω|",
-            )
-            .log(),
-        ];
-        for gain in rows {
-            if let Some(v) = slider(
-                ui, gain.key, gain.value, gain.range, gain.unit, gain.tip, gain.log,
-            ) {
-                edits.push(format!("controller.{}={v}", gain.key));
-            }
-        }
-        let pairs = [
-            (
-                "phi0",
-                "φ0",
-                g.phi0,
-                0.0..=5.0,
-                "(B30): initial oscillator amplitudes",
-            ),
-            (
-                "alpha",
-                "α",
-                g.alpha,
-                0.0..=5.0,
-                "(B30): amplitude decay rates [1/s]",
-            ),
-            ("eps", "ε", g.eps, 0.001..=1.0, "(B30): final amplitudes"),
-        ];
-        for (key, symbol, mut value, range, tip) in pairs {
-            let mut changed = false;
-            for (i, v) in value.iter_mut().enumerate() {
-                let label = format!("{symbol}{}", i + 1);
-                if let Some(new) = slider(ui, &label, *v, range.clone(), "", tip, false) {
-                    *v = new;
-                    changed = true;
-                }
-            }
-            if changed {
-                edits.push(format!("controller.{key}={}", list(&value)));
-            }
-        }
-        let mut vs = g.velocity_scaling;
-        if ui.checkbox(&mut vs, "velocity scaling (B35)").changed() {
-            edits.push(format!("controller.velocity_scaling={vs}"));
-        }
-        let mut ts = g.time_scaling;
-        if ui.checkbox(&mut ts, "time scaling (B36)").changed() {
-            edits.push(format!("controller.time_scaling={ts}"));
-        }
-    }
-    if c.kind == ControllerKind::OpenLoop {
-        let mut value = c.value.unwrap_or([0.0, 0.0]);
-        let mut changed = false;
-        for (i, name) in ["right / v", "left / ω"].iter().enumerate() {
-            if let Some(v) = slider(
-                ui,
-                name,
-                value[i],
-                -250.0..=250.0,
-                "",
-                "open-loop output: torque [N m] or velocity",
-                false,
-            ) {
-                value[i] = v;
-                changed = true;
-            }
-        }
-        if changed {
-            edits.push(format!("controller.value={}", list(&value)));
-        }
-    }
-    if s.plant.kind == PlantKind::Rapier
-        && matches!(
-            c.kind,
-            ControllerKind::Oscillator | ControllerKind::Kanayama | ControllerKind::OpenLoop
-        )
-    {
-        servo_section(ui, &s.servo, &mut edits);
+    table_controls(ui, &s, "controller", &mut edits);
+    if !control_rows(&s, "servo").is_empty() {
+        ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
+        table_controls(ui, &s, "servo", &mut edits);
     }
     for edit in edits {
         session.edit(edit);
     }
     if let Some(error) = &session.edit_error {
         ui.colored_label(crate::render::palette::VERMILLION, error);
-    }
-}
-
-/// The velocity servo's rate limiter (SPEC E), for velocity-level controllers on the rapier plant.
-fn servo_section(ui: &mut Ui, servo: &crate::scenario::ServoConfig, edits: &mut Vec<String>) {
-    ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
-    let mut limiter = servo.rate_limiter.unwrap_or(true);
-    if ui.checkbox(&mut limiter, "rate limiter (E2)").changed() {
-        edits.push(format!("servo.rate_limiter={limiter}"));
-    }
-    let a = servo.a_max.unwrap_or(crate::control::DEFAULT_A_MAX);
-    if let Some(v) = slider(
-        ui,
-        "a_max",
-        a,
-        0.1..=50.0,
-        " m/s²",
-        "(E2): acceleration limit",
-        true,
-    ) {
-        edits.push(format!("servo.a_max={v}"));
-    }
-    let alpha = servo.alpha_max.unwrap_or(crate::control::DEFAULT_ALPHA_MAX);
-    if let Some(v) = slider(
-        ui,
-        "α_max",
-        alpha,
-        1.0..=500.0,
-        " rad/s²",
-        "(E2): yaw-acceleration limit",
-        true,
-    ) {
-        edits.push(format!("servo.alpha_max={v}"));
     }
 }
 
@@ -453,7 +297,10 @@ fn compare_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         }
     });
     if let Some(v) = session.variant() {
-        ui.colored_label(crate::app::VARIANT_COLOR, format!("variant: {}", v.label()));
+        ui.colored_label(
+            crate::render::palette::VARIANT,
+            format!("variant: {}", v.label()),
+        );
         if let Some(why) = &v.diverged {
             ui.colored_label(crate::render::palette::VERMILLION, format!("variant {why}"));
         }
@@ -462,34 +309,21 @@ fn compare_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
 
 fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     ui.heading("Terrain");
-    let t = session.scenario.terrain.clone();
-    if let Some(v) = slider(
-        ui,
-        "μ ground",
-        t.mu,
-        0.0..=2.0,
-        "",
-        "friction coefficient outside the patches",
-        false,
-    ) {
-        session.edit(format!("terrain.mu={v}"));
+    let s = session.scenario.clone();
+    let uses = Kinds::of(&s).plant_uses();
+    if !uses.friction {
+        ui.label("this plant has no ground friction model (SPEC A.4)");
+        return;
     }
-    let default_k_f = match (&session.scenario.plant.kind, &session.scenario.robot) {
-        (PlantKind::Rapier, _) => DEFAULT_K_F,
-        (PlantKind::Ideal, RobotConfig::SkidSteer(_)) => SEED_K_F,
-        (PlantKind::Ideal, RobotConfig::DiffDrive(_)) => DEFAULT_K_F,
-    };
-    if let Some(v) = slider(
-        ui,
-        "k_f",
-        t.k_f.unwrap_or(default_k_f),
-        1.0..=1000.0,
-        " s/m",
-        "(D4): smoothing of tanh(k_f s)",
-        true,
-    ) {
-        session.edit(format!("terrain.k_f={v}"));
+    let mut edits = Vec::new();
+    table_controls(ui, &s, "terrain", &mut edits);
+    for edit in edits {
+        session.edit(edit);
     }
+    if !uses.patches {
+        return;
+    }
+    let t = &s.terrain;
     let mut patches = t.patches.clone();
     let mut changed = false;
     let mut remove = None;
@@ -506,7 +340,10 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
                 *mu,
                 0.0..=2.0,
                 "",
-                "friction inside this patch",
+                &format!(
+                    "friction coefficient inside this patch; allowed {}",
+                    MU.describe("")
+                ),
                 false,
             ) {
                 *mu = v;
@@ -538,18 +375,15 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         ui.add(egui::Slider::new(&mut state.paint_mu, 0.0..=2.0).text("μ of new patch"));
         ui.label(egui::RichText::new("drag in the scene to paint").small());
     }
-    if session.scenario.plant.kind == PlantKind::Ideal && !t.patches.is_empty() {
-        ui.label("patches act on the rapier plant only");
-    }
 }
 
-fn view_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
+fn view_section(ui: &mut Ui, state: &mut UiState) {
     ui.heading("View");
     ui.checkbox(&mut state.layers.trail, "trail");
     ui.checkbox(&mut state.layers.icr, "ICR");
     ui.checkbox(&mut state.layers.forces, "friction forces");
     ui.horizontal(|ui| {
-        ui.checkbox(&mut session.follow, "follow (F)");
+        ui.checkbox(&mut state.camera.follow, "follow (F)");
         if ui.button("fit").clicked() {
             state.fit_request = true;
         }

@@ -1,23 +1,24 @@
 //! The egui overlay: top bar, controls, stacked plots, the scene's legends and the help.
 //! [`draw`] builds one frame of it over a [`Session`] and reports where the scene is.
 
+mod camera;
 mod controls;
-mod overlay;
+mod hud;
 mod plots;
 mod top_bar;
 
-pub use controls::{export_csv, patches_edit, save_scenario, save_session};
+pub use camera::SceneCamera;
+pub use controls::{control_rows, export_csv, patches_edit, save_scenario, save_session};
 pub use plots::PlotKind;
 
 use egui::{Key, Rect, Sense};
 use glam::DVec2;
 
-use crate::app::Session;
 use crate::render::Viewport;
 use crate::render::palette;
 use crate::render::scene::Layers;
 use crate::scenario::{PatchConfig, PlantKind, RobotConfig, Scenario};
-use crate::sim::Summary;
+use crate::sim::{Session, Summary};
 
 /// Which patch shape a drag in the scene paints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,6 +70,8 @@ pub struct UiState {
     pub fit_request: bool,
     /// UI scale for projectors.
     pub ui_scale: f32,
+    /// The camera over the scene.
+    pub camera: SceneCamera,
     /// What the comparison's second robot changes, `key=value[; key=value]`.
     pub compare: String,
 }
@@ -95,6 +98,7 @@ impl UiState {
             load_request: None,
             fit_request: true,
             ui_scale: 1.0,
+            camera: SceneCamera::default(),
             compare: "controller.kind=computed_torque".to_string(),
         }
     }
@@ -144,7 +148,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
         .show(ui, |ui| {
             let rect = ui.max_rect();
             scene_input(ui, rect, state, session);
-            overlay::show(ui, rect, session);
+            hud::show(ui, rect, session, &state.camera.camera);
             if let Some(message) = &state.message {
                 ui.painter().text(
                     rect.left_top() + egui::vec2(12.0, 10.0),
@@ -157,7 +161,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
             rect
         })
         .inner;
-    overlay::help(&ctx, &mut state.help);
+    hud::help(&ctx, &mut state.help);
     viewport_of(rect, ctx.pixels_per_point())
 }
 
@@ -187,7 +191,7 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
             session.reset();
         }
         if i.key_pressed(Key::F) {
-            session.follow = !session.follow;
+            state.camera.follow = !state.camera.follow;
         }
         if i.key_pressed(Key::H) {
             state.panels = !state.panels;
@@ -254,7 +258,7 @@ fn comparison_table(ui: &mut egui::Ui, base: &Summary, other: &Summary, label: &
     egui::Grid::new("comparison").striped(true).show(ui, |ui| {
         ui.label("");
         ui.colored_label(palette::ORANGE, "scenario");
-        ui.colored_label(crate::app::VARIANT_COLOR, label);
+        ui.colored_label(palette::VARIANT, label);
         ui.end_row();
         let rows: [(&str, Metric); 4] = [
             ("RMS error [m]", |s| {
@@ -292,17 +296,18 @@ fn scene_input(ui: &mut egui::Ui, rect: Rect, state: &mut UiState, session: &mut
             && let Some(cursor) = response.hover_pos()
         {
             let factor = (f64::from(scroll) * 0.002).exp();
-            session.camera.zoom_about(factor, to_px(cursor), &view);
+            state.camera.camera.zoom_about(factor, to_px(cursor), &view);
         }
     }
     match state.paint {
         PaintTool::None => {
             if response.dragged() {
                 let d = response.drag_delta();
-                session
+                state
+                    .camera
                     .camera
                     .pan(DVec2::new(f64::from(d.x), f64::from(d.y)) * ppp);
-                session.follow = false;
+                state.camera.follow = false;
             }
         }
         tool => paint(&response, tool, state, session, &view, to_px),
@@ -317,7 +322,7 @@ fn paint(
     view: &Viewport,
     to_px: impl Fn(egui::Pos2) -> DVec2,
 ) {
-    let world = |p: egui::Pos2| session.camera.to_world(to_px(p), view);
+    let world = |p: egui::Pos2| state.camera.camera.to_world(to_px(p), view);
     if response.drag_started()
         && let Some(p) = response.interact_pointer_pos()
     {

@@ -120,7 +120,7 @@ fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
         }
         (PlotKind::Gamma, robot) => {
             if s.controller.kind == ControllerKind::Oscillator {
-                plot.hline(limit("Γ", s.controller.gamma.unwrap_or(8.0)));
+                plot.hline(limit("Γ", s.controller.gamma));
             }
             if let RobotConfig::SkidSteer(r) = robot {
                 let model = crate::robot::SkidSteerModel::new(r, &s.terrain);

@@ -2,8 +2,8 @@
 
 use egui::{RichText, Ui};
 
-use crate::app::{SPEED_FACTORS, Session, Speed, Status};
 use crate::render::palette;
+use crate::sim::{SPEED_FACTORS, Session, Speed, Status};
 
 /// Draws the bar.
 pub fn show(ui: &mut Ui, session: &mut Session) {

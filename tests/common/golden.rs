@@ -2,7 +2,8 @@
 //! lavapipe (WGPU_BACKEND=vulkan, as `.ci/run` pins it), compared with egui_kittest.
 
 use egui_kittest::SnapshotOptions;
-use skidpad::app::{Session, Shooter};
+use skidpad::app::Shooter;
+use skidpad::sim::Session;
 
 /// Size of every golden frame.
 pub const SIZE: [u32; 2] = [1280, 720];

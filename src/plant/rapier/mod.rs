@@ -15,14 +15,12 @@ use rapier2d::prelude::{
 
 use super::terrain::Terrain;
 use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
-use crate::control::{Command, Measurement};
 use crate::robot::DiffDriveModel;
+use crate::robot::{Command, Measurement};
 use crate::scenario::{
     ObstacleConfig, RobotConfig, Scenario, TerrainConfig, WheelMode, WheelsConfig,
 };
 
-/// Default smoothing gain of the friction law on this plant, k_f = 100 s/m [C] (D4).
-pub const DEFAULT_K_F: f64 = 100.0;
 /// Wheel spin rates beyond this count as diverged [rad/s].
 pub const SPIN_BOUND: f64 = 1e6;
 
@@ -128,7 +126,7 @@ impl RapierPlant {
         Self {
             world,
             body,
-            k_f: s.terrain.k_f.unwrap_or(DEFAULT_K_F),
+            k_f: s.terrain.k_f,
             terrain: Terrain::new(&s.terrain),
             dt: s.dt,
             wheels_mode: s.wheels.clone(),
@@ -335,7 +333,7 @@ impl Plant for RapierPlant {
 
     fn set_terrain(&mut self, terrain: &TerrainConfig) {
         self.terrain = Terrain::new(terrain);
-        self.k_f = terrain.k_f.unwrap_or(DEFAULT_K_F);
+        self.k_f = terrain.k_f;
     }
 
     fn wheels(&self) -> Vec<WheelState> {

@@ -2,18 +2,18 @@
 
 use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui, pos2, vec2};
 
-use crate::app::Session;
-use crate::render::palette;
 use crate::render::scene::grid_spacing;
+use crate::render::{Camera, palette};
+use crate::sim::Session;
 
 /// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
-pub fn show(ui: &Ui, rect: Rect, session: &Session) {
+pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point() as f64;
     let font = FontId::proportional(13.0);
     // Scale bar: one grid spacing, bottom left.
-    let metres = grid_spacing(session.camera.scale);
-    let length = (metres * session.camera.scale / ppp) as f32;
+    let metres = grid_spacing(camera.scale);
+    let length = (metres * camera.scale / ppp) as f32;
     let start = pos2(rect.left() + 20.0, rect.bottom() - 24.0);
     let end = start + vec2(length, 0.0);
     let stroke = Stroke::new(3.0, palette::INK);
@@ -83,14 +83,17 @@ pub fn show(ui: &Ui, rect: Rect, session: &Session) {
         ];
         let view = session.view();
         let terrain = crate::plant::terrain::Terrain::new(&session.scenario.terrain);
+        let friction = crate::scenario::Kinds::of(&session.scenario)
+            .plant_uses()
+            .friction;
         for (i, w) in view.robot.wheels.iter().enumerate() {
             let p = view.robot.to_world(w.position);
-            lines.push(format!(
-                "wheel {}: μ {:.2}  ζ {:+.2} rad/s",
-                i + 1,
-                terrain.mu_at(p, row.t),
-                w.slip
-            ));
+            let mu = if friction {
+                format!("μ {:.2}  ", terrain.mu_at(p, row.t))
+            } else {
+                String::new()
+            };
+            lines.push(format!("wheel {}: {mu}ζ {:+.2} rad/s", i + 1, w.slip));
         }
         let text = lines.join("\n");
         let galley = painter.layout_no_wrap(text, FontId::monospace(12.0), palette::INK);

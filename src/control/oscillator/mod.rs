@@ -3,11 +3,14 @@
 
 use glam::DVec2;
 
-use super::dixon::{cross_j, transform};
+mod dixon;
+
+use dixon::{cross_j, transform};
+
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::scenario::{ControllerConfig, Scenario};
 
-/// Gains of the oscillator stabiliser; defaults from SPEC B.8.
+/// Gains of the oscillator stabiliser (defaults from SPEC B.8, in the parameter table).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OscillatorGains {
     /// Decay rate of z* (B25) [1/s].
@@ -34,42 +37,23 @@ pub struct OscillatorGains {
     pub time_scaling: bool,
 }
 
-impl Default for OscillatorGains {
-    fn default() -> Self {
-        Self {
-            k1: 4.0,
-            k2: 4.0,
-            rho: 0.5,
-            eps3: 0.05,
-            phi0: [1.0, 1.0],
-            alpha: [0.5, 0.5],
-            eps: [0.02, 0.02],
-            xi0: [1.0, 0.0],
-            gamma: 8.0,
-            velocity_scaling: true,
-            time_scaling: true,
-        }
-    }
-}
-
 impl OscillatorGains {
-    /// The gains a scenario sets, with B.8's defaults for the rest; ξ(0) is normalised.
+    /// The gains of a scenario (B.8's by default); ξ(0) is normalised.
     pub fn from_config(c: &ControllerConfig) -> Self {
-        let d = Self::default();
-        let [a, b] = c.xi0.unwrap_or(d.xi0);
+        let [a, b] = c.xi0;
         let norm = a.hypot(b);
         Self {
-            k1: c.k1.unwrap_or(d.k1),
-            k2: c.k2.unwrap_or(d.k2),
-            rho: c.rho.unwrap_or(d.rho),
-            eps3: c.eps3.unwrap_or(d.eps3),
-            phi0: c.phi0.unwrap_or(d.phi0),
-            alpha: c.alpha.unwrap_or(d.alpha),
-            eps: c.eps.unwrap_or(d.eps),
+            k1: c.k1,
+            k2: c.k2,
+            rho: c.rho,
+            eps3: c.eps3,
+            phi0: c.phi0,
+            alpha: c.alpha,
+            eps: c.eps,
             xi0: [a / norm, b / norm],
-            gamma: c.gamma.unwrap_or(d.gamma),
-            velocity_scaling: c.velocity_scaling.unwrap_or(d.velocity_scaling),
-            time_scaling: c.time_scaling.unwrap_or(d.time_scaling),
+            gamma: c.gamma,
+            velocity_scaling: c.velocity_scaling,
+            time_scaling: c.time_scaling,
         }
     }
 }
@@ -165,7 +149,7 @@ mod tests {
     fn scaling_caps_the_velocity_product_at_gamma() {
         let mut osc = Oscillator::new(OscillatorGains {
             gamma: 0.5,
-            ..Default::default()
+            ..OscillatorGains::from_config(&ControllerConfig::default())
         });
         let m = Measurement {
             pose: [0.0, 1.0, 0.0],
@@ -181,7 +165,7 @@ mod tests {
     #[test]
     fn at_the_target_with_settled_oscillator_the_command_is_small() {
         // With x = 0 and τ_s large, Φ → ε: the robot only dithers at amplitude ε.
-        let mut osc = Oscillator::new(OscillatorGains::default());
+        let mut osc = Oscillator::new(OscillatorGains::from_config(&ControllerConfig::default()));
         osc.tau_s = 100.0;
         let out = osc.control(&Measurement::default(), &ReferenceSample::default(), 1e-3);
         let Command::Velocity([v, w]) = out.command else {

@@ -2,12 +2,12 @@
 //! system (SPEC B.4–B.5).
 
 /// a*ᵀ J b* with J = [[0, −1], [1, 0]] (B14): a2 b1 − a1 b2.
-pub fn cross_j(a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(super) fn cross_j(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[1] * b[0] - a[0] * b[1]
 }
 
 /// x = P(q̃, θ) q̃ (B12): x1 = θ̃, x2 = x̃ cos θ + ỹ sin θ, x3 = −x1 x2 + 2(x̃ sin θ − ỹ cos θ).
-pub fn transform(q_tilde: [f64; 3], theta: f64) -> [f64; 3] {
+pub(super) fn transform(q_tilde: [f64; 3], theta: f64) -> [f64; 3] {
     let [xt, yt, tht] = q_tilde;
     let (s, c) = theta.sin_cos();
     let x1 = tht;
@@ -16,31 +16,32 @@ pub fn transform(q_tilde: [f64; 3], theta: f64) -> [f64; 3] {
     [x1, x2, -x1 * x2 + 2.0 * s_]
 }
 
-/// The inverse of (B12), given the robot heading θ (B13).
-pub fn inverse(x: [f64; 3], theta: f64) -> [f64; 3] {
-    let [x1, x2, x3] = x;
-    let (s, c) = theta.sin_cos();
-    let s_ = (x3 + x1 * x2) / 2.0;
-    [x2 * c + s_ * s, x2 * s - s_ * c, x1]
-}
-
-/// The group operation a ∘ b (B18).
-pub fn compose(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[0] + b[0],
-        a[1] + b[1],
-        a[2] + b[2] + cross_j([a[0], a[1]], [b[0], b[1]]),
-    ]
-}
-
-/// The group inverse a⁻¹ = −a (B18).
-pub fn group_inverse(a: [f64; 3]) -> [f64; 3] {
-    a.map(|v| -v)
-}
-
 #[cfg(test)]
 mod tests {
+    //! The inverse and the group law are not needed to run the controller; they check it.
     use super::*;
+
+    /// The inverse of (B12), given the robot heading θ (B13).
+    pub fn inverse(x: [f64; 3], theta: f64) -> [f64; 3] {
+        let [x1, x2, x3] = x;
+        let (s, c) = theta.sin_cos();
+        let s_ = (x3 + x1 * x2) / 2.0;
+        [x2 * c + s_ * s, x2 * s - s_ * c, x1]
+    }
+
+    /// The group operation a ∘ b (B18).
+    pub fn compose(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [
+            a[0] + b[0],
+            a[1] + b[1],
+            a[2] + b[2] + cross_j([a[0], a[1]], [b[0], b[1]]),
+        ]
+    }
+
+    /// The group inverse a⁻¹ = −a (B18).
+    pub fn group_inverse(a: [f64; 3]) -> [f64; 3] {
+        a.map(|v| -v)
+    }
 
     const SAMPLES: [[f64; 3]; 4] = [
         [0.0, 1.0, 0.0],

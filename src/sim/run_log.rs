@@ -1,21 +1,21 @@
-//! What a session keeps of one simulated robot: its telemetry history, trail and summary.
+//! What a session keeps of one simulated robot's run: its telemetry history, trail and summary.
 
+use super::{History, Row, SceneView, Sim, Summary};
 use crate::scenario::Scenario;
-use crate::sim::{History, Row, SceneView, Sim, Summary};
 
 /// Simulated time between trail points [s].
 const TRAIL_SPACING: f64 = 0.01;
 
 /// History, trail and running metrics of one robot.
 #[derive(Debug, Clone)]
-pub struct Track {
+pub struct RunLog {
     history: History,
     trail: Vec<[f64; 2]>,
     summary: Summary,
 }
 
-impl Track {
-    /// An empty track for a scenario's robot (its torque limit counts as saturation).
+impl RunLog {
+    /// An empty log for a scenario's robot (its torque limit counts as saturation).
     pub fn new(scenario: &Scenario) -> Self {
         Self {
             history: History::new(),
@@ -52,7 +52,7 @@ impl Track {
         &self.summary
     }
 
-    /// What the scene shows of `sim`, whose rows this track keeps (the ICR of its last row).
+    /// What the scene shows of `sim`, whose rows this log keeps (the ICR of its last row).
     pub fn view(&self, sim: &Sim) -> SceneView {
         sim.view(self.history.last().and_then(|r| r.icr))
     }

@@ -1,14 +1,13 @@
 //! A running session, independent of any window: the scenario with its edits, the simulation,
-//! its history, playback and the camera. The window and `skidpad shot` both drive one.
+//! its history, playback pacing, the timeline (seek and replay) and the side-by-side variant.
+//! The window, `skidpad shot` and `skidpad replay` all drive one.
 
 use std::time::Instant;
 
-use glam::DVec2;
-
-use super::track::Track;
-use crate::render::{Camera, Viewport};
-use crate::scenario::{ObstacleConfig, PatchConfig, ReferenceConfig, Scenario, ScenarioError};
-use crate::sim::{EditEffect, History, ReferenceView, SceneView, Sim, Summary};
+use super::record::{RecordedEdit, SessionRecord};
+use super::run_log::RunLog;
+use super::{EditEffect, History, SceneView, Sim, Summary};
+use crate::scenario::{Scenario, ScenarioError};
 
 /// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
 /// dt = 1 ms).
@@ -51,8 +50,10 @@ pub struct Session {
     /// simulation has applied only a prefix of it, and replays the rest as it passes their
     /// steps, until a new edit rewrites the future.
     timeline: Vec<(u64, String)>,
+    /// How many entries of `timeline` the simulation has passed.
+    replayed: usize,
     sim: Sim,
-    track: Track,
+    track: RunLog,
     /// A second robot running the same scenario with other values, side by side.
     variant: Option<Variant>,
     /// Edits waiting for the next step.
@@ -67,10 +68,6 @@ pub struct Session {
     pub status: Status,
     /// The last edit that was refused, with its reason.
     pub edit_error: Option<String>,
-    /// The camera over the scene.
-    pub camera: Camera,
-    /// Keep the robot in the middle of the view.
-    pub follow: bool,
     /// Real-time factor over the last frames.
     pub measured_rtf: f64,
     owed: f64,
@@ -81,11 +78,12 @@ pub struct Session {
 impl Session {
     /// A session at t = 0, paused, with the first row recorded.
     pub fn new(scenario: Scenario) -> Self {
-        let track = Track::new(&scenario);
+        let track = RunLog::new(&scenario);
         let mut session = Self {
             sim: Sim::new(&scenario),
             start: scenario.clone(),
             timeline: Vec::new(),
+            replayed: 0,
             scenario,
             track,
             variant: None,
@@ -95,8 +93,6 @@ impl Session {
             speed: Speed::Factor(1.0),
             status: Status::Paused,
             edit_error: None,
-            camera: Camera::default(),
-            follow: false,
             measured_rtf: 0.0,
             owed: 0.0,
             horizon: 0.0,
@@ -124,9 +120,10 @@ impl Session {
     pub fn reset(&mut self) {
         self.start = self.scenario.clone();
         self.timeline.clear();
+        self.replayed = 0;
         self.horizon = 0.0;
         self.sim = Sim::new(&self.scenario);
-        self.track = Track::new(&self.scenario);
+        self.track = RunLog::new(&self.scenario);
         self.rebuild_variant();
         self.pending.clear();
         self.reset_needed = false;
@@ -139,12 +136,11 @@ impl Session {
         self.sample();
     }
 
-    /// Loads another scenario, paused at t = 0, and fits the camera to it.
-    pub fn load(&mut self, scenario: Scenario, view: &Viewport) {
+    /// Loads another scenario, paused at t = 0.
+    pub fn load(&mut self, scenario: Scenario) {
         self.scenario = scenario;
         self.playing = false;
         self.reset();
-        self.fit(view);
     }
 
     /// Queues a `key=value` edit for the next step; a refused edit leaves everything as it was
@@ -203,8 +199,9 @@ impl Session {
     /// Starts the simulation again from `start`, with an empty history; the timeline stays.
     fn rebuild_from_start(&mut self) {
         self.scenario = self.start.clone();
+        self.replayed = 0;
         self.sim = Sim::new(&self.start);
-        self.track = Track::new(&self.start);
+        self.track = RunLog::new(&self.start);
         self.rebuild_variant();
         self.pending.clear();
         self.reset_needed = false;
@@ -299,9 +296,11 @@ impl Session {
     /// Applies the pending edits, then runs one step and records it.
     fn step(&mut self) {
         // Recorded edits that fall on this step (when replaying after a seek).
-        while let Some((step, edit)) = self.timeline.get(self.sim.edits().len()).cloned()
-            && step == self.sim.step_index()
+        // Each entry is passed once, applied or not, so a refused one cannot stall the replay.
+        while let Some((step, edit)) = self.timeline.get(self.replayed).cloned()
+            && step <= self.sim.step_index()
         {
+            self.replayed += 1;
             if let Ok(updated) = self.scenario.with_overrides(std::slice::from_ref(&edit)) {
                 self.scenario = updated;
             }
@@ -309,10 +308,10 @@ impl Session {
         }
         for edit in std::mem::take(&mut self.pending) {
             // A new edit rewrites the recorded future.
-            self.timeline.truncate(self.sim.edits().len());
-            self.apply(&edit);
-            if let Some(last) = self.sim.edits().get(self.timeline.len()) {
-                self.timeline.push(last.clone());
+            self.timeline.truncate(self.replayed);
+            if self.apply(&edit) {
+                self.timeline.push((self.sim.step_index(), edit));
+                self.replayed = self.timeline.len();
             }
         }
         self.sim_step();
@@ -323,14 +322,24 @@ impl Session {
         }
     }
 
-    fn apply(&mut self, edit: &str) {
+    /// Applies an edit to the running robots; true if it acts live.
+    fn apply(&mut self, edit: &str) -> bool {
         if let Some(v) = self.variant.as_mut() {
             v.apply(edit);
         }
         match self.sim.apply_edit(edit) {
-            Ok(EditEffect::Live) => {}
-            Ok(EditEffect::NeedsReset) => self.reset_needed = true,
-            Err(e) => self.edit_error = Some(e.to_string()),
+            Ok(EditEffect::Live) => true,
+            Ok(EditEffect::NeedsReset) => {
+                self.reset_needed = true;
+                false
+            }
+            Err(e) => {
+                self.edit_error = Some(format!(
+                    "edit {edit} at step {} refused: {e}",
+                    self.sim.step_index()
+                ));
+                false
+            }
         }
     }
 
@@ -378,7 +387,7 @@ impl Session {
         self.variant = Some(Variant {
             overrides,
             sim: Sim::new(&variant),
-            track: Track::new(&variant),
+            track: RunLog::new(&variant),
             diverged: None,
         });
         self.reset();
@@ -403,67 +412,8 @@ impl Session {
                 .with_overrides(&v.overrides)
                 .unwrap_or_else(|_| self.start.clone());
             v.sim = Sim::new(&start);
-            v.track = Track::new(&start);
+            v.track = RunLog::new(&start);
             v.diverged = None;
-        }
-    }
-
-    /// Points the camera at the whole scenario: the reference, the robot's start and the patches.
-    pub fn fit(&mut self, view: &Viewport) {
-        let scene = self.view();
-        let mut points: Vec<[f64; 2]> = match scene.reference.as_ref() {
-            ReferenceView::Path(p) => p.clone(),
-            ReferenceView::Target(t) => vec![[t[0], t[1]]],
-        };
-        points.push([scene.robot.pose[0], scene.robot.pose[1]]);
-        for patch in &scene.patches {
-            match patch {
-                PatchConfig::Rect { min, max, .. } => points.extend([*min, *max]),
-                PatchConfig::Circle { center, radius, .. } => points.extend([
-                    [center[0] - radius, center[1] - radius],
-                    [center[0] + radius, center[1] + radius],
-                ]),
-                PatchConfig::Polygon { points: p, .. } => points.extend(p.iter().copied()),
-            }
-        }
-        for obstacle in &scene.obstacles {
-            let (c, [hx, hy]) = match obstacle {
-                ObstacleConfig::Box {
-                    center,
-                    half_extents,
-                    ..
-                } => (*center, [half_extents[0].hypot(half_extents[1]); 2]),
-                ObstacleConfig::Circle { center, radius } => (*center, [*radius; 2]),
-            };
-            points.extend([[c[0] - hx, c[1] - hy], [c[0] + hx, c[1] + hy]]);
-        }
-        if let ReferenceConfig::Point(_) = self.scenario.reference {
-            // Regulation moves little: keep at least a 2 m box around it.
-            let c = points[0];
-            points.push([c[0] - 1.0, c[1] - 1.0]);
-            points.push([c[0] + 1.0, c[1] + 1.0]);
-        }
-        let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for p in points
-            .iter()
-            .filter(|p| p[0].is_finite() && p[1].is_finite())
-        {
-            min = min.min(DVec2::from(*p));
-            max = max.max(DVec2::from(*p));
-        }
-        if min.is_finite() && max.is_finite() {
-            self.camera.fit(min, max, view, 40.0);
-        }
-    }
-
-    /// Keeps the robot centred while `follow` is on.
-    pub fn update_follow(&mut self) {
-        if self.follow
-            && let Some(row) = self.track.history().last()
-            && row.pose[0].is_finite()
-            && row.pose[1].is_finite()
-        {
-            self.camera.center = DVec2::new(row.pose[0], row.pose[1]);
         }
     }
 
@@ -478,7 +428,7 @@ pub struct Variant {
     /// What differs from the main robot, as `key=value` overrides.
     pub overrides: Vec<String>,
     sim: Sim,
-    track: Track,
+    track: RunLog,
     /// Why it stopped, if it diverged.
     pub diverged: Option<String>,
 }
@@ -530,45 +480,6 @@ impl Variant {
     }
 }
 
-/// One edit of a recorded session: applied before step `step`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RecordedEdit {
-    /// The step index the edit took effect before.
-    pub step: u64,
-    /// The `key=value` edit.
-    pub edit: String,
-}
-
-/// A saved session: the scenario it started from, every edit with its step, and its end time.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SessionRecord {
-    /// Simulated time the session had reached [s].
-    pub until: f64,
-    /// The scenario at t = 0.
-    pub scenario: Scenario,
-    /// The edits, in order.
-    #[serde(default)]
-    pub edits: Vec<RecordedEdit>,
-}
-
-impl SessionRecord {
-    /// As TOML text.
-    pub fn to_toml(&self) -> Result<String, String> {
-        toml::to_string(self).map_err(|e| format!("cannot write the session as TOML: {e}"))
-    }
-
-    /// Reads a session file; errors name the file and the key.
-    pub fn from_toml(origin: &str, text: &str) -> Result<Self, ScenarioError> {
-        let record: Self = toml::from_str(text)
-            .map_err(|e| ScenarioError::single(origin, "", e.to_string().trim_end()))?;
-        // Validate the scenario as a scenario file would be.
-        let scenario = record.scenario.with_overrides(&[])?;
-        Ok(Self { scenario, ..record })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -595,12 +506,12 @@ mod tests {
         session.edit("controller.value=[7, -3]".into());
         assert_eq!(
             session.sim().scenario().controller.value,
-            Some([1.0, 1.0]),
+            [1.0, 1.0],
             "queued, not applied yet"
         );
         assert_eq!(
             session.scenario.controller.value,
-            Some([7.0, -3.0]),
+            [7.0, -3.0],
             "kept for saving"
         );
         session.step_once();
@@ -670,7 +581,7 @@ mod tests {
             1,
             "the edit at 0.5 s is not reached yet"
         );
-        assert_eq!(session.scenario.controller.value, Some([5.0, 5.0]));
+        assert_eq!(session.scenario.controller.value, [5.0, 5.0]);
         // Playing on replays the recorded future …
         session.run_until(1.0);
         let replayed: Vec<_> = session.history().rows().collect();

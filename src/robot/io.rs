@@ -1,0 +1,28 @@
+//! The signals between a plant and a controller, in the room both share: what a controller
+//! reads ([`Measurement`]) and what it asks ([`Command`]).
+//! `plant` and `control` both import these and never each other.
+
+/// What a controller reads of the plant (SPEC F).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Time [s].
+    pub t: f64,
+    /// Pose [x, y, θ] of the reference point; θ is not wrapped.
+    pub pose: [f64; 3],
+    /// Forward body velocity of the reference point [m/s].
+    pub v: f64,
+    /// Yaw rate [rad/s].
+    pub omega: f64,
+    /// Wheel spin rates [rad/s]: diff-drive [right, left], skid-steer [left, right]; the ideal
+    /// skid-steer plant has none and reports zeros.
+    pub wheel_rates: [f64; 2],
+}
+
+/// What a controller asks of the plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Command {
+    /// Drive torques [τ_right, τ_left] [N m], already saturated (A15).
+    Torque([f64; 2]),
+    /// Body velocities [v, ω] [m/s, rad/s].
+    Velocity([f64; 2]),
+}

@@ -1,0 +1,259 @@
+//! What each kind of robot, plant, controller and reference is, said once.
+//!
+//! Everything that used to match on the robot × plant × controller matrix reads these
+//! descriptions instead: validation, the parameter table, the UI's controls and the CLI. A new
+//! controller kind gets its [`ControllerKind::info`] arm here (the compiler asks for it) and its
+//! rows in [`super::params`].
+
+use serde::{Deserialize, Serialize};
+
+use super::schema::{ControllerKind, PlantKind, ReferenceConfig, RobotConfig, Scenario};
+
+/// The robot kinds (`robot.kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotKind {
+    /// Seed-000 differential-drive robot (SPEC A.1).
+    DiffDrive,
+    /// Seed-001 four-wheel skid-steering robot (SPEC B.2, D).
+    SkidSteer,
+}
+
+/// The reference kinds (`reference.kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceKind {
+    /// (A20) ellipse.
+    Ellipse,
+    /// Circle, optionally speeding up.
+    Circle,
+    /// Straight line at constant speed.
+    Line,
+    /// Lemniscate of Gerono.
+    Figure8,
+    /// A fixed target pose (regulation).
+    Point,
+}
+
+impl ReferenceKind {
+    /// True for a fixed target (regulation) rather than a moving reference (tracking).
+    pub fn is_regulation(self) -> bool {
+        self == Self::Point
+    }
+}
+
+/// The kinds of one scenario: enough to say which parameters apply to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Kinds {
+    /// `robot.kind`.
+    pub robot: RobotKind,
+    /// `plant.kind`.
+    pub plant: PlantKind,
+    /// `controller.kind`.
+    pub controller: ControllerKind,
+    /// `reference.kind`.
+    pub reference: ReferenceKind,
+}
+
+impl Kinds {
+    /// The kinds of a typed scenario.
+    pub fn of(s: &Scenario) -> Self {
+        Self {
+            robot: s.robot.kind(),
+            plant: s.plant.kind,
+            controller: s.controller.kind,
+            reference: s.reference.kind(),
+        }
+    }
+
+    /// What the plant of these kinds takes and models.
+    pub fn plant_uses(&self) -> PlantUses {
+        self.plant.uses(self.robot)
+    }
+}
+
+/// What a command means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Signal {
+    /// Wheel or side torques [N m].
+    Torque,
+    /// Body velocities [v, ω].
+    Velocity,
+}
+
+/// What a plant takes and what of the scenario it models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlantUses {
+    /// The command it integrates.
+    pub input: Signal,
+    /// A velocity servo (SPEC E) turns velocity commands into its torques.
+    pub servo: bool,
+    /// Ground friction: `terrain.mu`, `k_f`, `g` and `robot.mu_wheel`.
+    pub friction: bool,
+    /// Friction patches and the μ schedule.
+    pub patches: bool,
+    /// Walls and obstacles.
+    pub obstacles: bool,
+    /// Per-wheel contacts: wheel modes (locked, prescribed) and the caster load.
+    pub wheel_contacts: bool,
+    /// The injected skid and slip of SPEC A.6.
+    pub injection: bool,
+}
+
+impl PlantKind {
+    /// What this plant does for `robot`.
+    pub fn uses(self, robot: RobotKind) -> PlantUses {
+        match (self, robot) {
+            // SPEC A.4: torques in, the seed's injected skid/slip, no ground model.
+            (Self::Ideal, RobotKind::DiffDrive) => PlantUses {
+                input: Signal::Torque,
+                servo: false,
+                friction: false,
+                patches: false,
+                obstacles: false,
+                wheel_contacts: false,
+                injection: true,
+            },
+            // SPEC B.2: perfect velocity tracking on uniform ground with lateral friction.
+            (Self::Ideal, RobotKind::SkidSteer) => PlantUses {
+                input: Signal::Velocity,
+                servo: false,
+                friction: true,
+                patches: false,
+                obstacles: false,
+                wheel_contacts: false,
+                injection: false,
+            },
+            // SPEC D: a rigid body with per-wheel Coulomb friction.
+            (Self::Rapier, _) => PlantUses {
+                input: Signal::Torque,
+                servo: true,
+                friction: true,
+                patches: true,
+                obstacles: true,
+                wheel_contacts: true,
+                injection: false,
+            },
+        }
+    }
+}
+
+/// What a controller kind outputs and what it needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ControllerInfo {
+    /// The command it produces; `None` for the open loop, which produces either.
+    pub output: Option<Signal>,
+    /// The robots it is written for.
+    pub robots: &'static [RobotKind],
+    /// It needs a fixed target (`Some(true)`), a moving reference (`Some(false)`), or either.
+    pub regulation: Option<bool>,
+}
+
+impl ControllerKind {
+    /// Every controller kind, in the order menus list them.
+    pub const ALL: [ControllerKind; 5] = [
+        Self::Geso,
+        Self::ComputedTorque,
+        Self::Oscillator,
+        Self::Kanayama,
+        Self::OpenLoop,
+    ];
+
+    /// What this controller is.
+    pub fn info(self) -> ControllerInfo {
+        use RobotKind::*;
+        match self {
+            Self::Geso | Self::ComputedTorque => ControllerInfo {
+                output: Some(Signal::Torque),
+                robots: &[DiffDrive],
+                regulation: Some(false),
+            },
+            Self::Kanayama => ControllerInfo {
+                output: Some(Signal::Velocity),
+                robots: &[DiffDrive, SkidSteer],
+                regulation: Some(false),
+            },
+            // On the rapier diff-drive robot the seed-001 oscillator drifts away (125 m seen).
+            Self::Oscillator => ControllerInfo {
+                output: Some(Signal::Velocity),
+                robots: &[SkidSteer],
+                regulation: Some(true),
+            },
+            Self::OpenLoop => ControllerInfo {
+                output: None,
+                robots: &[DiffDrive, SkidSteer],
+                regulation: None,
+            },
+        }
+    }
+
+    /// True if this controller can drive `robot` on `plant`: the robot is one it is written
+    /// for, and the plant takes its output directly or through the velocity servo.
+    pub fn fits(self, robot: RobotKind, plant: PlantKind) -> bool {
+        let info = self.info();
+        let uses = plant.uses(robot);
+        info.robots.contains(&robot)
+            && match info.output {
+                None => true,
+                Some(out) => out == uses.input || (out == Signal::Velocity && uses.servo),
+            }
+    }
+}
+
+/// The controllers that `robot` accepts on `plant`.
+pub fn controllers_for(robot: RobotKind, plant: PlantKind) -> Vec<ControllerKind> {
+    ControllerKind::ALL
+        .into_iter()
+        .filter(|k| k.fits(robot, plant))
+        .collect()
+}
+
+impl RobotConfig {
+    /// The kind of this robot.
+    pub fn kind(&self) -> RobotKind {
+        match self {
+            Self::DiffDrive(_) => RobotKind::DiffDrive,
+            Self::SkidSteer(_) => RobotKind::SkidSteer,
+        }
+    }
+}
+
+impl ReferenceConfig {
+    /// The kind of this reference.
+    pub fn kind(&self) -> ReferenceKind {
+        match self {
+            Self::Ellipse(_) => ReferenceKind::Ellipse,
+            Self::Circle(_) => ReferenceKind::Circle,
+            Self::Line(_) => ReferenceKind::Line,
+            Self::Figure8(_) => ReferenceKind::Figure8,
+            Self::Point(_) => ReferenceKind::Point,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ControllerKind::*;
+
+    #[test]
+    fn the_fit_rule_gives_the_seed_pairings() {
+        let fit = |r, p| controllers_for(r, p);
+        assert_eq!(
+            fit(RobotKind::DiffDrive, PlantKind::Ideal),
+            [Geso, ComputedTorque, OpenLoop]
+        );
+        assert_eq!(
+            fit(RobotKind::DiffDrive, PlantKind::Rapier),
+            [Geso, ComputedTorque, Kanayama, OpenLoop]
+        );
+        assert_eq!(
+            fit(RobotKind::SkidSteer, PlantKind::Ideal),
+            [Oscillator, Kanayama, OpenLoop]
+        );
+        assert_eq!(
+            fit(RobotKind::SkidSteer, PlantKind::Rapier),
+            [Oscillator, Kanayama, OpenLoop]
+        );
+    }
+}

@@ -1,0 +1,823 @@
+//! The parameter table: every number (and switch) a user may tweak, once.
+//!
+//! Each row holds a dotted key, its default (per robot or plant where it differs), the allowed
+//! range, the unit, a one-line meaning with its SPEC equation, whether an edit acts live or needs
+//! a reset, the kinds that use it and, for the window, a slider range. Everything else reads this
+//! table:
+//! - loading fills every unset key with its default ([`resolve`]), so a typed
+//!   [`Scenario`](super::Scenario) holds the numbers that run and a saved one writes them all;
+//! - validation checks each value against its range ([`check_ranges`]), refuses a key that the
+//!   plant or robot ignores and warns about a gain the controller does not read
+//!   ([`check_explicit`]);
+//! - a live edit is told from one that needs a reset ([`is_live`]);
+//! - the window's sliders and their tooltips, and `skidpad keys`.
+//!
+//! The equations are described in `docs/model.md`; SPEC numbers such as (A34) refer to it.
+
+use std::fmt::Write as _;
+
+use super::kinds::{Kinds, PlantUses, ReferenceKind, RobotKind};
+use super::schema::{ControllerKind, PlantKind};
+
+/// A value of the table: a default, or what a slider edits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// One number.
+    Number(f64),
+    /// A fixed-length vector of numbers.
+    List(&'static [f64]),
+    /// A switch.
+    Flag(bool),
+    /// No fixed default: unset, the value is derived from another one (the text says how).
+    Derived(&'static str),
+}
+
+impl Value {
+    /// The value as TOML, or `None` for a derived one.
+    pub fn to_toml(self) -> Option<toml::Value> {
+        match self {
+            Self::Number(v) => Some(toml::Value::Float(v)),
+            Self::List(v) => Some(toml::Value::Array(
+                v.iter().map(|&x| toml::Value::Float(x)).collect(),
+            )),
+            Self::Flag(b) => Some(toml::Value::Boolean(b)),
+            Self::Derived(_) => None,
+        }
+    }
+
+    /// As a person would write it: `0.15`, `[1, 1, 2]`, `true`.
+    pub fn describe(self) -> String {
+        match self {
+            Self::Number(v) => format!("{v}"),
+            Self::List(v) => {
+                let items: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+                format!("[{}]", items.join(", "))
+            }
+            Self::Flag(b) => format!("{b}"),
+            Self::Derived(how) => format!("({how})"),
+        }
+    }
+}
+
+/// The allowed values of a number: `(lo, hi]` or `[lo, hi]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower bound.
+    pub lo: f64,
+    /// The lower bound itself is excluded.
+    pub lo_open: bool,
+    /// Upper bound (included).
+    pub hi: f64,
+}
+
+impl Range {
+    /// `[lo, hi]`.
+    pub const fn closed(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+        }
+    }
+
+    /// `(0, hi]`.
+    pub const fn positive(hi: f64) -> Self {
+        Self {
+            lo: 0.0,
+            lo_open: true,
+            hi,
+        }
+    }
+
+    /// True if `v` is finite and inside.
+    pub fn contains(self, v: f64) -> bool {
+        v.is_finite()
+            && v <= self.hi
+            && if self.lo_open {
+                v > self.lo
+            } else {
+                v >= self.lo
+            }
+    }
+
+    /// `(0, 1000] rad/s`.
+    pub fn describe(self, unit: &str) -> String {
+        let open = if self.lo_open { "(" } else { "[" };
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        format!("{open}{}, {}]{unit}", self.lo, self.hi)
+    }
+}
+
+/// What a slider offers of a range (the table's range may be far wider).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slider {
+    /// Left end.
+    pub lo: f64,
+    /// Right end.
+    pub hi: f64,
+    /// Logarithmic scale.
+    pub log: bool,
+}
+
+/// Which plant capability a parameter needs (see [`PlantUses`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Need {
+    /// Any plant.
+    Nothing,
+    /// Ground friction.
+    Friction,
+    /// Per-wheel contacts.
+    WheelContacts,
+    /// The injected skid/slip of SPEC A.6.
+    Injection,
+    /// The velocity servo of SPEC E.
+    Servo,
+}
+
+impl Need {
+    fn met_by(self, uses: PlantUses) -> bool {
+        match self {
+            Self::Nothing => true,
+            Self::Friction => uses.friction,
+            Self::WheelContacts => uses.wheel_contacts,
+            Self::Injection => uses.injection,
+            Self::Servo => uses.servo,
+        }
+    }
+
+    fn reason(self) -> &'static str {
+        match self {
+            Self::Nothing => "",
+            Self::Friction => "this plant has no ground friction model (use plant.kind = rapier)",
+            Self::WheelContacts => "this plant has no wheel contacts (use plant.kind = rapier)",
+            Self::Injection => {
+                "only the ideal diff-drive plant injects skid and slip (SPEC A.6); on the rapier \
+                 plant they come from the friction physics"
+            }
+            Self::Servo => "only the rapier plant has a velocity servo (SPEC E)",
+        }
+    }
+}
+
+/// A default: one value, or one that depends on the kinds.
+#[derive(Debug, Clone, Copy)]
+pub enum Default {
+    /// The same for every kind.
+    Fixed(Value),
+    /// Depends on the robot, plant or controller.
+    Per(fn(Kinds) -> Value),
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, Copy)]
+pub struct Param {
+    /// The dotted key, such as `controller.omega_o`.
+    pub key: &'static str,
+    /// Short names for the window, one per element (`["k1", "k2", "k3"]`).
+    pub labels: &'static [&'static str],
+    /// SI unit, empty for a pure number.
+    pub unit: &'static str,
+    /// One line: what it is, with its SPEC equation.
+    pub meaning: &'static str,
+    /// Its default.
+    pub default: Default,
+    /// Allowed values (of every element).
+    pub range: Range,
+    /// The window's slider, if it has one.
+    pub slider: Option<Slider>,
+    /// An edit acts from the next step on (otherwise it waits for a reset).
+    pub live: bool,
+    /// The robots whose section or model has it (empty: every robot).
+    pub robots: &'static [RobotKind],
+    /// The references whose section has it (empty: every reference).
+    pub references: &'static [ReferenceKind],
+    /// The controllers that read it (empty: not a controller parameter).
+    pub controllers: &'static [ControllerKind],
+    /// What the plant must model for it to matter.
+    pub needs: Need,
+}
+
+/// Whether a row matters for a scenario.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Applies {
+    /// It is read.
+    Used,
+    /// The running controller does not read it; it is kept for a switch of kind.
+    UnusedByController,
+    /// The plant or robot ignores it: setting it is an error, with this reason.
+    Ignored(String),
+}
+
+const fn row(
+    key: &'static str,
+    labels: &'static [&'static str],
+    unit: &'static str,
+    meaning: &'static str,
+    default: Value,
+    range: Range,
+) -> Param {
+    Param {
+        key,
+        labels,
+        unit,
+        meaning,
+        default: Default::Fixed(default),
+        range,
+        slider: None,
+        live: false,
+        robots: &[],
+        references: &[],
+        controllers: &[],
+        needs: Need::Nothing,
+    }
+}
+
+impl Param {
+    const fn live(self) -> Self {
+        Self { live: true, ..self }
+    }
+    const fn slider(self, lo: f64, hi: f64) -> Self {
+        Self {
+            slider: Some(Slider { lo, hi, log: false }),
+            ..self
+        }
+    }
+    const fn log_slider(self, lo: f64, hi: f64) -> Self {
+        Self {
+            slider: Some(Slider { lo, hi, log: true }),
+            ..self
+        }
+    }
+    const fn robots(self, robots: &'static [RobotKind]) -> Self {
+        Self { robots, ..self }
+    }
+    const fn references(self, references: &'static [ReferenceKind]) -> Self {
+        Self { references, ..self }
+    }
+    const fn controllers(self, controllers: &'static [ControllerKind]) -> Self {
+        Self {
+            controllers,
+            live: true,
+            ..self
+        }
+    }
+    const fn needs(self, needs: Need) -> Self {
+        Self { needs, ..self }
+    }
+    const fn per(self, f: fn(Kinds) -> Value) -> Self {
+        Self {
+            default: Default::Per(f),
+            ..self
+        }
+    }
+
+    /// The section (`controller`) of the key.
+    pub fn section(&self) -> &'static str {
+        self.key.split_once('.').map_or("", |(s, _)| s)
+    }
+
+    /// The field name (`omega_o`) of the key.
+    pub fn field(&self) -> &'static str {
+        self.key.rsplit('.').next().unwrap_or(self.key)
+    }
+
+    /// Its default for `kinds`.
+    pub fn default_for(&self, kinds: Kinds) -> Value {
+        match self.default {
+            Default::Fixed(v) => v,
+            Default::Per(f) => f(kinds),
+        }
+    }
+
+    /// True if the scenario's sections hold this row at all: the robot section of its robot,
+    /// the reference section of its reference.
+    pub fn belongs(&self, kinds: Kinds) -> bool {
+        let section_robot = self.section() != "robot" || self.robots.contains(&kinds.robot);
+        let section_reference =
+            self.section() != "reference" || self.references.contains(&kinds.reference);
+        section_robot && section_reference
+    }
+
+    /// Whether it matters for `kinds`.
+    pub fn applies(&self, kinds: Kinds) -> Applies {
+        if !self.robots.is_empty() && !self.robots.contains(&kinds.robot) {
+            let names: Vec<&str> = self.robots.iter().map(|r| robot_name(*r)).collect();
+            return Applies::Ignored(format!(
+                "applies to robot.kind = {} only",
+                names.join(" or ")
+            ));
+        }
+        if !self.needs.met_by(kinds.plant_uses()) {
+            return Applies::Ignored(self.needs.reason().to_string());
+        }
+        if !self.controllers.is_empty() && !self.controllers.contains(&kinds.controller) {
+            return Applies::UnusedByController;
+        }
+        Applies::Used
+    }
+
+    /// The tooltip: meaning, unit, range and default.
+    pub fn tooltip(&self, kinds: Kinds) -> String {
+        let mut tip = self.meaning.to_string();
+        let _ = write!(
+            tip,
+            "\n{} = {} by default; allowed {}; {}",
+            self.key,
+            self.default_for(kinds).describe(),
+            self.range.describe(self.unit),
+            if self.live {
+                "acts at once"
+            } else {
+                "needs a reset"
+            }
+        );
+        tip
+    }
+}
+
+fn robot_name(r: RobotKind) -> &'static str {
+    match r {
+        RobotKind::DiffDrive => "diff_drive",
+        RobotKind::SkidSteer => "skid_steer",
+    }
+}
+
+use ControllerKind::{ComputedTorque, Geso, Kanayama, OpenLoop, Oscillator};
+use ReferenceKind::{Circle, Ellipse, Figure8, Line, Point};
+use RobotKind::{DiffDrive, SkidSteer};
+use Value::{Flag, List, Number};
+
+const TRACKING: &[ControllerKind] = &[Geso, ComputedTorque, Kanayama];
+const DYNAMIC: &[ControllerKind] = &[Geso, ComputedTorque];
+const OSCILLATOR: &[ControllerKind] = &[Oscillator];
+const SERVOED: &[ControllerKind] = &[Oscillator, Kanayama, OpenLoop];
+const DD: &[RobotKind] = &[DiffDrive];
+const SS: &[RobotKind] = &[SkidSteer];
+const CURVES: &[ReferenceKind] = &[Ellipse, Circle, Figure8];
+
+// Lower bounds well above round-off: tiny lengths, masses or inertias make the models 0/0.
+const LENGTH: Range = Range::closed(1e-3, 100.0);
+const MASS: Range = Range::closed(1e-3, 10_000.0);
+const INERTIA: Range = Range::closed(1e-7, 10_000.0);
+const SPIN_INERTIA: Range = Range::closed(1e-7, 100.0);
+const TORQUE: Range = Range::closed(1e-6, 100_000.0);
+const GAIN: Range = Range::closed(0.0, 10_000.0);
+const RATE: Range = Range::positive(10_000.0);
+const COORD: Range = Range::closed(-10_000.0, 10_000.0);
+const TIME: Range = Range::closed(0.0, 86_400.0);
+/// Friction coefficients, of the ground and of patches.
+pub const MU: Range = Range::closed(0.0, 3.0);
+// Lower bounds keep v_r² and ω_r³ of (A21) from underflowing to 0/0.
+const REF_RATE: Range = Range::closed(1e-4, 10.0);
+const REF_SIZE: Range = Range::closed(1e-3, 10_000.0);
+const FLAG: Range = Range::closed(0.0, 1.0);
+
+/// k_f: the seed-001 smoothing on the ideal skid-steer plant, SPEC D's default on rapier.
+fn default_k_f(k: Kinds) -> Value {
+    match k.plant {
+        PlantKind::Ideal => Number(10.0),
+        PlantKind::Rapier => Number(100.0),
+    }
+}
+
+/// Every parameter, grouped by section.
+#[rustfmt::skip]
+pub static PARAMS: &[Param] = &[
+    // Timing.
+    row("dt", &["dt"], "s", "fixed integration and control step", Number(1e-3), Range::closed(1e-5, 0.05)),
+    row("duration", &["duration"], "s", "simulated time", Number(20.0), Range::positive(86_400.0)),
+    // The diff-drive robot, SPEC A.1.
+    row("robot.mc", &["m_c"], "kg", "(A3) platform mass without wheels", Number(30.0), MASS).robots(DD),
+    row("robot.mw", &["m_w"], "kg", "(A3) mass of one wheel with rotor", Number(1.0), Range::closed(0.0, 1000.0)).robots(DD),
+    row("robot.ic", &["I_c"], "kg m²", "(A4) platform inertia about the vertical axis through P0", Number(15.625), INERTIA).robots(DD),
+    row("robot.iw", &["I_w"], "kg m²", "(A4) wheel spin inertia", Number(0.005), SPIN_INERTIA).robots(DD),
+    row("robot.im", &["I_m"], "kg m²", "(A4) wheel inertia about a diameter", Number(0.0025), Range::closed(0.0, 100.0)).robots(DD),
+    row("robot.r", &["r"], "m", "(A1) wheel radius", Number(0.15), LENGTH).robots(DD),
+    row("robot.b", &["b"], "m", "(A1) half track", Number(0.15), LENGTH).robots(DD),
+    row("robot.d", &["d"], "m", "(A1) distance from P0 back to the platform's centre of mass", Number(0.3), Range::closed(0.0, 100.0)).robots(DD),
+    row("robot.tau_max", &["τ_max"], "N m", "(A15) torque limit per wheel", Number(250.0), TORQUE).robots(DD),
+    row("robot.caster_load", &["caster load"], "", "(D2) fraction of the weight on the passive caster", Number(0.0), Range::closed(0.0, 0.95)).robots(DD).needs(Need::WheelContacts),
+    // The skid-steering robot, SPEC B.2 and D.
+    row("robot.a", &["a"], "m", "(B1) COM to rear axle", Number(0.039), LENGTH).robots(SS),
+    row("robot.b", &["b"], "m", "(B1) COM to front axle", Number(0.039), LENGTH).robots(SS),
+    row("robot.c", &["c"], "m", "(B1) half track", Number(0.034), LENGTH).robots(SS),
+    row("robot.m", &["m"], "kg", "(B4) mass", Number(1.0), MASS).robots(SS),
+    row("robot.i", &["I"], "kg m²", "(B4) yaw inertia about the COM", Number(0.0036), INERTIA).robots(SS),
+    row("robot.r", &["r"], "m", "(B1) wheel radius", Number(0.0265), LENGTH).robots(SS),
+    row("robot.iw", &["I_w"], "kg m²", "(D5) spin inertia of one wheel", Number(2e-5), SPIN_INERTIA).robots(SS),
+    row("robot.mu_wheel", &["μ_w1", "μ_w2", "μ_w3", "μ_w4"], "", "(B5) per-wheel friction factor (rear-left, front-left, front-right, rear-right), times terrain.mu", List(&[1.0, 0.8, 0.8, 1.0]), Range::closed(0.0, 2.0)).robots(SS).needs(Need::Friction),
+    row("robot.tau_max", &["τ_max"], "N m", "(E4) torque limit per side", Number(0.5), TORQUE).robots(SS),
+    // Ground.
+    row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
+    row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s)", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction),
+    row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
+    // Wheel drive mode on the rapier plant.
+    row("wheels.from", &["from"], "s", "when wheels.mode takes over from torque drive", Number(0.0), TIME).needs(Need::WheelContacts),
+    row("wheels.rates", &["ω_right", "ω_left"], "rad/s", "prescribed wheel spin rates (wheels.mode = prescribed)", List(&[0.0, 0.0]), Range::closed(-10_000.0, 10_000.0)).needs(Need::WheelContacts),
+    // The velocity servo, SPEC E.
+    row("servo.rate_limiter", &["rate limiter (E2)"], "", "(E2) limit the commanded accelerations", Flag(true), FLAG).controllers(SERVOED).needs(Need::Servo),
+    row("servo.a_max", &["a_max"], "m/s²", "(E2) acceleration limit of the rate limiter", Number(6.0), Range::positive(1000.0)).log_slider(0.1, 50.0).controllers(SERVOED).needs(Need::Servo),
+    row("servo.alpha_max", &["α_max"], "rad/s²", "(E2) yaw-acceleration limit of the rate limiter", Number(60.0), Range::positive(10_000.0)).log_slider(1.0, 500.0).controllers(SERVOED).needs(Need::Servo),
+    row("servo.outer_kp", &["outer k_p,v", "outer k_p,ω"], "", "(E3) outer-loop proportional gains on v and ω", List(&[0.5, 1.0]), Range::closed(0.0, 100.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.outer_ki", &["outer k_i,v", "outer k_i,ω"], "1/s", "(E3) outer-loop integral gains on v and ω", List(&[5.0, 5.0]), Range::closed(0.0, 1000.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.outer_limit", &["|I_v|", "|I_ω|"], "m/s, rad/s", "(E3) outer-loop integrator bounds", List(&[1.0, 3.0]), Range::closed(0.0, 100.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.chi", &["χ"], "", "(E4) effective track factor", Value::Derived("from robot.c: 2.3 at c = 0.034 m, 1.3 at 0.06 m"), Range::positive(10.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.inner_kp", &["inner k_p"], "N m s/rad", "(E4) wheel-rate loop proportional gain", Number(0.02), Range::closed(0.0, 10_000.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.inner_ki", &["inner k_i"], "N m/rad", "(E4) wheel-rate loop integral gain", Number(0.5), Range::closed(0.0, 100_000.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.inner_limit", &["|I_j|"], "N m", "(E4) wheel-rate loop integrator bound", Value::Derived("robot.tau_max"), Range::closed(0.0, 100_000.0)).robots(SS).controllers(SERVOED).needs(Need::Servo),
+    row("servo.lambda", &["servo λ_v", "servo λ_ω"], "1/s", "(A41) poles of the diff-drive robot's model-based velocity loop", List(&[20.0, 20.0]), RATE).robots(DD).controllers(SERVOED).needs(Need::Servo),
+    // References.
+    row("reference.semi_axes", &["A", "B"], "m", "(A20) semi-axes along world x and y", List(&[10.0, 6.0]), REF_SIZE).references(&[Ellipse]),
+    row("reference.rate", &["ω"], "rad/s", "(A20) parameter rate of the ellipse", Number(1.0), REF_RATE).references(&[Ellipse]),
+    row("reference.rate", &["ω"], "rad/s", "angular rate about the centre at t = 0", Number(0.5), REF_RATE).references(&[Circle]),
+    row("reference.rate", &["ω"], "rad/s", "parameter rate of the figure eight", Number(0.3), REF_RATE).references(&[Figure8]),
+    row("reference.center", &["x_c", "y_c"], "m", "centre of the curve", List(&[0.0, 0.0]), COORD).references(CURVES),
+    row("reference.radius", &["R"], "m", "circle radius", Number(5.0), REF_SIZE).references(&[Circle]),
+    row("reference.ramp", &["ω'"], "rad/s²", "the circle's rate grows by this much per second", Number(0.0), Range::closed(-10.0, 10.0)).references(&[Circle]),
+    row("reference.size", &["A", "B"], "m", "half width and height scale of the figure eight", List(&[6.0, 6.0]), REF_SIZE).references(&[Figure8]),
+    row("reference.start", &["x_0", "y_0"], "m", "start point of the line", List(&[0.0, 0.0]), COORD).references(&[Line]),
+    row("reference.heading", &["heading"], "rad", "direction of travel of the line", Number(0.0), Range::closed(-100.0, 100.0)).references(&[Line]),
+    row("reference.speed", &["speed"], "m/s", "speed along the line", Number(1.0), Range::closed(0.0, 100.0)).references(&[Line]),
+    row("reference.pose", &["x", "y", "θ"], "m, m, rad", "target pose (regulation)", List(&[0.0, 0.0, 0.0]), COORD).references(&[Point]),
+    // Controllers.
+    row("controller.k", &["k1", "k2", "k3"], "", "(A29) kinematic gains: along-track, lateral, heading", List(&[1.0, 1.0, 2.0]), GAIN).slider(0.0, 50.0).controllers(TRACKING),
+    row("controller.lambda", &["λ_v", "λ_ω"], "1/s", "(A36) velocity-loop poles", List(&[20.0, 20.0]), RATE).log_slider(0.5, 200.0).controllers(DYNAMIC),
+    row("controller.omega_o", &["ω_o"], "rad/s", "(A34) observer bandwidth; ω_o·dt ≤ 1", Number(100.0), RATE).log_slider(1.0, 1000.0).controllers(&[Geso]),
+    row("controller.k1", &["k1"], "1/s", "(B25) decay rate of z*", Number(4.0), Range::positive(1000.0)).slider(0.1, 20.0).controllers(OSCILLATOR),
+    row("controller.k2", &["k2"], "1/s", "(B28) decay rate of z3", Number(4.0), Range::positive(1000.0)).slider(0.1, 20.0).controllers(OSCILLATOR),
+    row("controller.rho", &["ρ"], "m/s", "(B28) disturbance bound", Number(0.5), Range::closed(0.0, 100.0)).slider(0.0, 5.0).controllers(OSCILLATOR),
+    row("controller.eps3", &["ε3"], "", "(B28) Young's-inequality weight", Number(0.05), Range::closed(1e-6, 100.0)).log_slider(0.001, 5.0).controllers(OSCILLATOR),
+    row("controller.phi0", &["φ1", "φ2"], "", "(B30) initial oscillator amplitudes", List(&[1.0, 1.0]), Range::closed(0.0, 100.0)).slider(0.0, 5.0).controllers(OSCILLATOR),
+    row("controller.alpha", &["α1", "α2"], "1/s", "(B30) amplitude decay rates", List(&[0.5, 0.5]), Range::closed(0.0, 100.0)).slider(0.0, 5.0).controllers(OSCILLATOR),
+    row("controller.eps", &["ε1", "ε2"], "", "(B30) final amplitudes", List(&[0.02, 0.02]), Range::closed(1e-6, 100.0)).slider(0.001, 1.0).controllers(OSCILLATOR),
+    row("controller.xi0", &["ξ1(0)", "ξ2(0)"], "", "(B23) initial phase vector, normalised to unit length", List(&[1.0, 0.0]), Range::closed(-100.0, 100.0)).controllers(OSCILLATOR),
+    row("controller.gamma", &["Γ"], "m/s²", "(B34) limit on |v_x ω|", Number(8.0), Range::positive(10_000.0)).log_slider(0.5, 100.0).controllers(OSCILLATOR),
+    row("controller.velocity_scaling", &["velocity scaling (B35)"], "", "(B35) scale (v_x, ω) so that |v_x ω| ≤ Γ", Flag(true), FLAG).controllers(OSCILLATOR),
+    row("controller.time_scaling", &["time scaling (B36)"], "", "(B33), (B36) run the oscillator in scaled time", Flag(true), FLAG).controllers(OSCILLATOR),
+    row("controller.value", &["right / v", "left / ω"], "N m or m/s, rad/s", "open-loop output before the first schedule step", List(&[0.0, 0.0]), Range::closed(-1e5, 1e5)).slider(-250.0, 250.0).controllers(&[OpenLoop]),
+    // Injected skid/slip and model error, SPEC A.6.
+    row("disturbance.enabled", &["inject skid/slip"], "", "(A24) inject the skid μ(t) and slips ζ(t)", Flag(false), FLAG).needs(Need::Injection),
+    row("disturbance.window", &["T_d"], "s", "(A23) length of the window wd(t)", Number(3.0), Range::closed(1e-3, 1000.0)).needs(Need::Injection),
+    row("disturbance.skid_amplitude", &["μ amplitude"], "m/s", "(A24) amplitude of the lateral skid μ(t)", Number(0.3), Range::closed(0.0, 100.0)).needs(Need::Injection),
+    row("disturbance.skid_frequency", &["μ frequency"], "Hz", "(A24) frequency of μ(t)", Number(2.5), Range::closed(0.0, 1000.0)).needs(Need::Injection),
+    row("disturbance.slip_amplitude", &["ζ_r amplitude", "ζ_l amplitude"], "rad/s", "(A24) amplitudes of ζ_r(t), ζ_l(t)", List(&[1.0, 0.8]), Range::closed(0.0, 100.0)).needs(Need::Injection),
+    row("disturbance.slip_frequency", &["ζ_r frequency", "ζ_l frequency"], "Hz", "(A24) frequencies of ζ_r(t), ζ_l(t)", List(&[2.0, 3.0]), Range::closed(0.0, 1000.0)).needs(Need::Injection),
+    row("disturbance.model_error", &["model error (S1)"], "", "(A.6 S1) the true plant differs from the controllers' nominal model", Flag(false), FLAG).robots(DD),
+    row("disturbance.true_mc", &["true m_c"], "kg", "(A.6 S1) true platform mass", Number(36.0), MASS).robots(DD),
+    row("disturbance.true_ic", &["true I_c"], "kg m²", "(A.6 S1) true platform inertia", Number(18.75), INERTIA).robots(DD),
+    row("disturbance.true_beta", &["true β"], "N m s/rad", "(A.6 S1, D5) viscous wheel friction", Number(0.3), Range::closed(0.0, 100.0)).robots(DD),
+    // Start.
+    row("initial.pose", &["x_0", "y_0", "θ_0"], "m, m, rad", "initial pose of the reference point", List(&[0.0, 0.0, 0.0]), COORD),
+    row("initial.v", &["v_0"], "m/s", "initial forward speed", Number(0.0), Range::closed(-100.0, 100.0)),
+    row("initial.omega", &["ω_0"], "rad/s", "initial yaw rate", Number(0.0), Range::closed(-100.0, 100.0)),
+];
+
+/// The row of `key` for `kinds`; an element key (`controller.k[1]`) finds its vector's row.
+pub fn find(key: &str, kinds: Kinds) -> Option<&'static Param> {
+    let key = base_key(key);
+    let mut rows = PARAMS.iter().filter(|p| p.key == key);
+    let first = rows.clone().next()?;
+    Some(rows.find(|p| p.belongs(kinds)).unwrap_or(first))
+}
+
+/// `controller.k[1]` → `controller.k`.
+fn base_key(key: &str) -> &str {
+    key.split_once('[').map_or(key, |(base, _)| base)
+}
+
+/// Keys outside the table (lists and choices) that act live.
+const LIVE_STRUCTURE: &[&str] = &[
+    "controller.kind",
+    "controller.signal",
+    "controller.schedule",
+    "terrain.patches",
+    "terrain.mu_schedule",
+];
+
+/// True if an edit of `key` acts from the next step on; false if it needs a reset.
+pub fn is_live(key: &str, kinds: Kinds) -> bool {
+    let key = base_key(key.trim());
+    match find(key, kinds) {
+        Some(p) => p.live,
+        None => LIVE_STRUCTURE
+            .iter()
+            .any(|k| key == *k || key.starts_with(&format!("{k}."))),
+    }
+}
+
+/// The kinds a raw scenario table names; unset or unknown kinds take the defaults (serde reports
+/// unknown ones later).
+pub fn kinds_of(table: &toml::Table) -> Kinds {
+    let kind = |section: &str| -> Option<toml::Value> {
+        table.get(section)?.as_table()?.get("kind").cloned()
+    };
+    fn parse<T: serde::de::DeserializeOwned>(v: Option<toml::Value>, default: T) -> T {
+        v.and_then(|v| v.try_into().ok()).unwrap_or(default)
+    }
+    Kinds {
+        robot: parse(kind("robot"), RobotKind::DiffDrive),
+        plant: parse(kind("plant"), PlantKind::Ideal),
+        controller: parse(kind("controller"), ControllerKind::Geso),
+        reference: parse(kind("reference"), ReferenceKind::Ellipse),
+    }
+}
+
+/// Looks up a dotted key in a TOML tree.
+pub fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let (head, rest) = match key.split_once('.') {
+        Some((h, r)) => (h, Some(r)),
+        None => (key, None),
+    };
+    let value = table.get(head)?;
+    match rest {
+        None => Some(value),
+        Some(rest) => lookup(value.as_table()?, rest),
+    }
+}
+
+fn section_mut<'a>(table: &'a mut toml::Table, section: &str) -> Option<&'a mut toml::Table> {
+    if section.is_empty() {
+        return Some(table);
+    }
+    table
+        .entry(section.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        .as_table_mut()
+}
+
+/// Fills every unset key of `table` with its default for the kinds it names, and writes the
+/// kinds themselves, so that the typed scenario holds every number that runs.
+pub fn resolve(table: &mut toml::Table) {
+    let kinds = kinds_of(table);
+    for (section, kind) in [
+        ("robot", toml::Value::try_from(kinds.robot)),
+        ("plant", toml::Value::try_from(kinds.plant)),
+        ("controller", toml::Value::try_from(kinds.controller)),
+        ("reference", toml::Value::try_from(kinds.reference)),
+    ] {
+        if let (Some(t), Ok(kind)) = (section_mut(table, section), kind) {
+            t.entry("kind").or_insert(kind);
+        }
+    }
+    for p in PARAMS.iter().filter(|p| p.belongs(kinds)) {
+        let Some(value) = p.default_for(kinds).to_toml() else {
+            continue;
+        };
+        if let Some(t) = section_mut(table, p.section()) {
+            t.entry(p.field()).or_insert(value);
+        }
+    }
+}
+
+/// The defaults of one section for the kinds that `text` (TOML) names, typed. Only for the
+/// `Default` impls of the schema, whose texts are fixed: a failure is a bug in this table.
+pub(crate) fn section_default<T: serde::de::DeserializeOwned>(text: &str, section: &str) -> T {
+    let mut table: toml::Table = text.parse().unwrap_or_default();
+    resolve(&mut table);
+    let mut body = match table.remove(section) {
+        Some(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
+    if matches!(section, "robot" | "reference") {
+        body.remove("kind");
+    }
+    toml::Value::Table(body).try_into().unwrap_or_else(|e| {
+        panic!("the parameter table's defaults of [{section}] are not a section: {e}")
+    })
+}
+
+/// Checks every number of a resolved scenario against its row's range; the problems name the
+/// key (with `[i]` for a vector element).
+pub fn check_ranges(values: &toml::Table, kinds: Kinds, problems: &mut Vec<super::Problem>) {
+    for p in PARAMS.iter().filter(|p| p.belongs(kinds)) {
+        let Some(value) = lookup(values, p.key) else {
+            continue;
+        };
+        let numbers: Vec<(String, f64)> = match value {
+            toml::Value::Float(v) => vec![(p.key.to_string(), *v)],
+            toml::Value::Integer(v) => vec![(p.key.to_string(), *v as f64)],
+            toml::Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| Some((format!("{}[{i}]", p.key), as_number(v)?)))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (key, v) in numbers {
+            if !p.range.contains(v) {
+                problems.push(super::Problem::new(
+                    key,
+                    format!("{v} is out of range: allowed {}", p.range.describe(p.unit)),
+                ));
+            }
+        }
+    }
+}
+
+fn as_number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(x) => Some(*x),
+        toml::Value::Integer(x) => Some(*x as f64),
+        _ => None,
+    }
+}
+
+/// What the explicitly written keys of `source` (the file plus `--set`) do for `kinds`: the
+/// keys the plant or robot ignores (errors), and the gains the controller does not read
+/// (warnings).
+pub fn check_explicit(source: &toml::Table, kinds: Kinds) -> (Vec<super::Problem>, Vec<String>) {
+    let mut errors = Vec::new();
+    let mut unused = Vec::new();
+    let mut seen = Vec::new();
+    for p in PARAMS {
+        if seen.contains(&p.key) || lookup(source, p.key).is_none() {
+            continue;
+        }
+        seen.push(p.key);
+        let p = find(p.key, kinds).unwrap_or(p);
+        match p.applies(kinds) {
+            Applies::Used => {}
+            Applies::UnusedByController => unused.push(p.key.to_string()),
+            Applies::Ignored(why) => errors.push(super::Problem::new(
+                p.key,
+                format!("is ignored here: {why}"),
+            )),
+        }
+    }
+    (errors, unused)
+}
+
+/// The table as text: one line per key, for `skidpad keys` and `docs/`.
+pub fn describe(kinds: Option<Kinds>) -> String {
+    let mut out = String::new();
+    for p in PARAMS {
+        let (default, applies) = match kinds {
+            Some(k) if !p.belongs(k) => continue,
+            Some(k) => (p.default_for(k).describe(), p.applies(k)),
+            None => (default_text(p), Applies::Used),
+        };
+        if matches!(applies, Applies::Ignored(_)) {
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "{:<28} {:>16}  {:<22} {:<10} {:<5}  {}",
+            p.key,
+            default,
+            p.range.describe(""),
+            p.unit,
+            if p.live { "live" } else { "reset" },
+            p.meaning
+        );
+    }
+    out
+}
+
+fn default_text(p: &Param) -> String {
+    match p.default {
+        Default::Fixed(v) => v.describe(),
+        Default::Per(_) => "(per plant)".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(robot: RobotKind, plant: PlantKind, controller: ControllerKind) -> Kinds {
+        Kinds {
+            robot,
+            plant,
+            controller,
+            reference: ReferenceKind::Ellipse,
+        }
+    }
+
+    #[test]
+    fn every_row_has_a_unit_or_is_a_pure_number_a_meaning_and_an_in_range_default() {
+        let all_kinds = [
+            kinds(DiffDrive, PlantKind::Ideal, Geso),
+            kinds(DiffDrive, PlantKind::Rapier, Kanayama),
+            kinds(SkidSteer, PlantKind::Ideal, Oscillator),
+            kinds(SkidSteer, PlantKind::Rapier, Oscillator),
+        ];
+        // Dimensionless rows say so by an empty unit; every one of those is listed here, so a
+        // row that forgot its unit fails.
+        let pure = [
+            "robot.caster_load",
+            "robot.mu_wheel",
+            "terrain.mu",
+            "servo.rate_limiter",
+            "servo.outer_kp",
+            "servo.chi",
+            "controller.k",
+            "controller.eps3",
+            "controller.phi0",
+            "controller.eps",
+            "controller.xi0",
+            "controller.velocity_scaling",
+            "controller.time_scaling",
+            "disturbance.enabled",
+            "disturbance.model_error",
+        ];
+        for p in PARAMS {
+            assert!(
+                !p.unit.is_empty() || pure.contains(&p.key),
+                "{} has no unit",
+                p.key
+            );
+            assert!(p.meaning.len() > 8, "{} has no meaning", p.key);
+            assert!(!p.labels.is_empty(), "{} has no label", p.key);
+            assert!(p.range.lo <= p.range.hi, "{} has an empty range", p.key);
+            for k in all_kinds {
+                match p.default_for(k) {
+                    Value::Number(v) => assert!(p.range.contains(v), "{} default", p.key),
+                    Value::List(v) => {
+                        assert_eq!(v.len(), p.labels.len(), "{} labels", p.key);
+                        assert!(v.iter().all(|&x| p.range.contains(x)), "{}", p.key);
+                    }
+                    Value::Flag(_) | Value::Derived(_) => {}
+                }
+            }
+            if let Some(s) = p.slider {
+                assert!(
+                    p.range.contains(s.lo) || (p.range.lo_open && s.lo > p.range.lo),
+                    "{} slider starts outside its range",
+                    p.key
+                );
+                assert!(
+                    s.hi <= p.range.hi,
+                    "{} slider ends outside its range",
+                    p.key
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_key_has_one_row_per_kind() {
+        for (i, p) in PARAMS.iter().enumerate() {
+            for q in &PARAMS[i + 1..] {
+                if p.key != q.key {
+                    continue;
+                }
+                let overlap_robot = p.robots.iter().any(|r| q.robots.contains(r));
+                let overlap_ref = p.references.iter().any(|r| q.references.contains(r));
+                assert!(
+                    !(overlap_robot || overlap_ref),
+                    "{} has two rows for one kind",
+                    p.key
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn live_and_reset_follow_the_table() {
+        let k = kinds(DiffDrive, PlantKind::Rapier, Geso);
+        assert!(is_live("controller.omega_o", k));
+        assert!(is_live("controller.k[2]", k));
+        assert!(is_live("terrain.patches", k));
+        assert!(is_live("controller.kind", k));
+        assert!(!is_live("robot.mc", k));
+        assert!(!is_live("initial.v", k));
+        assert!(!is_live("dt", k));
+    }
+
+    #[test]
+    fn resolve_fills_the_defaults_of_the_named_kinds() {
+        let mut t: toml::Table = "[robot]\nkind = \"skid_steer\"\n[plant]\nkind = \"rapier\"\n"
+            .parse()
+            .unwrap();
+        resolve(&mut t);
+        assert_eq!(lookup(&t, "robot.c").and_then(as_number), Some(0.034));
+        assert!(lookup(&t, "robot.mc").is_none(), "a diff-drive field");
+        assert_eq!(lookup(&t, "terrain.k_f").and_then(as_number), Some(100.0));
+        let mut t: toml::Table = "[robot]\nkind = \"skid_steer\"\n".parse().unwrap();
+        resolve(&mut t);
+        assert_eq!(lookup(&t, "terrain.k_f").and_then(as_number), Some(10.0));
+        assert!(lookup(&t, "servo.chi").is_none(), "derived stays unset");
+    }
+
+    #[test]
+    fn explicit_keys_the_plant_ignores_are_errors_and_unread_gains_warnings() {
+        let source: toml::Table = "[terrain]\nmu = 0.1\n[controller]\ngamma = 3.0\n"
+            .parse()
+            .unwrap();
+        let (errors, unused) = check_explicit(&source, kinds(DiffDrive, PlantKind::Ideal, Geso));
+        assert_eq!(errors.len(), 1);
+        assert_eq!(errors[0].key, "terrain.mu");
+        assert!(
+            errors[0].message.contains("rapier"),
+            "{}",
+            errors[0].message
+        );
+        assert_eq!(unused, ["controller.gamma"]);
+        let (errors, _) = check_explicit(&source, kinds(DiffDrive, PlantKind::Rapier, Geso));
+        assert!(errors.is_empty());
+    }
+}
