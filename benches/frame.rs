@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use skidpad::app::FrameBuilder;
+use skidpad::app::Composer;
 use skidpad::render::{Gpu, Mesh, OFFSCREEN_FORMAT};
 use skidpad::scenario;
 use skidpad::sim::Session;
@@ -21,7 +21,7 @@ fn input(size: [f32; 2]) -> egui::RawInput {
 
 fn frame(c: &mut Criterion) {
     let s = scenario::load("ellipse_ice", &["duration=60".into()]).expect("built-in scenario");
-    let mut builder = FrameBuilder::new(&s);
+    let mut builder = Composer::new(&s);
     let mut session = Session::new(s);
     session.run_until(60.0);
     assert!(session.history().len() > 59_000);

@@ -35,9 +35,11 @@ fn an_hour_of_history_stays_below_300_mb() {
     assert!(held < 300_000_000, "the history holds {held} bytes");
     assert!(grown < 300_000_000, "the process grew by {grown} bytes");
     // The archive still shows the whole hour in a plot.
-    let points =
-        session
-            .history()
-            .decimate(0.0, 3600.0, 500, skidpad::sim::Series::Column("e_pos"));
+    let points = session.history().decimate(
+        0.0,
+        3600.0,
+        500,
+        skidpad::sim::Series::Column(skidpad::sim::Column::EPos),
+    );
     assert!(points.first().unwrap()[0] < 1.0 && points.last().unwrap()[0] > 3599.0);
 }

@@ -1,10 +1,11 @@
-//! The application: a [`Session`] (simulation, history, playback, camera) and the frame that
-//! the window and the offscreen renderer draw from it.
+//! The application: composing a frame (the egui overlay of [`crate::ui`] over a
+//! [`crate::sim::Session`], and the scene mesh), the offscreen [`Shooter`] and the winit window.
+//! This is the only room that knows winit and the only one that imports `ui`.
 
-mod frame;
+mod compose;
 mod shot;
 mod window;
 
-pub use frame::{Frame, FrameBuilder};
+pub use compose::{Composer, Composition};
 pub use shot::Shooter;
 pub use window::{WindowError, open};

@@ -13,9 +13,9 @@
 //! image.save("seed000_s1_5s.png").unwrap();
 //! ```
 
-use super::FrameBuilder;
+use super::Composer;
 use crate::render::{
-    EguiFrame, FrameRenderer, Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, Viewport,
+    Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, OverlayPaint, Renderer, Viewport,
 };
 use crate::sim::Session;
 
@@ -25,7 +25,7 @@ const WARM_UP_PASSES: usize = 3;
 /// Renders sessions offscreen on one GPU device.
 pub struct Shooter {
     gpu: Gpu,
-    renderer: FrameRenderer,
+    renderer: Renderer,
 }
 
 impl Shooter {
@@ -43,7 +43,7 @@ impl Shooter {
 
     fn with_instance(instance: wgpu::Instance) -> Result<Self, GpuError> {
         let gpu = Gpu::new(instance, None)?;
-        let renderer = FrameRenderer::new(&gpu.device, OFFSCREEN_FORMAT);
+        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT);
         Ok(Self { gpu, renderer })
     }
 
@@ -75,7 +75,7 @@ impl Shooter {
             let output = ctx.run_ui(input, |ui| {
                 egui::CentralPanel::default().show(ui, |ui| content(ui));
             });
-            let frame = EguiFrame {
+            let frame = OverlayPaint {
                 primitives: ctx.tessellate(output.shapes, output.pixels_per_point),
                 textures: output.textures_delta,
                 pixels_per_point: output.pixels_per_point,
@@ -98,7 +98,7 @@ impl Shooter {
         ui: bool,
     ) -> Result<image::RgbaImage, String> {
         let target = OffscreenTarget::new(&self.gpu, size);
-        let mut builder = FrameBuilder::new(&session.scenario);
+        let mut builder = Composer::new(&session.scenario);
         builder.ui.panels = ui;
         let input = || egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(
@@ -120,7 +120,7 @@ impl Shooter {
                 };
                 let mut frame = builder.build(input(), session);
                 builder.scene_only(session, &view);
-                frame.egui = EguiFrame {
+                frame.egui = OverlayPaint {
                     primitives: Vec::new(),
                     ..frame.egui
                 };

@@ -10,8 +10,8 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
-use super::FrameBuilder;
-use crate::render::{DeviceLost, FrameRenderer, Gpu, GpuError, OffscreenTarget};
+use super::Composer;
+use crate::render::{DeviceLost, Gpu, GpuError, OffscreenTarget, Renderer};
 use crate::scenario::Scenario;
 use crate::sim::Session;
 
@@ -57,9 +57,9 @@ struct Running {
     gpu: Gpu,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    renderer: FrameRenderer,
+    renderer: Renderer,
     egui_winit: egui_winit::State,
-    builder: FrameBuilder,
+    builder: Composer,
     session: Session,
     last_frame: Instant,
     /// Set by wgpu when the GPU device is lost (driver reset, GPU removed).
@@ -185,8 +185,8 @@ impl Running {
             caps.usages
         );
         let device_lost = gpu.watch_device_lost();
-        let renderer = FrameRenderer::new(&gpu.device, format);
-        let builder = FrameBuilder::new(&scenario);
+        let renderer = Renderer::new(&gpu.device, format);
+        let builder = Composer::new(&scenario);
         let egui_winit = egui_winit::State::new(
             builder.ctx.clone(),
             egui::ViewportId::ROOT,

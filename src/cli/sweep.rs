@@ -9,7 +9,7 @@ use anyhow::{Context, anyhow};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use skidpad::sweep::{self, Grid, Shard, Vary};
+use skidpad::sweep::{self, Grid, Metric, Shard, Vary};
 
 use super::{CliError, ScenarioArgs};
 
@@ -38,8 +38,8 @@ pub struct SweepArgs {
     #[arg(long, value_name = "FILE.png", conflicts_with = "merge")]
     plot: Option<PathBuf>,
     /// The metric the chart shows.
-    #[arg(long, default_value = "rms_e_pos", value_parser = ["rms_e_pos", "max_e_pos", "saturation_pct", "max_v_omega", "icr_in_band"])]
-    metric: String,
+    #[arg(long, value_enum, default_value = "rms_e_pos")]
+    metric: Metric,
 }
 
 /// Runs or merges.
@@ -83,7 +83,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             .context("writing the table failed")?,
     }
     if let Some(path) = &args.plot {
-        plot(path, &grid, &rows, &args.metric, &name)?;
+        plot(path, &grid, &rows, args.metric, &name)?;
     }
     let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
     eprintln!(
@@ -101,16 +101,10 @@ fn plot(
     path: &std::path::Path,
     grid: &Grid,
     rows: &[sweep::SweepRow],
-    metric: &str,
+    metric: Metric,
     name: &str,
 ) -> Result<(), CliError> {
-    let value = |r: &sweep::SweepRow| match metric {
-        "rms_e_pos" => Some(r.rms_e_pos),
-        "max_e_pos" => Some(r.max_e_pos),
-        "saturation_pct" => r.saturation,
-        "max_v_omega" => Some(r.max_v_omega),
-        _ => r.icr_in_band,
-    };
+    let value = |r: &sweep::SweepRow| metric.of(r);
     let inner = grid.len() / grid.axes[0].values.len();
     let mut lines: Vec<Vec<[f64; 2]>> = vec![Vec::new(); inner.max(1)];
     for r in rows {
@@ -119,14 +113,8 @@ fn plot(
         }
     }
     let key = grid.axes[0].key.clone();
-    let unit = match metric {
-        "rms_e_pos" | "max_e_pos" => "[m]",
-        "saturation_pct" => "[%]",
-        "max_v_omega" => "[m/s²]",
-        _ => "[fraction of turning time]",
-    };
-    let y_label = format!("{metric} {unit}");
-    let title = format!("{name}: {metric} against {key}");
+    let y_label = format!("{} {}", metric.name(), metric.unit());
+    let title = format!("{name}: {} against {key}", metric.name());
     let mut shooter = skidpad::app::Shooter::new()?;
     let image = shooter
         .render_ui([1200, 700], |ui| {
@@ -140,7 +128,7 @@ fn plot(
                         let label = if inner > 1 {
                             format!("combination {}", i + 1)
                         } else {
-                            metric.to_string()
+                            metric.name().to_string()
                         };
                         let color = skidpad::render::palette::SERIES[i % 6];
                         p.line(

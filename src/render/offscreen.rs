@@ -1,9 +1,9 @@
 //! Rendering into a texture and reading it back as an RGBA image, for `skidpad shot`, F12
 //! screenshots and image tests.
 
-use super::frame::{EguiFrame, FrameRenderer};
 use super::gpu::Gpu;
 use super::mesh::Mesh;
+use super::renderer::{OverlayPaint, Renderer};
 
 /// The texture format of offscreen frames: the same non-sRGB convention as the window.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -46,7 +46,7 @@ impl OffscreenTarget {
     }
 
     /// Renders a frame into the target without reading it back (warm-up passes).
-    pub fn draw(&self, gpu: &Gpu, renderer: &mut FrameRenderer, mesh: &Mesh, overlay: EguiFrame) {
+    pub fn draw(&self, gpu: &Gpu, renderer: &mut Renderer, mesh: &Mesh, overlay: OverlayPaint) {
         renderer.render(
             &gpu.device,
             &gpu.queue,
@@ -61,9 +61,9 @@ impl OffscreenTarget {
     pub fn render(
         &self,
         gpu: &Gpu,
-        renderer: &mut FrameRenderer,
+        renderer: &mut Renderer,
         mesh: &Mesh,
-        overlay: EguiFrame,
+        overlay: OverlayPaint,
     ) -> Result<image::RgbaImage, String> {
         self.draw(gpu, renderer, mesh, overlay);
         Self::read_texture(gpu, &self.texture, FORMAT)

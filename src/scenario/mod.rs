@@ -207,3 +207,55 @@ impl Default for Scenario {
             .unwrap_or_else(|e| panic!("the parameter table's defaults do not validate: {e}"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_saved_scenario_writes_every_value_that_runs_and_reloads_to_the_same() {
+        let s = parse(
+            "test",
+            "[plant]\nkind = \"rapier\"\n[controller]\ngamma = 3.0\n",
+            &[],
+        )
+        .unwrap();
+        let text = s.to_toml().unwrap();
+        let saved: toml::Table = text.parse().unwrap();
+        let value = |key: &str| params::lookup(&saved, key).cloned();
+        assert_eq!(
+            value("terrain.k_f"),
+            Some(toml::Value::Float(100.0)),
+            "rapier's k_f"
+        );
+        assert_eq!(value("controller.omega_o"), Some(toml::Value::Float(100.0)));
+        assert_eq!(value("robot.mc"), Some(toml::Value::Float(30.0)));
+        assert_eq!(
+            value("controller.gamma"),
+            Some(toml::Value::Float(3.0)),
+            "set, so kept"
+        );
+        assert_eq!(
+            value("controller.k1"),
+            None,
+            "an unread default is not written"
+        );
+        let again = parse("again", &text, &[]).unwrap();
+        assert_eq!(
+            toml::Table::try_from(&again).unwrap(),
+            toml::Table::try_from(&s).unwrap()
+        );
+    }
+
+    #[test]
+    fn an_edit_re_resolves_the_defaults_of_the_new_kinds() {
+        // k_f is 10 on the ideal skid-steer plant and 100 on rapier: a plant switch must not
+        // keep the old plant's default.
+        let s = load("seed001_gamma8", &["terrain.k_f=10".into()]).unwrap();
+        assert_eq!(s.terrain.k_f, 10.0);
+        let s = parse("t", "[robot]\nkind = \"skid_steer\"\n[reference]\nkind = \"point\"\n[controller]\nkind = \"oscillator\"\n", &[]).unwrap();
+        assert_eq!(s.terrain.k_f, 10.0);
+        let rapier = s.with_overrides(&["plant.kind=rapier".into()]).unwrap();
+        assert_eq!(rapier.terrain.k_f, 100.0);
+    }
+}

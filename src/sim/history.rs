@@ -5,7 +5,7 @@
 
 use super::Row;
 use super::archive::{ARCHIVE_BLOCK, Archive};
-use super::telemetry::COLUMNS;
+use super::telemetry::{COLUMNS, Column};
 
 /// Rows kept at full resolution (about 2 minutes at 1 kHz).
 pub const RECENT_ROWS: usize = 131_072;
@@ -15,10 +15,10 @@ const COMPACT_ROWS: usize = 16_384;
 /// A plotted quantity: a telemetry column, or |a · b| of two columns (such as |v ω|).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Series {
-    /// The column with this name in [`COLUMNS`].
-    Column(&'static str),
+    /// One telemetry column.
+    Column(Column),
     /// |a · b| of two columns.
-    AbsProduct(&'static str, &'static str),
+    AbsProduct(Column, Column),
 }
 
 /// Rows per block of the per-column extremes that speed up decimation.
@@ -77,13 +77,6 @@ impl Default for History {
     }
 }
 
-fn column_index(name: &str) -> usize {
-    COLUMNS
-        .iter()
-        .position(|c| *c == name)
-        .unwrap_or_else(|| panic!("{name} is not a telemetry column"))
-}
-
 impl History {
     /// An empty history.
     pub fn new() -> Self {
@@ -120,7 +113,7 @@ impl History {
     fn compact(&mut self) {
         let n = COMPACT_ROWS;
         let t = self.columns[0][..n].to_vec();
-        let (v, w) = (column_index("v"), column_index("omega"));
+        let (v, w) = (Column::V as usize, Column::Omega as usize);
         let columns = &self.columns;
         self.archive.append(&t, |c| {
             if c < COLUMNS.len() {
@@ -210,7 +203,7 @@ impl History {
         let archived_until = self.first_full_time().unwrap_or(f64::INFINITY);
         if !self.archive.is_empty() && from < archived_until {
             let c = match series {
-                Series::Column(name) => column_index(name),
+                Series::Column(column) => column as usize,
                 Series::AbsProduct(..) => COLUMNS.len(),
             };
             out = self.archive.decimate(c, from, to, columns, archived_until);
@@ -224,14 +217,14 @@ impl History {
         let range = self.window(from, to);
         let t = &self.columns[0][range.clone()];
         match series {
-            Series::Column(name) => {
-                let c = column_index(name);
+            Series::Column(column) => {
+                let c = column as usize;
                 self.decimate_column(&self.columns[c], &self.blocks[c], range, from, to, columns)
             }
             Series::AbsProduct(a, b) => {
                 let (a, b) = (
-                    &self.columns[column_index(a)][range.clone()],
-                    &self.columns[column_index(b)][range],
+                    &self.columns[a as usize][range.clone()],
+                    &self.columns[b as usize][range],
                 );
                 decimate(t, |i| (a[i] * b[i]).abs(), from, to, columns)
             }
@@ -364,7 +357,7 @@ mod tests {
         h
     }
 
-    const E_POS: Series = Series::Column("e_pos");
+    const E_POS: Series = Series::Column(Column::EPos);
 
     #[test]
     fn decimation_keeps_every_columns_min_and_max() {
@@ -402,11 +395,11 @@ mod tests {
         assert_eq!(h.decimate(0.010, 0.020, 500, E_POS).len(), 11);
         assert!(h.decimate(5.0, 6.0, 500, E_POS).is_empty());
         assert!(
-            h.decimate(0.0, 1.0, 500, Series::Column("x_icr"))
+            h.decimate(0.0, 1.0, 500, Series::Column(Column::XIcr))
                 .is_empty(),
             "no ICR at ω = 0"
         );
-        let product = h.decimate(0.0, 1.0, 500, Series::AbsProduct("v", "omega"));
+        let product = h.decimate(0.0, 1.0, 500, Series::AbsProduct(Column::V, Column::Omega));
         assert!((product[50][1] - 2.0 * 0.05).abs() < 1e-12);
     }
 
@@ -436,7 +429,7 @@ mod tests {
             "the archived spike survives"
         );
         assert!(points.windows(2).all(|w| w[0][0] <= w[1][0]), "time order");
-        let product = h.decimate(0.0, 1.0, 100, Series::AbsProduct("v", "omega"));
+        let product = h.decimate(0.0, 1.0, 100, Series::AbsProduct(Column::V, Column::Omega));
         assert!(product.iter().any(|p| p[1] == 7.0), "|v ω| is archived too");
         assert_eq!(h.last().unwrap().t, (n - 1) as f64 * 1e-3);
     }

@@ -15,7 +15,7 @@ pub use record::{RecordedEdit, SessionRecord};
 pub use run_log::RunLog;
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
 pub use summary::Summary;
-pub use telemetry::{COLUMNS, CsvWriter, ICR_MIN_YAW_RATE, Row};
+pub use telemetry::{COLUMNS, Column, CsvWriter, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};
 
 use std::fmt;

@@ -3,39 +3,75 @@
 use std::fmt::Write as _;
 use std::io::Write;
 
-/// The CSV column names, in the order of SPEC F.
-pub const COLUMNS: [&str; 30] = [
-    "t",
-    "x",
-    "y",
-    "theta",
-    "x_ref",
-    "y_ref",
-    "theta_ref",
-    "e_x",
-    "e_y",
-    "e_theta",
-    "e_pos",
-    "v",
-    "v_lat",
-    "omega",
-    "x_icr",
-    "y_icr",
-    "tau_right",
-    "tau_left",
-    "v_cmd",
-    "omega_cmd",
-    "f_v",
-    "f_omega",
-    "f_v_hat",
-    "f_omega_hat",
-    "mu_true",
-    "slip_1",
-    "slip_2",
-    "slip_3",
-    "slip_4",
-    "gamma_used",
-];
+/// Defines the column enum and its names together, so that they cannot drift apart.
+macro_rules! columns {
+    ($($variant:ident => $name:literal,)*) => {
+        /// A telemetry column (SPEC F), addressed by type rather than by name.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum Column {
+            $(
+                #[doc = concat!("`", $name, "`")]
+                $variant,
+            )*
+        }
+
+        /// The CSV column names, in the order of SPEC F (the order of [`Column`]).
+        pub const COLUMNS: [&str; [$($name),*].len()] = [$($name),*];
+
+        impl Column {
+            /// Every column, in CSV order.
+            pub const ALL: [Column; COLUMNS.len()] = [$(Column::$variant),*];
+        }
+    };
+}
+
+columns! {
+    T => "t",
+    X => "x",
+    Y => "y",
+    Theta => "theta",
+    XRef => "x_ref",
+    YRef => "y_ref",
+    ThetaRef => "theta_ref",
+    EX => "e_x",
+    EY => "e_y",
+    ETheta => "e_theta",
+    EPos => "e_pos",
+    V => "v",
+    VLat => "v_lat",
+    Omega => "omega",
+    XIcr => "x_icr",
+    YIcr => "y_icr",
+    TauRight => "tau_right",
+    TauLeft => "tau_left",
+    VCmd => "v_cmd",
+    OmegaCmd => "omega_cmd",
+    FV => "f_v",
+    FOmega => "f_omega",
+    FVHat => "f_v_hat",
+    FOmegaHat => "f_omega_hat",
+    MuTrue => "mu_true",
+    Slip1 => "slip_1",
+    Slip2 => "slip_2",
+    Slip3 => "slip_3",
+    Slip4 => "slip_4",
+    GammaUsed => "gamma_used",
+}
+
+impl Column {
+    /// The CSV header name.
+    pub fn name(self) -> &'static str {
+        COLUMNS[self as usize]
+    }
+
+    /// The column of a CSV header name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .map(|i| Self::ALL[i])
+    }
+}
 
 /// One instant of a run, in SI units. `None` is an empty cell: the quantity does not apply.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -29,6 +29,70 @@ pub struct SweepRow {
     pub diverged_at: Option<f64>,
 }
 
+/// A metric of a sweep run: its CSV column, unit and value, defined once for the table, the
+/// chart and `--metric`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Metric {
+    /// RMS position error over the run [m].
+    #[value(name = "rms_e_pos")]
+    RmsEPos,
+    /// Largest position error [m].
+    #[value(name = "max_e_pos")]
+    MaxEPos,
+    /// Percentage of steps with a torque at its limit.
+    #[value(name = "saturation_pct")]
+    Saturation,
+    /// Largest |v_x ω| [m/s²].
+    #[value(name = "max_v_omega")]
+    MaxVOmega,
+    /// Fraction of turning time with x_ICR between the axles.
+    #[value(name = "icr_in_band")]
+    IcrInBand,
+}
+
+impl Metric {
+    /// Every metric, in the table's column order.
+    pub const ALL: [Metric; 5] = [
+        Self::RmsEPos,
+        Self::MaxEPos,
+        Self::Saturation,
+        Self::MaxVOmega,
+        Self::IcrInBand,
+    ];
+
+    /// The CSV column name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::RmsEPos => "rms_e_pos",
+            Self::MaxEPos => "max_e_pos",
+            Self::Saturation => "saturation_pct",
+            Self::MaxVOmega => "max_v_omega",
+            Self::IcrInBand => "icr_in_band",
+        }
+    }
+
+    /// The unit, for axis labels.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::RmsEPos | Self::MaxEPos => "[m]",
+            Self::Saturation => "[%]",
+            Self::MaxVOmega => "[m/s²]",
+            Self::IcrInBand => "[fraction of turning time]",
+        }
+    }
+
+    /// Its value in a row; `None` where it does not apply.
+    pub fn of(self, r: &SweepRow) -> Option<f64> {
+        match self {
+            Self::RmsEPos => Some(r.rms_e_pos),
+            Self::MaxEPos => Some(r.max_e_pos),
+            Self::Saturation => r.saturation,
+            Self::MaxVOmega => Some(r.max_v_omega),
+            Self::IcrInBand => r.icr_in_band,
+        }
+    }
+}
+
 /// Collects the metrics while a run streams its rows.
 pub(super) struct Accumulator {
     summary: Summary,
@@ -88,18 +152,8 @@ impl Accumulator {
 fn header(grid: &Grid) -> Vec<String> {
     let mut h = vec!["index".to_string()];
     h.extend(grid.axes.iter().map(|a| a.key.clone()));
-    h.extend(
-        [
-            "rms_e_pos",
-            "max_e_pos",
-            "saturation_pct",
-            "max_v_omega",
-            "icr_in_band",
-            "diverged",
-            "diverged_at",
-        ]
-        .map(String::from),
-    );
+    h.extend(Metric::ALL.map(|m| m.name().to_string()));
+    h.extend(["diverged", "diverged_at"].map(String::from));
     h
 }
 
@@ -111,15 +165,8 @@ pub fn write_rows(out: impl Write, grid: &Grid, rows: &[SweepRow]) -> csv::Resul
     for r in rows {
         let mut record = vec![r.index.to_string()];
         record.extend(r.values.iter().map(f64::to_string));
-        record.extend([
-            r.rms_e_pos.to_string(),
-            r.max_e_pos.to_string(),
-            opt(r.saturation),
-            r.max_v_omega.to_string(),
-            opt(r.icr_in_band),
-            r.diverged_at.is_some().to_string(),
-            opt(r.diverged_at),
-        ]);
+        record.extend(Metric::ALL.map(|m| opt(m.of(r))));
+        record.extend([r.diverged_at.is_some().to_string(), opt(r.diverged_at)]);
         w.write_record(record)?;
     }
     w.flush()?;

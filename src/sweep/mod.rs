@@ -5,7 +5,7 @@ mod grid;
 mod metrics;
 
 pub use grid::{Grid, Shard, Vary};
-pub use metrics::{SweepRow, merge, read_rows, write_rows};
+pub use metrics::{Metric, SweepRow, merge, read_rows, write_rows};
 
 use rayon::prelude::*;
 

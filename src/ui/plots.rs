@@ -6,7 +6,7 @@ use egui_plot::{Axis, HLine, Legend, Line, Plot, PlotPoints, Span};
 
 use crate::render::palette;
 use crate::scenario::{ControllerKind, RobotConfig, Scenario};
-use crate::sim::{History, Series};
+use crate::sim::{Column as C, History, Series};
 
 /// The plots a user can show.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,35 +65,35 @@ fn series(kind: PlotKind) -> Vec<(&'static str, Series, Color32)> {
     use Series::Column;
     match kind {
         PlotKind::TrackingError => vec![
-            ("e_x [m]", Column("e_x"), palette::ORANGE),
-            ("e_y [m]", Column("e_y"), palette::BLUE),
-            ("e_θ [rad]", Column("e_theta"), palette::GREEN),
-            ("e_pos [m]", Column("e_pos"), palette::INK),
+            ("e_x [m]", Column(C::EX), palette::ORANGE),
+            ("e_y [m]", Column(C::EY), palette::BLUE),
+            ("e_θ [rad]", Column(C::ETheta), palette::GREEN),
+            ("e_pos [m]", Column(C::EPos), palette::INK),
         ],
-        PlotKind::Icr => vec![("x_ICR", Column("x_icr"), palette::PURPLE)],
+        PlotKind::Icr => vec![("x_ICR", Column(C::XIcr), palette::PURPLE)],
         PlotKind::Disturbance => vec![
-            ("f_v true", Column("f_v"), palette::ORANGE),
-            ("f_v GESO", Column("f_v_hat"), palette::BLUE),
-            ("f_ω true", Column("f_omega"), palette::VERMILLION),
-            ("f_ω GESO", Column("f_omega_hat"), palette::GREEN),
+            ("f_v true", Column(C::FV), palette::ORANGE),
+            ("f_v GESO", Column(C::FVHat), palette::BLUE),
+            ("f_ω true", Column(C::FOmega), palette::VERMILLION),
+            ("f_ω GESO", Column(C::FOmegaHat), palette::GREEN),
         ],
         PlotKind::Torque => vec![
-            ("τ_right", Column("tau_right"), palette::ORANGE),
-            ("τ_left", Column("tau_left"), palette::BLUE),
+            ("τ_right", Column(C::TauRight), palette::ORANGE),
+            ("τ_left", Column(C::TauLeft), palette::BLUE),
         ],
         PlotKind::Gamma => vec![
             (
                 "|v ω| measured",
-                Series::AbsProduct("v", "omega"),
+                Series::AbsProduct(C::V, C::Omega),
                 palette::ORANGE,
             ),
-            ("|v ω| commanded", Column("gamma_used"), palette::BLUE),
+            ("|v ω| commanded", Column(C::GammaUsed), palette::BLUE),
         ],
         PlotKind::Slip => vec![
-            ("ζ_1", Column("slip_1"), palette::ORANGE),
-            ("ζ_2", Column("slip_2"), palette::BLUE),
-            ("ζ_3", Column("slip_3"), palette::GREEN),
-            ("ζ_4", Column("slip_4"), palette::VERMILLION),
+            ("ζ_1", Column(C::Slip1), palette::ORANGE),
+            ("ζ_2", Column(C::Slip2), palette::BLUE),
+            ("ζ_3", Column(C::Slip3), palette::GREEN),
+            ("ζ_4", Column(C::Slip4), palette::VERMILLION),
         ],
     }
 }

@@ -2,16 +2,16 @@
 //! the session, then paint the scene into the area the overlay left for it.
 
 use crate::render::scene::{self, RobotLayer};
-use crate::render::{EguiFrame, Mesh, Viewport, palette};
+use crate::render::{Mesh, OverlayPaint, Viewport, palette};
 use crate::scenario;
 use crate::ui::{self, UiState};
 
 use crate::sim::Session;
 
 /// A frame ready to render, and what egui asks of the platform.
-pub struct Frame {
+pub struct Composition {
     /// egui's shapes and texture changes.
-    pub egui: EguiFrame,
+    pub egui: OverlayPaint,
     /// Cursor, clipboard and similar requests for the window.
     pub platform: egui::PlatformOutput,
     /// The scene's area in physical pixels.
@@ -19,7 +19,7 @@ pub struct Frame {
 }
 
 /// Keeps the egui context, the overlay's state and the scene mesh between frames.
-pub struct FrameBuilder {
+pub struct Composer {
     /// egui's context.
     pub ctx: egui::Context,
     /// The overlay's state.
@@ -28,7 +28,7 @@ pub struct FrameBuilder {
     pub mesh: Mesh,
 }
 
-impl FrameBuilder {
+impl Composer {
     /// A light, projector-friendly theme with animations off, so that frames are reproducible.
     pub fn new(scenario: &scenario::Scenario) -> Self {
         let ctx = egui::Context::default();
@@ -44,7 +44,7 @@ impl FrameBuilder {
     }
 
     /// Runs the overlay for `input`, then builds the scene mesh for the session's state.
-    pub fn build(&mut self, input: egui::RawInput, session: &mut Session) -> Frame {
+    pub fn build(&mut self, input: egui::RawInput, session: &mut Session) -> Composition {
         self.ctx.set_zoom_factor(self.ui.ui_scale);
         let mut viewport = None;
         let ui_state = &mut self.ui;
@@ -62,8 +62,8 @@ impl FrameBuilder {
         self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;
         let primitives = self.ctx.tessellate(output.shapes, pixels_per_point);
-        Frame {
-            egui: EguiFrame {
+        Composition {
+            egui: OverlayPaint {
                 primitives,
                 textures: output.textures_delta,
                 pixels_per_point,

@@ -1,11 +1,11 @@
 //! One frame: the scene mesh, then the egui overlay, into any target view. The window and the
-//! offscreen renderer both draw through [`FrameRenderer::render`].
+//! offscreen renderer both draw through [`Renderer::render`].
 
 use super::gpu::ScenePipeline;
 use super::mesh::Mesh;
 
 /// egui's output for one frame, ready to paint.
-pub struct EguiFrame {
+pub struct OverlayPaint {
     /// Tessellated shapes.
     pub primitives: Vec<egui::ClippedPrimitive>,
     /// Texture changes to apply before painting (taken from egui's output).
@@ -15,7 +15,7 @@ pub struct EguiFrame {
 }
 
 /// The scene pipeline and egui's renderer for one target format.
-pub struct FrameRenderer {
+pub struct Renderer {
     scene: ScenePipeline,
     egui: egui_wgpu::Renderer,
 }
@@ -28,7 +28,7 @@ const CLEAR: wgpu::Color = wgpu::Color {
     a: 1.0,
 };
 
-impl FrameRenderer {
+impl Renderer {
     /// Renderers for targets of `format`; `PREDICTABLE` egui options keep frames reproducible.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         Self {
@@ -45,9 +45,9 @@ impl FrameRenderer {
         target: &wgpu::TextureView,
         size: [u32; 2],
         mesh: &Mesh,
-        overlay: EguiFrame,
+        overlay: OverlayPaint,
     ) {
-        let EguiFrame {
+        let OverlayPaint {
             primitives,
             textures,
             pixels_per_point,
