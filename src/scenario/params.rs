@@ -444,7 +444,7 @@ pub static PARAMS: &[Param] = &[
     row("reference.speed", &["speed"], "m/s", "speed along the line", Number(1.0), Range::closed(0.0, 100.0)).references(&[Line]),
     row("reference.pose", &["x", "y", "θ"], "m, m, rad", "target pose (regulation)", List(&[0.0, 0.0, 0.0]), COORD).references(&[Point]),
     // Controllers.
-    row("controller.k", &["k1", "k2", "k3"], "", "(A29) kinematic gains: along-track, lateral, heading", List(&[1.0, 1.0, 2.0]), GAIN).slider(0.0, 50.0).controllers(TRACKING),
+    row("controller.k", &["k1", "k2", "k3"], "", "(A29) kinematic gains: along-track, lateral, heading", List(&[1.0, 1.0, 2.0]), GAIN).slider(0.0, 200.0).controllers(TRACKING),
     row("controller.lambda", &["λ_v", "λ_ω"], "1/s", "(A36) velocity-loop poles", List(&[20.0, 20.0]), RATE).log_slider(0.5, 200.0).controllers(DYNAMIC),
     row("controller.omega_o", &["ω_o"], "rad/s", "(A34) observer bandwidth; ω_o·dt ≤ 1", Number(100.0), RATE).log_slider(1.0, 1000.0).controllers(&[Geso]),
     row("controller.k1", &["k1"], "1/s", "(B25) decay rate of z*", Number(4.0), Range::positive(1000.0)).slider(0.1, 20.0).controllers(OSCILLATOR),
