@@ -367,7 +367,8 @@ const SPIN_INERTIA: Range = Range::closed(1e-7, 100.0);
 const TORQUE: Range = Range::closed(1e-6, 100_000.0);
 const GAIN: Range = Range::closed(0.0, 10_000.0);
 const RATE: Range = Range::positive(10_000.0);
-const COORD: Range = Range::closed(-10_000.0, 10_000.0);
+/// World coordinates [m] (and angles [rad] of poses).
+pub const COORD: Range = Range::closed(-10_000.0, 10_000.0);
 const TIME: Range = Range::closed(0.0, 86_400.0);
 /// Friction coefficients, of the ground and of patches.
 pub const MU: Range = Range::closed(0.0, 3.0);

@@ -5,7 +5,7 @@
 
 use super::error::Problem;
 use super::kinds::{Kinds, Signal};
-use super::params::{MU, Range as Allowed};
+use super::params::{COORD, MU, Range as Allowed};
 use super::schema::{
     ControllerConfig, ObstacleConfig, OpenLoopSignal, PatchConfig, Scenario, TerrainConfig,
     WheelMode,
@@ -40,8 +40,6 @@ impl Checker {
         self.problems.push(Problem::new(key, message));
     }
 }
-
-const COORD: Allowed = Allowed::closed(-10_000.0, 10_000.0);
 
 /// Checks every field of `s` and the fit of its parts; returns all problems found.
 pub fn validate(s: &Scenario) -> Vec<Problem> {

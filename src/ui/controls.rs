@@ -52,10 +52,14 @@ pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
 
 /// The sliders and switches of one section, generated from the parameter table; each change
 /// becomes a `key=value` edit.
-fn table_controls(ui: &mut Ui, s: &Scenario, section: &str, edits: &mut Vec<String>) {
-    let Ok(values) = toml::Table::try_from(s) else {
-        return;
-    };
+/// `values` is `s` as a TOML tree, made once per frame for every section.
+fn table_controls(
+    ui: &mut Ui,
+    s: &Scenario,
+    values: &toml::Table,
+    section: &str,
+    edits: &mut Vec<String>,
+) {
     let kinds = Kinds::of(s);
     for p in control_rows(s, section) {
         let tip = p.tooltip(kinds);
@@ -65,7 +69,7 @@ fn table_controls(ui: &mut Ui, s: &Scenario, section: &str, edits: &mut Vec<Stri
         } else {
             p.unit
         };
-        match (params::lookup(&values, p.key), p.slider) {
+        match (params::lookup(values, p.key), p.slider) {
             (Some(toml::Value::Boolean(on)), _) => {
                 let mut on = *on;
                 if ui
@@ -127,11 +131,12 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         scenario_section(ui, state, session);
         ui.separator();
-        controller_section(ui, session);
+        let values = toml::Table::try_from(&session.scenario).unwrap_or_default();
+        controller_section(ui, session, &values);
         ui.separator();
         compare_section(ui, state, session);
         ui.separator();
-        terrain_section(ui, state, session);
+        terrain_section(ui, state, session, &values);
         ui.separator();
         view_section(ui, state);
     });
@@ -238,7 +243,7 @@ pub fn export_csv(session: &Session, path: &str) -> String {
     }
 }
 
-fn controller_section(ui: &mut Ui, session: &mut Session) {
+fn controller_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
     ui.heading("Controller");
     let s = session.scenario.clone();
     let kinds = controllers_for(s.robot.kind(), s.plant.kind);
@@ -255,10 +260,10 @@ fn controller_section(ui: &mut Ui, session: &mut Session) {
             }
         });
     let mut edits = Vec::new();
-    table_controls(ui, &s, "controller", &mut edits);
+    table_controls(ui, &s, values, "controller", &mut edits);
     if !control_rows(&s, "servo").is_empty() {
         ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
-        table_controls(ui, &s, "servo", &mut edits);
+        table_controls(ui, &s, values, "servo", &mut edits);
     }
     for edit in edits {
         session.edit(edit);
@@ -307,7 +312,7 @@ fn compare_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     }
 }
 
-fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
+fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, values: &toml::Table) {
     ui.heading("Terrain");
     let s = session.scenario.clone();
     let uses = Kinds::of(&s).plant_uses();
@@ -316,7 +321,7 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         return;
     }
     let mut edits = Vec::new();
-    table_controls(ui, &s, "terrain", &mut edits);
+    table_controls(ui, &s, values, "terrain", &mut edits);
     for edit in edits {
         session.edit(edit);
     }
