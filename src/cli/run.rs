@@ -1,5 +1,5 @@
-//! `skidpad run`: a headless run at full speed, with a summary and optional CSV; with
-//! `--compare`, a second variant of the same scenario and a side-by-side summary.
+//! `skidpad run`: a headless run at full speed, with a summary and optional CSV and MCAP
+//! telemetry; with `--compare`, a second variant of the same scenario and a side-by-side summary.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -10,7 +10,7 @@ use anyhow::Context;
 use clap::Args;
 
 use skidpad::scenario::Scenario;
-use skidpad::sim::{CsvWriter, Divergence, Sim, Summary};
+use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 
 use super::progress::Progress;
 use super::{CliError, ScenarioArgs};
@@ -23,6 +23,15 @@ pub struct RunArgs {
     /// Write the telemetry table (SPEC F) to this CSV file.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Write the telemetry as MCAP (Foxglove, PlotJuggler, rerun) to this file.
+    #[arg(long, value_name = "FILE")]
+    mcap: Option<PathBuf>,
+    /// Keep only these telemetry columns, comma-separated (for example t,x,y,e_pos).
+    #[arg(long, value_name = "A,B,...")]
+    columns: Option<String>,
+    /// Keep every N-th row (the first and the last are always kept).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    every: u64,
     /// Simulated time [s], overriding the scenario's `duration`.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     duration: Option<f64>,
@@ -47,6 +56,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .map(|d| format!("duration={d}"))
         .into_iter()
         .collect();
+    let selection = Selection::parse(args.columns.as_deref(), args.every)
+        .map_err(|e| CliError::BadInput(anyhow::anyhow!(e)))?;
     let scenario = args.scenario.load(&extra)?;
     let variant = if args.compare.is_empty() {
         None
@@ -54,10 +65,15 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         let overrides: Vec<String> = extra.iter().chain(&args.compare).cloned().collect();
         Some(args.scenario.load(&overrides)?)
     };
-    let base = simulate(&scenario, args.csv.as_deref())?;
+    let outputs = Outputs {
+        csv: args.csv.clone(),
+        mcap: args.mcap.clone(),
+        selection,
+    };
+    let base = simulate(&scenario, &outputs)?;
     let Some(variant) = variant else {
         print_summary(&scenario.name, &base);
-        if let Some(path) = &args.csv {
+        for path in outputs.csv.iter().chain(&outputs.mcap) {
             emit!(
                 "  telemetry              {} ({} rows)",
                 path.display(),
@@ -66,11 +82,21 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
         return base.diverged.map_or(Ok(()), |d| Err(CliError::Diverged(d)));
     };
-    let variant_csv = args.csv.as_deref().map(variant_path);
-    let other = simulate(&variant, variant_csv.as_deref())?;
+    let variant_outputs = Outputs {
+        csv: outputs.csv.as_deref().map(variant_path),
+        mcap: outputs.mcap.as_deref().map(variant_path),
+        selection: outputs.selection.clone(),
+    };
+    let other = simulate(&variant, &variant_outputs)?;
     print_comparison(&scenario.name, &args.compare, &base, &other);
-    if let (Some(a), Some(b)) = (&args.csv, &variant_csv) {
-        emit!("telemetry: {} and {}", a.display(), b.display());
+    let pairs = [
+        (&outputs.csv, &variant_outputs.csv),
+        (&outputs.mcap, &variant_outputs.mcap),
+    ];
+    for (a, b) in pairs {
+        if let (Some(a), Some(b)) = (a, b) {
+            emit!("telemetry: {} and {}", a.display(), b.display());
+        }
     }
     match (base.diverged, other.diverged) {
         (Some(d), _) | (None, Some(d)) => Err(CliError::Diverged(d)),
@@ -78,24 +104,79 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
 }
 
-/// FILE.csv → FILE.variant.csv
+/// FILE.csv → FILE.variant.csv (FILE.mcap → FILE.variant.mcap)
 fn variant_path(path: &Path) -> PathBuf {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!("{stem}.variant.csv"))
+    let extension = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "csv".into());
+    path.with_file_name(format!("{stem}.variant.{extension}"))
 }
 
-fn simulate(scenario: &Scenario, csv_path: Option<&Path>) -> Result<Outcome, CliError> {
-    let mut csv = match csv_path {
-        Some(path) => {
-            let file = File::create(path)
-                .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
-            Some(CsvWriter::new(BufWriter::new(file)).context("cannot write the CSV header")?)
+/// Where a run's telemetry goes, and what of it.
+struct Outputs {
+    csv: Option<PathBuf>,
+    mcap: Option<PathBuf>,
+    selection: Selection,
+}
+
+/// The open telemetry files of one run.
+struct Writers {
+    csv: Option<CsvWriter<BufWriter<File>>>,
+    mcap: Option<McapWriter<BufWriter<File>>>,
+}
+
+impl Writers {
+    fn create(o: &Outputs, scenario: &Scenario) -> Result<Self, CliError> {
+        let open = |path: &Path, what: &str| {
+            File::create(path)
+                .map(BufWriter::new)
+                .with_context(|| format!("cannot write the {what} file {}", path.display()))
+        };
+        let csv = match &o.csv {
+            Some(path) => Some(
+                CsvWriter::with_selection(open(path, "CSV")?, o.selection.clone())
+                    .context("cannot write the CSV header")?,
+            ),
+            None => None,
+        };
+        let mcap = match &o.mcap {
+            Some(path) => Some(
+                McapWriter::new(open(path, "MCAP")?, scenario, &o.selection)
+                    .with_context(|| format!("cannot start the MCAP file {}", path.display()))?,
+            ),
+            None => None,
+        };
+        Ok(Self { csv, mcap })
+    }
+
+    fn write(&mut self, row: &Row) -> anyhow::Result<()> {
+        if let Some(w) = self.csv.as_mut() {
+            w.write(row).context("writing the CSV file failed")?;
         }
-        None => None,
-    };
+        if let Some(w) = self.mcap.as_mut() {
+            w.write(row).context("writing the MCAP file failed")?;
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> anyhow::Result<()> {
+        if let Some(w) = self.csv.as_mut() {
+            w.flush().context("cannot flush the CSV file")?;
+        }
+        if let Some(w) = self.mcap.as_mut() {
+            w.finish().context("cannot finish the MCAP file")?;
+        }
+        Ok(())
+    }
+}
+
+fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError> {
+    let mut writers = Writers::create(outputs, scenario)?;
     let mut sim = Sim::new(scenario);
     let mut summary = Summary::for_scenario(scenario);
     let mut progress = Progress::new(sim.total_steps() + 1);
@@ -103,23 +184,17 @@ fn simulate(scenario: &Scenario, csv_path: Option<&Path>) -> Result<Outcome, Cli
     let started = Instant::now();
     let outcome = sim.run(|row| {
         summary.add(row);
-        if let Some(w) = csv.as_mut()
-            && write_error.is_none()
-        {
-            write_error = w.write(row).err();
+        if write_error.is_none() {
+            write_error = writers.write(row).err();
         }
         progress.update(summary.rows(), row.t);
     });
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
-    if let Some(w) = csv.as_mut() {
-        w.flush().context("cannot flush the CSV file")?;
-    }
     if let Some(e) = write_error {
-        return Err(anyhow::Error::new(e)
-            .context("writing the CSV file failed")
-            .into());
+        return Err(e.into());
     }
+    writers.finish()?;
     Ok(Outcome {
         summary,
         wall,

@@ -2,6 +2,8 @@
 //! divergence detection and one telemetry [`Row`] per step.
 
 mod archive;
+mod clock;
+pub mod export;
 mod history;
 mod record;
 mod run_log;
@@ -10,12 +12,14 @@ mod summary;
 mod telemetry;
 mod view;
 
+pub use clock::Clock;
+pub use export::{CsvWriter, McapWriter, Selection};
 pub use history::{History, RECENT_ROWS, Series, decimate};
 pub use record::{RecordedEdit, SessionRecord};
 pub use run_log::RunLog;
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
 pub use summary::Summary;
-pub use telemetry::{COLUMNS, Column, CsvWriter, ICR_MIN_YAW_RATE, Row};
+pub use telemetry::{COLUMNS, Column, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};
 
 use std::fmt;
@@ -59,6 +63,7 @@ pub struct Sim {
     plant: Box<dyn Plant>,
     controller: Box<dyn Controller>,
     reference: Reference,
+    clock: Clock,
     step_index: u64,
     total_steps: u64,
     /// The reference trajectory sampled for drawing.
@@ -120,6 +125,7 @@ impl Sim {
             plant,
             controller,
             reference,
+            clock: Clock::new(scenario.dt),
             step_index: 0,
             total_steps: (scenario.duration / scenario.dt).round() as u64,
             edits: Vec::new(),
@@ -186,7 +192,7 @@ impl Sim {
 
     /// Simulated time of the next sample [s].
     pub fn time(&self) -> f64 {
-        self.step_index as f64 * self.scenario.dt
+        self.clock.at(self.step_index)
     }
 
     /// Number of steps in the whole run; it records one more row, at t = duration.

@@ -1,16 +1,15 @@
-//! The telemetry table of SPEC F: one [`Row`] per step, written as CSV with fixed column names.
+//! The telemetry table of SPEC F: one [`Row`] per step, with typed columns that know their
+//! names, units and MCAP channels. [`super::export`] writes it.
 
-use std::fmt::Write as _;
-use std::io::Write;
-
-/// Defines the column enum and its names together, so that they cannot drift apart.
+/// Defines the column enum with each column's name, unit, meaning and MCAP channel together, so
+/// that they cannot drift apart.
 macro_rules! columns {
-    ($($variant:ident => $name:literal,)*) => {
+    ($($variant:ident => $name:literal, $unit:literal, $meaning:literal, $group:literal,)*) => {
         /// A telemetry column (SPEC F), addressed by type rather than by name.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Column {
             $(
-                #[doc = concat!("`", $name, "`")]
+                #[doc = concat!("`", $name, "` [", $unit, "]: ", $meaning)]
                 $variant,
             )*
         }
@@ -21,41 +20,56 @@ macro_rules! columns {
         impl Column {
             /// Every column, in CSV order.
             pub const ALL: [Column; COLUMNS.len()] = [$(Column::$variant),*];
+
+            /// Its SI unit.
+            pub fn unit(self) -> &'static str {
+                [$($unit),*][self as usize]
+            }
+
+            /// What it is.
+            pub fn meaning(self) -> &'static str {
+                [$($meaning),*][self as usize]
+            }
+
+            /// The MCAP channel (topic without the slash) that carries it.
+            pub fn group(self) -> &'static str {
+                [$($group),*][self as usize]
+            }
         }
     };
 }
 
 columns! {
-    T => "t",
-    X => "x",
-    Y => "y",
-    Theta => "theta",
-    XRef => "x_ref",
-    YRef => "y_ref",
-    ThetaRef => "theta_ref",
-    EX => "e_x",
-    EY => "e_y",
-    ETheta => "e_theta",
-    EPos => "e_pos",
-    V => "v",
-    VLat => "v_lat",
-    Omega => "omega",
-    XIcr => "x_icr",
-    YIcr => "y_icr",
-    TauRight => "tau_right",
-    TauLeft => "tau_left",
-    VCmd => "v_cmd",
-    OmegaCmd => "omega_cmd",
-    FV => "f_v",
-    FOmega => "f_omega",
-    FVHat => "f_v_hat",
-    FOmegaHat => "f_omega_hat",
-    MuTrue => "mu_true",
-    Slip1 => "slip_1",
-    Slip2 => "slip_2",
-    Slip3 => "slip_3",
-    Slip4 => "slip_4",
-    GammaUsed => "gamma_used",
+    T => "t", "s", "time", "time",
+    X => "x", "m", "pose of the reference point", "pose",
+    Y => "y", "m", "pose of the reference point", "pose",
+    Theta => "theta", "rad", "heading, not wrapped", "pose",
+    XRef => "x_ref", "m", "reference pose (regulation: the target)", "reference",
+    YRef => "y_ref", "m", "reference pose", "reference",
+    ThetaRef => "theta_ref", "rad", "reference heading", "reference",
+    EX => "e_x", "m", "q − q_r, world frame", "errors",
+    EY => "e_y", "m", "q − q_r, world frame", "errors",
+    ETheta => "e_theta", "rad", "θ − θ_r", "errors",
+    EPos => "e_pos", "m", "distance between p and p_r", "errors",
+    V => "v", "m/s", "forward body velocity of the reference point", "velocity",
+    VLat => "v_lat", "m/s", "lateral body velocity, the skid (D7)", "velocity",
+    Omega => "omega", "rad/s", "yaw rate", "velocity",
+    XIcr => "x_icr", "m", "ICR in the body frame (B2), where |ω| ≥ 0.05 rad/s", "icr",
+    YIcr => "y_icr", "m", "ICR in the body frame (B2)", "icr",
+    TauRight => "tau_right", "N m", "applied (saturated) torque, right wheel or side", "torque",
+    TauLeft => "tau_left", "N m", "applied (saturated) torque, left wheel or side", "torque",
+    VCmd => "v_cmd", "m/s", "velocity command z_c (A29) or the kinematic law's output", "command",
+    OmegaCmd => "omega_cmd", "rad/s", "yaw-rate command", "command",
+    FV => "f_v", "m/s²", "true lumped disturbance (A14), (D8)", "disturbance",
+    FOmega => "f_omega", "rad/s²", "true lumped disturbance (A14), (D8)", "disturbance",
+    FVHat => "f_v_hat", "m/s²", "the GESO's estimate (A33)", "disturbance",
+    FOmegaHat => "f_omega_hat", "rad/s²", "the GESO's estimate (A33)", "disturbance",
+    MuTrue => "mu_true", "m/s", "the skid μ (a copy of v_lat)", "velocity",
+    Slip1 => "slip_1", "rad/s", "wheel slip ζ_1 (D7)", "wheels",
+    Slip2 => "slip_2", "rad/s", "wheel slip ζ_2 (D7)", "wheels",
+    Slip3 => "slip_3", "rad/s", "wheel slip ζ_3 (D7)", "wheels",
+    Slip4 => "slip_4", "rad/s", "wheel slip ζ_4 (D7)", "wheels",
+    GammaUsed => "gamma_used", "m/s²", "|v_x ω| after velocity scaling (B35)", "scaling",
 }
 
 impl Column {
@@ -193,42 +207,6 @@ impl Row {
     }
 }
 
-/// Writes rows as CSV; numbers use Rust's shortest round-trip form, so output is reproducible
-/// byte for byte.
-pub struct CsvWriter<W: Write> {
-    inner: csv::Writer<W>,
-    text: String,
-}
-
-impl<W: Write> CsvWriter<W> {
-    /// Starts a table on `out` and writes the header.
-    pub fn new(out: W) -> csv::Result<Self> {
-        let mut inner = csv::Writer::from_writer(out);
-        inner.write_record(COLUMNS)?;
-        Ok(Self {
-            inner,
-            text: String::new(),
-        })
-    }
-
-    /// Appends one row.
-    pub fn write(&mut self, row: &Row) -> csv::Result<()> {
-        for cell in row.cells() {
-            self.text.clear();
-            if let Some(v) = cell {
-                write!(self.text, "{v}").expect("writing to a String cannot fail");
-            }
-            self.inner.write_field(&self.text)?;
-        }
-        self.inner.write_record(None::<&[u8]>)
-    }
-
-    /// Flushes everything written so far.
-    pub fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,32 +220,6 @@ mod tests {
              tau_right,tau_left,v_cmd,omega_cmd,f_v,f_omega,f_v_hat,f_omega_hat,mu_true,\
              slip_1,slip_2,slip_3,slip_4,gamma_used"
         );
-    }
-
-    #[test]
-    fn empty_cells_and_round_trip_numbers() {
-        let row = Row {
-            t: 0.1,
-            pose: [1.0 / 3.0, -2.0, 0.0],
-            torque: Some([250.0, -250.0]),
-            ..Default::default()
-        };
-        let mut out = Vec::new();
-        let mut w = CsvWriter::new(&mut out).unwrap();
-        w.write(&row).unwrap();
-        w.flush().unwrap();
-        drop(w);
-        let text = String::from_utf8(out).unwrap();
-        let line = text.lines().nth(1).unwrap();
-        let cells: Vec<&str> = line.split(',').collect();
-        assert_eq!(cells.len(), 30);
-        assert_eq!(
-            cells[1].parse::<f64>().unwrap(),
-            1.0 / 3.0,
-            "exact round trip"
-        );
-        assert_eq!(cells[14], "", "no ICR at ω = 0");
-        assert_eq!(cells[16], "250");
     }
 
     #[test]

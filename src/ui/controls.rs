@@ -170,7 +170,7 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         ui.label("save as");
         ui.text_edit_singleline(&mut state.save_path);
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         if ui.button("Save TOML").clicked() {
             state.message = Some(save_scenario(session, &state.save_path));
         }
@@ -185,6 +185,14 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         if ui.button("Export CSV").clicked() {
             let path = state.save_path.replace(".toml", ".csv");
             state.message = Some(export_csv(session, &path));
+        }
+        if ui
+            .button("Export MCAP")
+            .on_hover_text("for Foxglove, PlotJuggler or rerun")
+            .clicked()
+        {
+            let path = state.save_path.replace(".toml", ".mcap");
+            state.message = Some(export_mcap(session, &path));
         }
         if ui.button("Screenshot (F12)").clicked() {
             state.screenshot_request = true;
@@ -238,6 +246,24 @@ pub fn export_csv(session: &Session, path: &str) -> String {
              plots; `skidpad run --csv` writes the whole run)",
             session.history().len()
         ),
+        Ok(()) => format!("exported {} rows to {path}", session.history().len()),
+        Err(e) => format!("cannot export {path}: {e}"),
+    }
+}
+
+/// Writes the telemetry so far as MCAP, with the scenario attached.
+pub fn export_mcap(session: &Session, path: &str) -> String {
+    let write = || -> Result<(), Box<dyn std::error::Error>> {
+        let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        let selection = crate::sim::Selection::default();
+        let mut w = crate::sim::McapWriter::new(file, &session.scenario, &selection)?;
+        for row in session.history().rows() {
+            w.write(&row)?;
+        }
+        w.finish()?;
+        Ok(())
+    };
+    match write() {
         Ok(()) => format!("exported {} rows to {path}", session.history().len()),
         Err(e) => format!("cannot export {path}: {e}"),
     }

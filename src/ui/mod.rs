@@ -8,7 +8,9 @@ mod plots;
 mod top_bar;
 
 pub use camera::SceneCamera;
-pub use controls::{control_rows, export_csv, patches_edit, save_scenario, save_session};
+pub use controls::{
+    control_rows, export_csv, export_mcap, patches_edit, save_scenario, save_session,
+};
 pub use plots::PlotKind;
 
 use egui::{Key, Rect, Sense};
