@@ -2,7 +2,7 @@
 //! it, the `csv` crate with Rust's `{}`, kept here as the baseline) and of MCAP; and a 20 s
 //! seed-000 run with and without its CSV.
 //!
-//! `cargo bench --bench telemetry`. The rows are those of a real run (seed000_s1, 20 001 rows).
+//! `cargo bench --bench writers`. The rows are those of a real run (seed000_s1, 20 001 rows).
 
 use std::fmt::Write as _;
 use std::hint::black_box;
