@@ -38,7 +38,33 @@ enum Command {
     Lessons,
 }
 
+/// Vulkan loaders print "error: XDG_RUNTIME_DIR is invalid or not set" twice per process where
+/// it is unset (cron, CI, Slurm, sudo). Point it at a private 0700 folder instead.
+fn ensure_runtime_dir() {
+    use std::os::unix::fs::PermissionsExt;
+    let valid = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(std::path::PathBuf::from)
+        .is_some_and(|p| p.is_dir());
+    if valid {
+        return;
+    }
+    let private = |name: String| {
+        let dir = std::env::temp_dir().join(name);
+        std::fs::create_dir_all(&dir).ok()?;
+        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).ok()?;
+        Some(dir)
+    };
+    let user = std::env::var("USER").unwrap_or_else(|_| "user".into());
+    if let Some(dir) = private(format!("skidpad-runtime-{user}"))
+        .or_else(|| private(format!("skidpad-runtime-{}", std::process::id())))
+    {
+        // SAFETY: called first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
+    }
+}
+
 fn main() -> ExitCode {
+    ensure_runtime_dir();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let result = match cli.command {

@@ -9,6 +9,7 @@ macro_rules! emit {
     }};
 }
 
+mod output;
 mod progress;
 mod replay;
 mod run;

@@ -10,7 +10,7 @@ use clap::Args;
 use skidpad::sim::CsvWriter;
 use skidpad::sim::{Session, SessionRecord};
 
-use super::CliError;
+use super::{CliError, output};
 
 /// Arguments of `skidpad replay`.
 #[derive(Debug, Args)]
@@ -24,11 +24,15 @@ pub struct ReplayArgs {
 
 /// Replays the session and writes its CSV.
 pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
+    if let Some(path) = &args.csv {
+        output::check(path, "--csv", "CSV file", &[], &[args.session.as_path()])?;
+    }
     let origin = args.session.display().to_string();
     let text = std::fs::read_to_string(&args.session)
         .with_context(|| format!("cannot read the session file {origin}"))?;
     let record = SessionRecord::from_toml(&origin, &text)?;
-    let session = Session::replay_record(&record);
+    let session =
+        Session::replay_record(&record).map_err(|e| anyhow::anyhow!("session {origin}: {e}"))?;
     if let Some(path) = &args.csv {
         let file = File::create(path)
             .with_context(|| format!("cannot write the CSV file {}", path.display()))?;

@@ -13,7 +13,7 @@ use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 
 use super::progress::Progress;
-use super::{CliError, ScenarioArgs};
+use super::{CliError, ScenarioArgs, output};
 
 /// Arguments of `skidpad run`.
 #[derive(Debug, Args)]
@@ -58,6 +58,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .collect();
     let selection = Selection::parse(args.columns.as_deref(), args.every)
         .map_err(|e| CliError::BadInput(anyhow::anyhow!(e)))?;
+    for (path, flag, what, ext) in [
+        (&args.csv, "--csv", "CSV file", &[][..]),
+        (&args.mcap, "--mcap", "MCAP file", &["mcap"][..]),
+    ] {
+        if let Some(path) = path {
+            output::check(path, flag, what, ext, &[])?;
+        }
+    }
     let scenario = args.scenario.load(&extra)?;
     let variant = if args.compare.is_empty() {
         None

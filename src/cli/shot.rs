@@ -9,7 +9,7 @@ use clap::Args;
 use skidpad::app::Shooter;
 use skidpad::sim::{Session, Status};
 
-use super::{CliError, ScenarioArgs};
+use super::{CliError, ScenarioArgs, output};
 
 /// Arguments of `skidpad shot`.
 #[derive(Debug, Args)]
@@ -47,6 +47,7 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 /// Runs to `--at`, renders and writes the PNG. A divergence before then still writes the frame
 /// at the divergence, then exits 1.
 pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
+    output::check(&args.out, "--out", "PNG file", &["png"], &[])?;
     let started = Instant::now();
     let scenario = args.scenario.load(&[])?;
     if !(0.0..=scenario.duration).contains(&args.at) {

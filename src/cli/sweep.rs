@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use skidpad::sweep::{self, Grid, Metric, Shard, Vary};
 
-use super::{CliError, ScenarioArgs};
+use super::{CliError, ScenarioArgs, output};
 
 /// Arguments of `skidpad sweep`.
 #[derive(Debug, Args)]
@@ -44,6 +44,13 @@ pub struct SweepArgs {
 
 /// Runs or merges.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    let inputs: Vec<&std::path::Path> = args.merge.iter().map(PathBuf::as_path).collect();
+    if let Some(path) = &args.out {
+        output::check(path, "--out", "sweep table", &[], &inputs)?;
+    }
+    if let Some(path) = &args.plot {
+        output::check(path, "--plot", "chart", &["png"], &inputs)?;
+    }
     if !args.merge.is_empty() {
         return merge(args);
     }
@@ -56,9 +63,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     if args.vary.is_empty() {
         return Err(anyhow!("give at least one --vary key=start:stop:count").into());
     }
-    let grid = Grid {
-        axes: args.vary.clone(),
-    };
+    let grid = Grid::new(args.vary.clone()).map_err(|e| anyhow!(e))?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let total = (0..grid.len()).filter(|i| shard.contains(*i)).count();
     let bar = ProgressBar::new(total as u64);
@@ -159,15 +164,15 @@ fn plot(
 
 fn merge(args: &SweepArgs) -> Result<(), CliError> {
     let inputs: Vec<&std::path::Path> = args.merge.iter().map(PathBuf::as_path).collect();
-    let count = match &args.out {
-        Some(path) => {
-            let file = File::create(path)
-                .with_context(|| format!("cannot write the merged table {}", path.display()))?;
-            sweep::merge(&inputs, BufWriter::new(file))
-        }
-        None => sweep::merge(&inputs, std::io::stdout()),
+    // Every input is read before the output is opened.
+    let mut merged = Vec::new();
+    let count = sweep::merge(&inputs, &mut merged).map_err(|e| anyhow!(e))?;
+    match &args.out {
+        Some(path) => std::fs::write(path, &merged)
+            .with_context(|| format!("cannot write the merged table {}", path.display()))?,
+        None => std::io::Write::write_all(&mut std::io::stdout(), &merged)
+            .context("writing the merged table failed")?,
     }
-    .map_err(|e| anyhow!(e))?;
     eprintln!("merged {count} rows from {} files", inputs.len());
     Ok(())
 }

@@ -13,6 +13,16 @@ pub enum GpuError {
          mesa-vulkan-drivers` (lavapipe), or try WGPU_BACKEND=gl for Mesa's llvmpipe"
     )]
     NoAdapter(String),
+    /// An environment variable that picks the adapter names nothing that exists.
+    #[error("{variable}={value} {problem}")]
+    BadChoice {
+        /// `WGPU_BACKEND` or `WGPU_ADAPTER_NAME`.
+        variable: &'static str,
+        /// What it was set to.
+        value: String,
+        /// What is wrong, with what is allowed.
+        problem: String,
+    },
     /// The adapter refused a device.
     #[error("the GPU adapter {adapter} refused to open a device: {source}")]
     NoDevice {
@@ -21,6 +31,71 @@ pub enum GpuError {
         /// wgpu's reason.
         source: wgpu::RequestDeviceError,
     },
+}
+
+/// The backends `WGPU_BACKEND` may name.
+const BACKENDS: [&str; 10] = [
+    "vulkan", "vk", "gl", "gles", "opengl", "metal", "mtl", "dx12", "d3d12", "webgpu",
+];
+
+/// The adapter that `WGPU_BACKEND` and `WGPU_ADAPTER_NAME` pick (wgpu's default otherwise); a
+/// setting that names nothing is an error that lists what there is, not a panic.
+fn pick_adapter(
+    instance: &wgpu::Instance,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Result<wgpu::Adapter, GpuError> {
+    if let Ok(value) = std::env::var("WGPU_BACKEND") {
+        let unknown: Vec<String> = value
+            .split(',')
+            .map(|b| b.trim().to_string())
+            .filter(|b| !BACKENDS.contains(&b.to_lowercase().as_str()))
+            .collect();
+        if !unknown.is_empty() {
+            return Err(GpuError::BadChoice {
+                variable: "WGPU_BACKEND",
+                value,
+                problem: format!(
+                    "names no backend ({}); allowed: vulkan, gl, metal, dx12, webgpu",
+                    unknown.join(", ")
+                ),
+            });
+        }
+    }
+    let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") else {
+        return pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
+            instance, surface,
+        ))
+        .map_err(|e| GpuError::NoAdapter(e.to_string()));
+    };
+    let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    let names: Vec<String> = adapters
+        .iter()
+        .map(|a| {
+            let info = a.get_info();
+            format!("{} ({:?})", info.name, info.backend)
+        })
+        .collect();
+    adapters
+        .into_iter()
+        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+        .find(|a| {
+            a.get_info()
+                .name
+                .to_lowercase()
+                .contains(&wanted.to_lowercase())
+        })
+        .ok_or_else(|| GpuError::BadChoice {
+            variable: "WGPU_ADAPTER_NAME",
+            value: wanted,
+            problem: if names.is_empty() {
+                "matches no adapter, and none was found".to_string()
+            } else {
+                format!(
+                    "matches no adapter; the adapters here: {}",
+                    names.join(", ")
+                )
+            },
+        })
 }
 
 /// Set when the GPU device is lost; see [`Gpu::watch_device_lost`].
@@ -67,10 +142,7 @@ impl Gpu {
         instance: wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Self, GpuError> {
-        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
-            &instance, surface,
-        ))
-        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let adapter = pick_adapter(&instance, surface)?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("skidpad"),

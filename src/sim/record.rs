@@ -41,6 +41,35 @@ impl SessionRecord {
             .map_err(|e| ScenarioError::single(origin, "", e.to_string().trim_end()))?;
         // Validate the scenario as a scenario file would be.
         let scenario = scenario::parse_table(origin, file.scenario, &[])?;
+        let fail = |key: &str, why: String| Err(ScenarioError::single(origin, key, why));
+        if !(file.until.is_finite() && (0.0..=scenario.duration).contains(&file.until)) {
+            return fail(
+                "until",
+                format!(
+                    "{} s is outside the run: allowed 0 to duration = {} s",
+                    file.until, scenario.duration
+                ),
+            );
+        }
+        let last_step = (file.until / scenario.dt).round() as u64;
+        for (i, e) in file.edits.iter().enumerate() {
+            let key = format!("edits[{i}].step");
+            if e.step == 0 {
+                return fail(&key, "0 is before the first sample: edits apply from step 1 on (change the scenario for t = 0)".into());
+            }
+            if e.step > last_step {
+                return fail(
+                    &key,
+                    format!(
+                        "{} is beyond until = {} s (step {last_step})",
+                        e.step, file.until
+                    ),
+                );
+            }
+            if i > 0 && e.step < file.edits[i - 1].step {
+                return fail(&key, "steps must not decrease".into());
+            }
+        }
         Ok(Self {
             until: file.until,
             scenario,

@@ -240,16 +240,40 @@ impl Session {
         }
     }
 
-    /// Replays a recorded session: the same rows, bit for bit.
-    pub fn replay_record(record: &SessionRecord) -> Self {
+    /// Replays a recorded session: the same rows, bit for bit. An edit that is refused, or
+    /// that would need a reset, is an error that names its step and its reason.
+    pub fn replay_record(record: &SessionRecord) -> Result<Self, String> {
         let mut session = Self::new(record.scenario.clone());
         session.timeline = record
             .edits
             .iter()
             .map(|e| (e.step, e.edit.clone()))
             .collect();
+        session.edit_error = None;
         session.seek(record.until);
-        session
+        if let Some(e) = session.edit_error.take() {
+            return Err(e);
+        }
+        if session.reset_needed {
+            let needs: Vec<String> = record
+                .edits
+                .iter()
+                .filter(|e| {
+                    let key = e.edit.split('=').next().unwrap_or("");
+                    !crate::scenario::params::is_live(
+                        key,
+                        crate::scenario::Kinds::of(&record.scenario),
+                    )
+                })
+                .map(|e| format!("{} at step {}", e.edit, e.step))
+                .collect();
+            return Err(format!(
+                "{} changes the robot, plant or start, which needs a reset: a session replays \
+                 live edits only; put it in the scenario instead",
+                needs.join(", ")
+            ));
+        }
+        Ok(session)
     }
 
     /// Steps at full speed until simulated time `t` [s], the end, or a divergence.
@@ -603,7 +627,7 @@ mod tests {
         session.run_until(0.7);
         let text = session.record().to_toml().unwrap();
         let record = SessionRecord::from_toml("test", &text).unwrap();
-        let replay = Session::replay_record(&record);
+        let replay = Session::replay_record(&record).unwrap();
         let a: Vec<_> = session.history().rows().collect();
         let b: Vec<_> = replay.history().rows().collect();
         assert_eq!(a.len(), b.len());

@@ -47,7 +47,7 @@ impl Vary {
                 if count == 1 {
                     start
                 } else {
-                    start + (stop - start) * i as f64 / (count - 1) as f64
+                    tidy(start + (stop - start) * i as f64 / (count - 1) as f64)
                 }
             })
             .collect();
@@ -58,6 +58,12 @@ impl Vary {
     }
 }
 
+/// The value a person would write: rounded to 12 significant digits, so that 0.3 + 3 × 0.05 is
+/// 0.45 and not 0.44999999999999996 (in the table and in the override alike).
+fn tidy(v: f64) -> f64 {
+    format!("{v:.11e}").parse().unwrap_or(v)
+}
+
 /// The axes of a sweep; the first varies slowest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -66,6 +72,19 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// A grid of `axes`; a key varied twice is refused (the later values would silently win).
+    pub fn new(axes: Vec<Vary>) -> Result<Self, String> {
+        for (i, axis) in axes.iter().enumerate() {
+            if axes[..i].iter().any(|a| a.key == axis.key) {
+                return Err(format!(
+                    "--vary {} is given twice: vary each key once",
+                    axis.key
+                ));
+            }
+        }
+        Ok(Self { axes })
+    }
+
     /// Number of combinations.
     pub fn len(&self) -> usize {
         self.axes.iter().map(|a| a.values.len()).product()
@@ -158,6 +177,26 @@ mod tests {
         ] {
             assert!(Vary::parse(bad).unwrap_err().contains("--vary"), "{bad}");
         }
+    }
+
+    #[test]
+    fn grid_values_are_the_decimals_a_person_writes() {
+        let v = Vary::parse("terrain.mu=0.3:0.6:7").unwrap();
+        let text: Vec<String> = v.values.iter().map(|x| format!("{x}")).collect();
+        assert_eq!(text, ["0.3", "0.35", "0.4", "0.45", "0.5", "0.55", "0.6"]);
+        // The plain interpolation carries noise: the reason for rounding.
+        assert_ne!(format!("{}", 0.3 + (0.6 - 0.3) * 3.0 / 6.0), "0.45");
+        let v = Vary::parse("controller.omega_o=0:100:4").unwrap();
+        assert_eq!(format!("{}", v.values[1]), "33.3333333333");
+    }
+
+    #[test]
+    fn a_key_varied_twice_is_refused() {
+        let axes = vec![
+            Vary::parse("a=0:1:2").unwrap(),
+            Vary::parse("a=0:2:3").unwrap(),
+        ];
+        assert!(Grid::new(axes).unwrap_err().contains("twice"));
     }
 
     #[test]

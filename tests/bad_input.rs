@@ -1,0 +1,249 @@
+//! Every bad input of the batch-pipeline issue, with its exit code and a phrase of its message:
+//! no panic, no hang (each run has a deadline), no data lost, and the message says what is wrong
+//! with what was typed.
+
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn temp(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+/// Runs the binary with `env` set, under a 60 s deadline; returns the exit code and stderr.
+fn skidpad(args: &[&str], env: &[(&str, &str)]) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(args)
+        .envs(env.iter().copied())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+            return (status.code(), err);
+        }
+        if Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("{args:?} hangs");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// A session file of a short ideal-plant run with one edit.
+fn session_file(name: &str, until: &str, step: u64, edit: &str) -> String {
+    let path = temp(name);
+    std::fs::write(
+        &path,
+        format!(
+            "until = {until}\n[scenario]\nname = \"s\"\nduration = 2.0\n[[edits]]\nstep = {step}\nedit = \"{edit}\"\n"
+        ),
+    )
+    .unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+/// Arguments, environment, the expected exit code and a phrase of the message.
+type Case<'a> = (Vec<&'a str>, Vec<(&'a str, &'a str)>, i32, &'a str);
+
+#[test]
+fn each_bad_input_exits_with_its_code_and_names_the_problem() {
+    let shard = temp("bad_shard.csv");
+    let (code, err) = skidpad(
+        &[
+            "sweep",
+            "seed000_s1",
+            "--set",
+            "duration=0.5",
+            "--vary",
+            "controller.omega_o=50:100:2",
+            "--out",
+            shard.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let shard_text = std::fs::read(&shard).unwrap();
+    let shard = shard.to_str().unwrap();
+    let refused = session_file(
+        "bad_refused.session.toml",
+        "1.5",
+        1000,
+        "controller.bogus=3",
+    );
+    let reset = session_file("bad_reset.session.toml", "1.5", 500, "robot.mc=50");
+    let step0 = session_file("bad_step0.session.toml", "1.5", 0, "controller.k=[1,1,2]");
+    let until_neg = session_file("bad_until.session.toml", "-1", 10, "controller.k=[1,1,2]");
+    let until_nan = session_file(
+        "bad_until_nan.session.toml",
+        "nan",
+        10,
+        "controller.k=[1,1,2]",
+    );
+    let until_far = session_file(
+        "bad_until_far.session.toml",
+        "99",
+        10,
+        "controller.k=[1,1,2]",
+    );
+    let beyond = session_file(
+        "bad_beyond.session.toml",
+        "1.0",
+        1500,
+        "controller.k=[1,1,2]",
+    );
+    let cases: Vec<Case> = vec![
+        (
+            vec!["sweep", "--merge", shard, shard, "--out", shard],
+            vec![],
+            2,
+            "also an input",
+        ),
+        (vec!["replay", &refused], vec![], 2, "controller.bogus"),
+        (vec!["replay", &reset], vec![], 2, "needs a reset"),
+        (vec!["replay", &step0], vec![], 2, "before the first sample"),
+        (vec!["replay", &until_neg], vec![], 2, "until"),
+        (vec!["replay", &until_nan], vec![], 2, "until"),
+        (vec!["replay", &until_far], vec![], 2, "outside the run"),
+        (vec!["replay", &beyond], vec![], 2, "beyond until"),
+        (
+            vec![
+                "shot",
+                "seed000_s1",
+                "--at",
+                "1",
+                "--out",
+                "/tmp/skidpad_bad_adapter.png",
+            ],
+            vec![("WGPU_ADAPTER_NAME", "nvidia")],
+            2,
+            "matches no adapter",
+        ),
+        (
+            vec![
+                "shot",
+                "seed000_s1",
+                "--at",
+                "1",
+                "--out",
+                "/tmp/skidpad_bad_backend.png",
+            ],
+            vec![("WGPU_BACKEND", "bogus")],
+            2,
+            "names no backend",
+        ),
+        (
+            vec![
+                "sweep",
+                "seed000_s1",
+                "--vary",
+                "controller.omega_o=50:150:16",
+                "--out",
+                "/nonexistent/x.csv",
+            ],
+            vec![],
+            2,
+            "does not exist",
+        ),
+        (
+            vec![
+                "sweep",
+                "seed000_s1",
+                "--vary",
+                "controller.omega_o=50:150:16",
+                "--plot",
+                "x.jpg",
+            ],
+            vec![],
+            2,
+            "must end in .png",
+        ),
+        (
+            vec![
+                "shot",
+                "seed000_s1",
+                "--at",
+                "20",
+                "--out",
+                "/nonexistent/x.png",
+            ],
+            vec![],
+            2,
+            "does not exist",
+        ),
+        (
+            vec!["run", "seed000_s1", "--csv", "/tmp"],
+            vec![],
+            2,
+            "is a folder",
+        ),
+        (
+            vec![
+                "sweep",
+                "seed000_s1",
+                "--vary",
+                "controller.omega_o=50:150:2",
+                "--vary",
+                "controller.omega_o=1:2:2",
+            ],
+            vec![],
+            2,
+            "given twice",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "terrain.mu=0.1"],
+            vec![],
+            2,
+            "no ground friction model",
+        ),
+    ];
+    for (args, env, expected, phrase) in &cases {
+        let started = Instant::now();
+        let (code, err) = skidpad(args, env);
+        assert_eq!(code, Some(*expected), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+        assert!(
+            err.contains(phrase),
+            "{args:?}: expected {phrase:?} in {err}"
+        );
+        // Outputs are checked before any work: the 16-run sweeps fail at once.
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "{args:?} did the work first"
+        );
+    }
+    assert_eq!(
+        std::fs::read(shard).unwrap(),
+        shard_text,
+        "the refused merge left its input as it was"
+    );
+}
+
+/// Without `XDG_RUNTIME_DIR` (cron, CI, Slurm, sudo) a successful shot prints no "error:" line.
+#[test]
+fn a_successful_shot_without_a_runtime_dir_prints_no_error() {
+    let out = temp("no_xdg.png");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_skidpad"));
+    command
+        .args([
+            "shot",
+            "seed000_s1",
+            "--at",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env_remove("XDG_RUNTIME_DIR");
+    let result = command.output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    if result.status.code() != Some(0) && err.contains("no GPU adapter") {
+        eprintln!("skipped: no GPU adapter here");
+        return;
+    }
+    assert_eq!(result.status.code(), Some(0), "{err}");
+    assert!(!err.contains("error:"), "{err}");
+}
