@@ -33,8 +33,15 @@ pub enum WindowError {
 }
 
 /// Opens the window on `scenario` and runs until it is closed.
+/// winit's reason without its source-file location: "neither WAYLAND_DISPLAY nor … is set".
+fn display_problem(e: &winit::error::EventLoopError) -> String {
+    let text = e.to_string();
+    let reason = text.rsplit(": ").next().unwrap_or(&text);
+    reason.trim_end_matches('.').to_string()
+}
+
 pub fn open(scenario: Scenario) -> Result<(), WindowError> {
-    let event_loop = EventLoop::new().map_err(|e| WindowError::NoDisplay(e.to_string()))?;
+    let event_loop = EventLoop::new().map_err(|e| WindowError::NoDisplay(display_problem(&e)))?;
     let mut app = App {
         scenario: Some(scenario),
         running: None,

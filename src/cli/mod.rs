@@ -14,6 +14,7 @@ mod progress;
 mod replay;
 mod run;
 mod shot;
+mod size;
 mod sweep;
 
 use clap::Args;
@@ -117,6 +118,7 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
         s.duration,
         s.dt
     );
+    emit!("  {}", size::RunSize::of(&s, 1).describe());
     Ok(())
 }
 

@@ -13,7 +13,7 @@ use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 
 use super::progress::Progress;
-use super::{CliError, ScenarioArgs, output};
+use super::{CliError, ScenarioArgs, output, size};
 
 /// Arguments of `skidpad run`.
 #[derive(Debug, Args)]
@@ -32,6 +32,9 @@ pub struct RunArgs {
     /// Keep every N-th row (the first and the last are always kept).
     #[arg(long, value_name = "N", default_value_t = 1)]
     every: u64,
+    /// Run even past the size limits (an hour of simulation, or a 20 GB CSV).
+    #[arg(long)]
+    force: bool,
     /// Simulated time [s], overriding the scenario's `duration`.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     duration: Option<f64>,
@@ -67,6 +70,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
     }
     let scenario = args.scenario.load(&extra)?;
+    size::RunSize::of(&scenario, args.every).check(args.csv.is_some(), args.force)?;
     let variant = if args.compare.is_empty() {
         None
     } else {
@@ -107,7 +111,11 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
     }
     match (base.diverged, other.diverged) {
-        (Some(d), _) | (None, Some(d)) => Err(CliError::Diverged(d)),
+        (Some(d), _) => Err(CliError::Diverged(d)),
+        (None, Some(d)) => Err(CliError::DivergedAt(format!(
+            "variant ({}) {d}; the base run did not",
+            args.compare.join(", ")
+        ))),
         _ => Ok(()),
     }
 }

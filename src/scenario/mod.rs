@@ -25,6 +25,13 @@ pub use schema::*;
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.
 pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
     let path = Path::new(source);
+    if path.is_dir() {
+        return Err(ScenarioError::single(
+            source,
+            "",
+            "is a folder, not a scenario file: give a .toml file or a built-in name",
+        ));
+    }
     let (origin, text, stem) = if path.is_file() {
         let text = std::fs::read_to_string(path)
             .map_err(|e| ScenarioError::single(source, "", format!("cannot read the file: {e}")))?;
@@ -80,6 +87,22 @@ pub fn parse_table(
     let mut overridden = Vec::new();
     for arg in overrides {
         let o = Override::parse(arg).map_err(|p| fail(vec![p]))?;
+        if o.is_element() {
+            // An element of a vector the file left unset starts from the vector's default.
+            let base = params::base_key(&o.key);
+            if params::lookup(&source, base).is_none() {
+                let mut values = source.clone();
+                params::resolve(&mut values);
+                if let Some(default) = params::lookup(&values, base).cloned() {
+                    Override {
+                        key: base.to_string(),
+                        value: default,
+                    }
+                    .apply(&mut source)
+                    .map_err(|p| fail(vec![p]))?;
+                }
+            }
+        }
         o.apply(&mut source).map_err(|p| fail(vec![p]))?;
         overridden.push(o.key);
     }
@@ -89,7 +112,11 @@ pub fn parse_table(
         serde_path_to_error::deserialize(toml::Value::Table(values.clone())).map_err(|e| {
             let key = typed_key(&values, &e);
             let from_set = overridden.iter().any(|k| key.starts_with(k.as_str()));
-            let hint = if from_set { " (from --set)" } else { "" };
+            let hint = if from_set {
+                " (from the command line)"
+            } else {
+                ""
+            };
             fail(vec![Problem::new(
                 key,
                 format!("{}{hint}", e.inner().message()),

@@ -1,8 +1,10 @@
 //! `--set key=value` overrides, applied to the parsed TOML tree before it is typed.
 //!
-//! The value is read as a TOML value (`36`, `[1, 1, 2]`, `true`, `"text"`); anything that is not
-//! valid TOML is taken as a bare string, so `--set controller.kind=computed_torque` works.
-//! Unknown keys and wrong types are caught afterwards, when the tree is deserialised.
+//! The value is read as a TOML value (`36`, `[1, 1, 2]`, `true`, `"text"`); a plain word that is
+//! not valid TOML is taken as a bare string, so `--set controller.kind=computed_torque` works.
+//! A key may name a vector element or a list item, `controller.k[1]` or `controller.k.1`,
+//! `terrain.patches.0.mu`. Unknown keys and wrong types are caught afterwards, when the tree is
+//! deserialised.
 
 use toml::{Table, Value};
 
@@ -23,7 +25,7 @@ impl Override {
         let Some((key, raw)) = arg.split_once('=') else {
             return Err(Problem::new(
                 arg,
-                "--set needs the form key=value, for example --set robot.mc=36",
+                "needs the form key=value, for example robot.mc=36",
             ));
         };
         let key = key.trim();
@@ -34,38 +36,109 @@ impl Override {
             ));
         }
         let raw = raw.trim();
-        let value = format!("v = {raw}")
-            .parse::<Table>()
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .unwrap_or_else(|| Value::String(raw.to_string()));
+        let value = match format!("v = {raw}").parse::<Table>() {
+            Ok(mut t) => t
+                .remove("v")
+                .unwrap_or_else(|| Value::String(raw.to_string())),
+            Err(e) => {
+                if raw.parse::<f64>().is_ok_and(|v| !v.is_finite()) {
+                    return Err(Problem::new(key, format!("{raw} is not a finite number")));
+                }
+                if raw.starts_with(['[', '{', '"', '\'']) {
+                    let why = e.message().trim().to_string();
+                    return Err(Problem::new(key, format!("{raw} is not valid TOML: {why}")));
+                }
+                Value::String(raw.to_string())
+            }
+        };
         Ok(Self {
-            key: key.to_string(),
+            key: key.replace('[', ".").replace(']', ""),
             value,
         })
+    }
+
+    /// True if the key names a vector element or list item (`controller.k.1`).
+    pub fn is_element(&self) -> bool {
+        self.key
+            .split('.')
+            .any(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()))
     }
 
     /// Writes the value into `table`, creating the intermediate tables it needs.
     pub fn apply(&self, table: &mut Table) -> Result<(), Problem> {
         let parts: Vec<&str> = self.key.split('.').map(str::trim).collect();
-        let (last, parents) = parts.split_last().expect("a key has at least one part");
-        let mut node = table;
-        for (depth, part) in parents.iter().enumerate() {
-            let entry = node
-                .entry(part.to_string())
-                .or_insert_with(|| Value::Table(Table::new()));
-            node = match entry {
-                Value::Table(t) => t,
-                _ => {
+        let mut node = TreeMut::Table(table);
+        for (depth, part) in parts.iter().enumerate() {
+            let last = depth + 1 == parts.len();
+            let here = || parts[..=depth].join(".");
+            node = match node {
+                TreeMut::Table(t) => {
+                    if last {
+                        if t.get(*part).is_some_and(Value::is_table) && !self.value.is_table() {
+                            return Err(Problem::new(
+                                here(),
+                                format!(
+                                    "is a section: set one of its keys, such as {}.<key>",
+                                    here()
+                                ),
+                            ));
+                        }
+                        t.insert(part.to_string(), self.value.clone());
+                        return Ok(());
+                    }
+                    let entry = t
+                        .entry(part.to_string())
+                        .or_insert_with(|| Value::Table(Table::new()));
+                    TreeMut::of(entry)
+                }
+                TreeMut::Array(items) => {
+                    let len = items.len();
+                    let index =
+                        part.parse::<usize>()
+                            .ok()
+                            .filter(|&i| i < len)
+                            .ok_or_else(|| {
+                                Problem::new(
+                                    here(),
+                                    format!(
+                                        "{} has {len} elements: use an index from 0 to {}",
+                                        parts[..depth].join("."),
+                                        len.saturating_sub(1)
+                                    ),
+                                )
+                            })?;
+                    if last {
+                        items[index] = self.value.clone();
+                        return Ok(());
+                    }
+                    TreeMut::of(&mut items[index])
+                }
+                TreeMut::Leaf => {
                     return Err(Problem::new(
-                        parts[..=depth].join("."),
+                        parts[..depth].join("."),
                         format!("is a value, not a section, so {} cannot be set", self.key),
                     ));
                 }
             };
         }
-        node.insert(last.to_string(), self.value.clone());
         Ok(())
+    }
+}
+
+/// Where a walk down a key has got to.
+enum TreeMut<'a> {
+    Table(&'a mut Table),
+    Array(&'a mut Vec<Value>),
+    Leaf,
+}
+
+impl<'a> TreeMut<'a> {
+    fn of(value: &'a mut Value) -> Self {
+        match value {
+            Value::Table(t) => Self::Table(t),
+            Value::Array(a) => Self::Array(a),
+            _ => Self::Leaf,
+        }
     }
 }
 
@@ -100,6 +173,41 @@ mod tests {
         );
         assert!(Override::parse("robot..mc=1").is_err());
         assert!(Override::parse("=1").is_err());
+    }
+
+    #[test]
+    fn elements_are_set_by_index_in_either_spelling() {
+        let mut t: Table =
+            "[controller]\nk = [1.0, 1.0, 2.0]\n[terrain]\npatches = [{ mu = 0.1 }]\n"
+                .parse()
+                .unwrap();
+        for arg in [
+            "controller.k[1]=5",
+            "controller.k.2=7",
+            "terrain.patches.0.mu=0.3",
+        ] {
+            let o = Override::parse(arg).unwrap();
+            assert!(o.is_element());
+            o.apply(&mut t).unwrap();
+        }
+        assert_eq!(
+            t["controller"]["k"],
+            Value::Array(vec![1.0.into(), 5.into(), 7.into()])
+        );
+        assert_eq!(t["terrain"]["patches"][0]["mu"], Value::Float(0.3));
+        let err = Override::parse("controller.k.3=1")
+            .unwrap()
+            .apply(&mut t)
+            .unwrap_err();
+        assert!(err.message.contains("3 elements"), "{}", err.message);
+    }
+
+    #[test]
+    fn values_that_are_not_numbers_or_toml_say_so() {
+        let e = Override::parse("robot.mc=1e400").unwrap_err();
+        assert!(e.message.contains("not a finite number"), "{}", e.message);
+        let e = Override::parse("controller.k=[1, 2").unwrap_err();
+        assert!(e.message.contains("not valid TOML"), "{}", e.message);
     }
 
     #[test]

@@ -486,8 +486,17 @@ pub fn find(key: &str, kinds: Kinds) -> Option<&'static Param> {
 }
 
 /// `controller.k[1]` → `controller.k`.
-fn base_key(key: &str) -> &str {
-    key.split_once('[').map_or(key, |(base, _)| base)
+/// `controller.k.1` → `controller.k` too (an element, by either spelling).
+pub fn base_key(key: &str) -> &str {
+    let key = key.split_once('[').map_or(key, |(base, _)| base);
+    let mut end = 0;
+    for (i, part) in key.split('.').enumerate() {
+        if !part.is_empty() && part.bytes().all(|b| b.is_ascii_digit()) {
+            break;
+        }
+        end += part.len() + usize::from(i > 0);
+    }
+    &key[..end]
 }
 
 /// Keys outside the table (lists and choices) that act live.

@@ -37,8 +37,22 @@ impl SessionRecord {
 
     /// Reads a session file; errors name the file and the key.
     pub fn from_toml(origin: &str, text: &str) -> Result<Self, ScenarioError> {
-        let file: RecordFile = toml::from_str(text)
+        let table: toml::Table = toml::from_str(text)
             .map_err(|e| ScenarioError::single(origin, "", e.to_string().trim_end()))?;
+        if !table.contains_key("until") && !table.contains_key("edits") {
+            return Err(ScenarioError::single(
+                origin,
+                "",
+                "this is a scenario, not a session (a session has `until`, `[scenario]` and \
+                 `[[edits]]`): run it with `skidpad run`",
+            ));
+        }
+        let file: RecordFile =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| {
+                    ScenarioError::single(origin, "", e.to_string().trim_end())
+                })?;
         // Validate the scenario as a scenario file would be.
         let scenario = scenario::parse_table(origin, file.scenario, &[])?;
         let fail = |key: &str, why: String| Err(ScenarioError::single(origin, key, why));
