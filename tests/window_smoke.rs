@@ -15,11 +15,26 @@ use x11rb::protocol::xtest::ConnectionExt as _;
 struct Guard(Child);
 
 impl Drop for Guard {
+    /// SIGTERM first, so that Xvfb removes its lock file; SIGKILL if it lingers.
     fn drop(&mut self) {
+        let _ = Command::new("kill")
+            .args(["-TERM", &self.0.id().to_string()])
+            .stderr(Stdio::null())
+            .status();
+        let deadline = Instant::now() + Duration::from_secs(2);
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = self.0.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
 }
+
+/// The window tests run one at a time: two Xvfb servers started at once race for a display.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Starts Xvfb on the first free display from :60 and returns it with its number.
 fn start_xvfb() -> (Guard, u32) {
@@ -106,8 +121,102 @@ fn press_key(conn: &impl Connection, root: Window, keysym: u32, at: (u16, u16)) 
     conn.flush().unwrap();
 }
 
+/// The keycode of `keysym` on this server's keyboard.
+fn keycode(conn: &impl Connection, keysym: u32) -> u8 {
+    let setup = conn.setup();
+    let (min, max) = (setup.min_keycode, setup.max_keycode);
+    let map = conn
+        .get_keyboard_mapping(min, max - min + 1)
+        .unwrap()
+        .reply()
+        .unwrap();
+    let per = usize::from(map.keysyms_per_keycode);
+    let index = map
+        .keysyms
+        .chunks(per)
+        .position(|syms| syms.contains(&keysym))
+        .expect("the keyboard has the key");
+    min + index as u8
+}
+
+/// CPU time the process has used so far [s] (utime + stime of /proc/PID/stat, at 100 ticks/s).
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let after_name = &stat[stat.rfind(')').unwrap() + 2..];
+    let fields: Vec<&str> = after_name.split(' ').collect();
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks / 100.0
+}
+
+/// A finished run leaves the window idle (no frames drawn while nothing changes), and Ctrl+Q
+/// quits with exit status 0.
+#[test]
+fn a_finished_window_idles_and_ctrl_q_quits() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (_xvfb, display) = start_xvfb();
+    let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime-idle");
+    std::fs::create_dir_all(&runtime).unwrap();
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+    let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["open", "seed000_s1", "--set", "duration=0.5"])
+        .env("DISPLAY", format!(":{display}"))
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut app = Guard(app);
+    let (conn, screen_num) = x11rb::connect(Some(&format!(":{display}"))).unwrap();
+    let screen = conn.setup().roots[screen_num].clone();
+    let started = Instant::now();
+    let window = loop {
+        if let Some(w) = find_window(&conn, screen.root) {
+            break w;
+        }
+        assert!(app.0.try_wait().unwrap().is_none(), "skidpad exited early");
+        assert!(started.elapsed() < Duration::from_secs(30), "no window");
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    // The 0.5 s run is over well within 4 s; then nothing changes.
+    std::thread::sleep(Duration::from_secs(4));
+    let pid = app.0.id();
+    let before = cpu_seconds(pid);
+    std::thread::sleep(Duration::from_secs(2));
+    let used = cpu_seconds(pid) - before;
+    assert!(used < 0.2, "the idle window used {used} s of CPU in 2 s");
+    conn.set_input_focus(InputFocus::PARENT, window, x11rb::CURRENT_TIME)
+        .unwrap();
+    conn.flush().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let (ctrl, q) = (keycode(&conn, 0xFFE3), keycode(&conn, 0x71));
+    // XTEST FakeInput: 2 key press, 3 key release.
+    for (kind, code) in [(2, ctrl), (2, q), (3, q), (3, ctrl)] {
+        conn.xtest_fake_input(kind, code, 0, screen.root, 0, 0, 0)
+            .unwrap();
+        conn.flush().unwrap();
+        std::thread::sleep(Duration::from_millis(30));
+    }
+    let quitting = Instant::now();
+    let status = loop {
+        if let Some(status) = app.0.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            quitting.elapsed() < Duration::from_secs(10),
+            "Ctrl+Q did not quit"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(status.success(), "exit status {status}");
+}
+
 #[test]
 fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (_xvfb, display) = start_xvfb();
     let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime");
     std::fs::create_dir_all(&runtime).unwrap();

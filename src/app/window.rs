@@ -109,6 +109,11 @@ impl ApplicationHandler for App {
                     event_loop.exit();
                 } else {
                     running.redraw();
+                    if running.builder.ui.quit_request {
+                        event_loop.exit();
+                    } else if running.builder.ctx.has_requested_repaint() {
+                        running.window.request_redraw();
+                    }
                 }
             }
             _ => {
@@ -119,8 +124,12 @@ impl ApplicationHandler for App {
         }
     }
 
+    /// Frames are drawn while the simulation runs; paused or finished, the window idles until
+    /// an input (or egui) asks for one.
     fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        if let Some(running) = &self.running {
+        if let Some(running) = &self.running
+            && running.session.playing
+        {
             running.window.request_redraw();
         }
     }

@@ -136,8 +136,10 @@ impl Session {
         self.sample();
     }
 
-    /// Loads another scenario, paused at t = 0.
+    /// Loads another scenario, paused at t = 0; a comparison ends, since its overrides were
+    /// meant for the scenario before.
     pub fn load(&mut self, scenario: Scenario) {
+        self.variant = None;
         self.scenario = scenario;
         self.playing = false;
         self.reset();
@@ -413,6 +415,7 @@ impl Session {
             sim: Sim::new(&variant),
             track: RunLog::new(&variant),
             diverged: None,
+            refused: None,
         });
         self.reset();
         Ok(())
@@ -455,6 +458,8 @@ pub struct Variant {
     track: RunLog,
     /// Why it stopped, if it diverged.
     pub diverged: Option<String>,
+    /// The last edit it refused, with the reason (the main robot may have taken it).
+    pub refused: Option<String>,
 }
 
 impl Variant {
@@ -499,8 +504,12 @@ impl Variant {
         if self.overrides.iter().any(|o| key(o) == key(edit)) {
             return;
         }
-        // A refused edit leaves the variant as it is; the main robot reports why.
-        let _ = self.sim.apply_edit(edit);
+        // A refused edit leaves the variant as it is, and says so.
+        self.refused = self
+            .sim
+            .apply_edit(edit)
+            .err()
+            .map(|e| format!("refused {edit}: {e}"));
     }
 }
 

@@ -335,6 +335,9 @@ fn compare_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         if let Some(why) = &v.diverged {
             ui.colored_label(crate::render::palette::VERMILLION, format!("variant {why}"));
         }
+        if let Some(why) = &v.refused {
+            ui.colored_label(crate::render::palette::VERMILLION, format!("variant {why}"));
+        }
     }
 }
 

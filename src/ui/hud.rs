@@ -128,7 +128,7 @@ fn gradient(painter: &egui::Painter, rect: Rect, color: impl Fn(f64) -> Color32)
 }
 
 /// The keyboard shortcuts.
-pub const SHORTCUTS: [(&str, &str); 9] = [
+pub const SHORTCUTS: [(&str, &str); 10] = [
     ("space", "play / pause"),
     ("Right arrow", "one step"),
     ("R", "reset (keeps the edits)"),
@@ -138,6 +138,7 @@ pub const SHORTCUTS: [(&str, &str); 9] = [
     ("F12", "screenshot (PNG)"),
     ("drag / wheel", "pan / zoom about the cursor"),
     ("Esc", "close this help"),
+    ("Ctrl+Q", "quit"),
 ];
 
 /// The help window.

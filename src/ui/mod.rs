@@ -66,6 +66,8 @@ pub struct UiState {
     pub message: Option<String>,
     /// Set when the user asked for a screenshot (F12 or the button).
     pub screenshot_request: bool,
+    /// Set when the user asked to quit (Ctrl+Q).
+    pub quit_request: bool,
     /// Set when the user picked another built-in scenario.
     pub load_request: Option<String>,
     /// Set when the camera should fit the scenario.
@@ -97,6 +99,7 @@ impl UiState {
             save_path: format!("{}_edited.toml", scenario.name),
             message: None,
             screenshot_request: false,
+            quit_request: false,
             load_request: None,
             fit_request: true,
             ui_scale: 1.0,
@@ -206,6 +209,9 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
         }
         if i.key_pressed(Key::F12) {
             state.screenshot_request = true;
+        }
+        if i.modifiers.command && i.key_pressed(Key::Q) {
+            state.quit_request = true;
         }
     });
 }
