@@ -347,11 +347,22 @@ fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
     ]);
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
     assert!(
-        text.starts_with("index,controller.gamma,rms_e_pos,"),
+        lines
+            .next()
+            .unwrap()
+            .starts_with("# skidpad sweep scenario=seed001_gamma8 hash="),
         "{text}"
     );
-    assert_eq!(text.lines().count(), 4);
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("index,controller.gamma,rms_e_pos,"),
+        "{text}"
+    );
+    assert_eq!(lines.count(), 3, "one row per run");
     assert!(stderr(&run).contains("3 runs"));
     let chart = temp_path("sweep.png");
     let run = skidpad(&[
@@ -412,4 +423,51 @@ fn shot_without_an_adapter_names_the_fix() {
         err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"),
         "{err}"
     );
+}
+
+/// A sweep killed part-way keeps the rows it finished; `--resume` runs only the rest and gives
+/// the same table as an uninterrupted sweep.
+#[test]
+fn a_resumed_sweep_ends_with_the_same_table() {
+    let whole = temp_path("resume_whole.csv");
+    let cut = temp_path("resume_cut.csv");
+    let args = |out: &PathBuf| {
+        vec![
+            "sweep".to_string(),
+            S1.to_string(),
+            "--set".into(),
+            "duration=1".into(),
+            "--vary".into(),
+            "controller.omega_o=20:200:6".into(),
+            "--out".into(),
+            out.to_string_lossy().into_owned(),
+        ]
+    };
+    let run = |a: &[String]| {
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let out = skidpad(&a);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        stderr(&out)
+    };
+    run(&args(&whole));
+    let text = std::fs::read_to_string(&whole).unwrap();
+    assert!(
+        text.starts_with("# skidpad sweep scenario=seed000_s1"),
+        "{text}"
+    );
+    // Keep the provenance line, the header and two rows, as a killed sweep would leave them.
+    let kept: String = text.lines().take(4).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&cut, kept).unwrap();
+    let mut resume = args(&cut);
+    resume.push("--resume".into());
+    let log = run(&resume);
+    assert!(log.contains("4 runs") && log.contains("2 kept"), "{log}");
+    assert_eq!(std::fs::read_to_string(&cut).unwrap(), text);
+    // A table of another grid is not continued.
+    let mut other = resume.clone();
+    other[5] = "controller.omega_o=20:200:7".into();
+    let a: Vec<&str> = other.iter().map(String::as_str).collect();
+    let out = skidpad(&a);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("another sweep"), "{}", stderr(&out));
 }

@@ -1,12 +1,10 @@
 //! Parameter sweeps: real metrics over a grid, deterministic shards that merge back to the whole.
 
 use skidpad::scenario;
-use skidpad::sweep::{self, Grid, Shard, SweepRow, Vary};
+use skidpad::sweep::{self, Grid, Provenance, Shard, SweepRow, Vary};
 
 fn grid(args: &[&str]) -> Grid {
-    Grid {
-        axes: args.iter().map(|a| Vary::parse(a).unwrap()).collect(),
-    }
+    Grid::new(args.iter().map(|a| Vary::parse(a).unwrap()).collect()).unwrap()
 }
 
 fn run(name: &str, overrides: &[&str], g: &Grid, shard: Shard) -> Vec<SweepRow> {
@@ -46,32 +44,59 @@ fn shards_merge_back_to_the_whole_sweep() {
         "disturbance.skid_amplitude=0.1:0.3:3",
         "controller.omega_o=50:150:2",
     ]);
-    let write = |rows: &[SweepRow]| {
+    let base = scenario::load("seed000_s1", &["duration=2".into()]).unwrap();
+    let write = |g: &Grid, base: &scenario::Scenario, shard: Shard, rows: &[SweepRow]| {
         let mut out = Vec::new();
-        sweep::write_rows(&mut out, &g, rows).unwrap();
+        sweep::write_rows(&mut out, g, &Provenance::new(base, g, shard), rows).unwrap();
         out
     };
-    let whole = write(&run("seed000_s1", &["duration=2"], &g, Shard::ALL));
+    let whole = write(
+        &g,
+        &base,
+        Shard::ALL,
+        &run("seed000_s1", &["duration=2"], &g, Shard::ALL),
+    );
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let mut paths = Vec::new();
     for k in 1..=4 {
-        let rows = run("seed000_s1", &["duration=2"], &g, Shard { k, n: 4 });
+        let shard = Shard { k, n: 4 };
+        let rows = run("seed000_s1", &["duration=2"], &g, shard);
         let path = dir.join(format!("shard_{k}.csv"));
-        std::fs::write(&path, write(&rows)).unwrap();
+        std::fs::write(&path, write(&g, &base, shard, &rows)).unwrap();
         paths.push(path);
     }
     paths.reverse(); // order of the files does not matter
     let mut merged = Vec::new();
     let inputs: Vec<&std::path::Path> = paths.iter().map(|p| p.as_path()).collect();
-    assert_eq!(sweep::merge(&inputs, &mut merged).unwrap(), 6);
+    assert_eq!(sweep::merge(&inputs, &mut merged, false).unwrap().rows, 6);
     assert!(merged == whole, "merged shards differ from the whole sweep");
     // A shard given twice is refused.
     let twice = [inputs[0], inputs[0]];
     assert!(
-        sweep::merge(&twice, Vec::new())
+        sweep::merge(&twice, Vec::new(), false)
             .unwrap_err()
             .contains("appears in two shards")
     );
+    // A missing shard is refused, and named; --allow-partial lists what is missing.
+    let three = &inputs[..3];
+    let err = sweep::merge(three, Vec::new(), false).unwrap_err();
+    assert!(err.contains("missing") && err.contains("1/4"), "{err}");
+    let partial = sweep::merge(three, Vec::new(), true).unwrap();
+    assert_eq!(partial.missing, [0, 4], "shard 1/4 holds 0 and 4");
+    // A shard of another scenario, or of another grid, is refused.
+    let other = scenario::load("seed000_s1", &["duration=2".into(), "robot.mc=31".into()]).unwrap();
+    let foreign = dir.join("shard_foreign.csv");
+    std::fs::write(&foreign, write(&g, &other, Shard { k: 1, n: 4 }, &[])).unwrap();
+    let err = sweep::merge(&[inputs[0], foreign.as_path()], Vec::new(), false).unwrap_err();
+    assert!(err.contains("scenario"), "{err}");
+    let g2 = grid(&[
+        "disturbance.skid_amplitude=0.1:0.4:3",
+        "controller.omega_o=50:150:2",
+    ]);
+    let regridded = dir.join("shard_regridded.csv");
+    std::fs::write(&regridded, write(&g2, &base, Shard { k: 1, n: 4 }, &[])).unwrap();
+    let err = sweep::merge(&[inputs[0], regridded.as_path()], Vec::new(), false).unwrap_err();
+    assert!(err.contains("grid"), "{err}");
 }
 
 #[test]

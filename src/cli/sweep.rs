@@ -1,6 +1,7 @@
 //! `skidpad sweep`: run a grid of parameter values in parallel, or merge shard files.
 
-use std::fs::File;
+use std::collections::BTreeSet;
+use std::fs::OpenOptions;
 use std::io::BufWriter;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -9,7 +10,7 @@ use anyhow::{Context, anyhow};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use skidpad::sweep::{self, Grid, Metric, Shard, Vary};
+use skidpad::sweep::{self, Grid, Metric, Provenance, Shard, TableWriter, Vary};
 
 use super::{CliError, ScenarioArgs, output};
 
@@ -28,6 +29,12 @@ pub struct SweepArgs {
     /// Run only the K-th of N deterministic slices of the combinations.
     #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
     shard: Option<Shard>,
+    /// With --out: keep the rows already in that table and run only the missing combinations.
+    #[arg(long, requires = "out", conflicts_with = "merge")]
+    resume: bool,
+    /// With --merge: join the shards that are there and list the combinations that are not.
+    #[arg(long, requires = "merge")]
+    allow_partial: bool,
     /// Join these shard CSV files into --out instead of running.
     #[arg(long, num_args = 1.., value_name = "FILE.csv", conflicts_with_all = ["vary", "shard"])]
     merge: Vec<PathBuf>,
@@ -65,7 +72,14 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     }
     let grid = Grid::new(args.vary.clone()).map_err(|e| anyhow!(e))?;
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let total = (0..grid.len()).filter(|i| shard.contains(*i)).count();
+    let provenance = Provenance::new(&scenario, &grid, shard);
+    let done = match (&args.out, args.resume) {
+        (Some(path), true) if path.exists() => resumed(path, &provenance)?,
+        _ => BTreeSet::new(),
+    };
+    let total = (0..grid.len())
+        .filter(|i| shard.contains(*i) && !done.contains(i))
+        .count();
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -74,25 +88,46 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .expect("the template is valid"),
     );
     let started = Instant::now();
-    let rows = sweep::run(&scenario, &grid, shard, &|| bar.inc(1))?;
-    bar.finish_and_clear();
-    let wall = started.elapsed().as_secs_f64();
-    match &args.out {
-        Some(path) => {
-            let file = File::create(path)
-                .with_context(|| format!("cannot write the sweep table {}", path.display()))?;
-            sweep::write_rows(BufWriter::new(file), &grid, &rows)
-                .with_context(|| format!("writing {} failed", path.display()))?;
+    // Rows go to the table as they finish: a sweep killed by its time limit keeps them.
+    let out: Box<dyn std::io::Write> = match &args.out {
+        Some(path) => Box::new(BufWriter::new(
+            OpenOptions::new()
+                .create(true)
+                .append(!done.is_empty())
+                .write(true)
+                .truncate(done.is_empty())
+                .open(path)
+                .with_context(|| format!("cannot write the sweep table {}", path.display()))?,
+        )),
+        None => Box::new(std::io::stdout()),
+    };
+    let mut table = TableWriter::new(out, &grid, &provenance, done.is_empty())
+        .context("writing the sweep table failed")?;
+    let mut rows = Vec::new();
+    let mut write_error = None;
+    sweep::run_streaming(&scenario, &grid, shard, &done, &mut |row| {
+        bar.inc(1);
+        if write_error.is_none() {
+            write_error = table.row(&row).err();
         }
-        None => sweep::write_rows(std::io::stdout(), &grid, &rows)
-            .context("writing the table failed")?,
+        rows.push(row);
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = write_error {
+        return Err(anyhow!("writing the sweep table failed: {e}").into());
     }
+    let wall = started.elapsed().as_secs_f64();
     if let Some(path) = &args.plot {
         plot(path, &grid, &rows, args.metric, &name)?;
     }
     let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
+    let kept = if done.is_empty() {
+        String::new()
+    } else {
+        format!(", {} kept from the table", done.len())
+    };
     eprintln!(
-        "{name}: {} runs (shard {shard} of {} combinations) in {wall:.2} s, {:.1} runs/s, {diverged} diverged",
+        "{name}: {} runs (shard {shard} of {} combinations{kept}) in {wall:.2} s, {:.1} runs/s, {diverged} diverged",
         rows.len(),
         grid.len(),
         rows.len() as f64 / wall.max(1e-9)
@@ -162,17 +197,64 @@ fn plot(
     Ok(())
 }
 
+/// The combinations already in the table at `path`, which must be of this same sweep and shard.
+fn resumed(path: &std::path::Path, provenance: &Provenance) -> Result<BTreeSet<usize>, CliError> {
+    let table = sweep::read_rows(path).map_err(|e| anyhow!(e))?;
+    let found = table.provenance.ok_or_else(|| {
+        anyhow!(
+            "--resume: {} has no provenance line, so it cannot be continued",
+            path.display()
+        )
+    })?;
+    found
+        .same_sweep(provenance)
+        .map_err(|why| anyhow!("--resume: {} is another sweep: {why}", path.display()))?;
+    if found.shard != provenance.shard {
+        return Err(anyhow!(
+            "--resume: {} holds shard {}, not {}",
+            path.display(),
+            found.shard,
+            provenance.shard
+        )
+        .into());
+    }
+    Ok(table
+        .records
+        .iter()
+        .filter_map(|r| r.first()?.parse().ok())
+        .collect())
+}
+
 fn merge(args: &SweepArgs) -> Result<(), CliError> {
     let inputs: Vec<&std::path::Path> = args.merge.iter().map(PathBuf::as_path).collect();
     // Every input is read before the output is opened.
     let mut merged = Vec::new();
-    let count = sweep::merge(&inputs, &mut merged).map_err(|e| anyhow!(e))?;
+    let report = sweep::merge(&inputs, &mut merged, args.allow_partial).map_err(|e| anyhow!(e))?;
     match &args.out {
         Some(path) => std::fs::write(path, &merged)
             .with_context(|| format!("cannot write the merged table {}", path.display()))?,
         None => std::io::Write::write_all(&mut std::io::stdout(), &merged)
             .context("writing the merged table failed")?,
     }
-    eprintln!("merged {count} rows from {} files", inputs.len());
+    eprintln!("merged {} rows from {} files", report.rows, inputs.len());
+    if !report.missing.is_empty() {
+        let shown: Vec<String> = report
+            .missing
+            .iter()
+            .take(20)
+            .map(usize::to_string)
+            .collect();
+        let more = report.missing.len().saturating_sub(20);
+        eprintln!(
+            "warning: {} combinations are missing: {}{}",
+            report.missing.len(),
+            shown.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
     Ok(())
 }

@@ -9,6 +9,8 @@ pub struct Vary {
     pub key: String,
     /// Values in order.
     pub values: Vec<f64>,
+    /// The argument as given, `key=start:stop:count`.
+    pub spec: String,
 }
 
 impl Vary {
@@ -54,6 +56,7 @@ impl Vary {
         Ok(Self {
             key: key.to_string(),
             values,
+            spec: format!("{key}={}", range.trim()),
         })
     }
 }

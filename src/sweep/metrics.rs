@@ -6,7 +6,7 @@ use std::path::Path;
 use crate::scenario::{RobotConfig, Scenario};
 use crate::sim::{Divergence, ICR_MIN_YAW_RATE, Row, Summary};
 
-use super::Grid;
+use super::{Grid, Provenance, Shard};
 
 /// What a sweep records of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -157,26 +157,80 @@ fn header(grid: &Grid) -> Vec<String> {
     h
 }
 
-/// Writes the rows as CSV (shortest round-trip numbers; empty where a metric does not apply).
-pub fn write_rows(out: impl Write, grid: &Grid, rows: &[SweepRow]) -> csv::Result<()> {
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record(header(grid))?;
-    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    for r in rows {
+/// Writes a sweep table row by row: the provenance line, the header, then each row as it
+/// comes (so that a killed run keeps what it finished).
+pub struct TableWriter<W: Write> {
+    csv: csv::Writer<W>,
+}
+
+impl<W: Write> TableWriter<W> {
+    /// Starts a table of `grid` on `out`; `provenance` becomes its first line, and `header`
+    /// false continues a table (`--resume`).
+    pub fn new(
+        mut out: W,
+        grid: &Grid,
+        provenance: &Provenance,
+        header: bool,
+    ) -> csv::Result<Self> {
+        let mut csv = if header {
+            writeln!(out, "{}", provenance.line())?;
+            let mut csv = csv::Writer::from_writer(out);
+            csv.write_record(self::header(grid))?;
+            csv
+        } else {
+            csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(out)
+        };
+        csv.flush()?;
+        Ok(Self { csv })
+    }
+
+    /// Appends one row and flushes it to the file.
+    pub fn row(&mut self, r: &SweepRow) -> csv::Result<()> {
+        let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
         let mut record = vec![r.index.to_string()];
         record.extend(r.values.iter().map(f64::to_string));
         record.extend(Metric::ALL.map(|m| opt(m.of(r))));
         record.extend([r.diverged_at.is_some().to_string(), opt(r.diverged_at)]);
-        w.write_record(record)?;
+        self.csv.write_record(record)?;
+        self.csv.flush()?;
+        Ok(())
     }
-    w.flush()?;
+}
+
+/// Writes a whole table.
+pub fn write_rows(
+    out: impl Write,
+    grid: &Grid,
+    provenance: &Provenance,
+    rows: &[SweepRow],
+) -> csv::Result<()> {
+    let mut w = TableWriter::new(out, grid, provenance, true)?;
+    for r in rows {
+        w.row(r)?;
+    }
     Ok(())
 }
 
-/// Reads a sweep CSV: its header and its records.
-pub fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
+/// A sweep table read back: its provenance (if it has the line), header and records.
+pub struct Table {
+    /// Where it came from.
+    pub provenance: Option<Provenance>,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Records, as text.
+    pub records: Vec<Vec<String>>,
+}
+
+/// Reads a sweep CSV.
+pub fn read_rows(path: &Path) -> Result<Table, String> {
     let name = path.display();
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let provenance = text.lines().next().and_then(Provenance::parse);
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
     let header: Vec<String> = r
         .headers()
         .map_err(|e| format!("{name}: {e}"))?
@@ -193,44 +247,93 @@ pub fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String>
         .map(|rec| rec.map(|rec| rec.iter().map(String::from).collect()))
         .collect::<Result<_, _>>()
         .map_err(|e| format!("{name}: {e}"))?;
-    Ok((header, records))
+    Ok(Table {
+        provenance,
+        header,
+        records,
+    })
 }
 
-/// Joins shard files into one table sorted by index; they must share a header and not overlap.
-pub fn merge(inputs: &[&Path], out: impl Write) -> Result<usize, String> {
-    let mut header: Option<(Vec<String>, String)> = None;
+/// What a merge joined.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Merged {
+    /// Rows written.
+    pub rows: usize,
+    /// Combination indices that no shard holds (empty unless `allow_partial`).
+    pub missing: Vec<usize>,
+}
+
+/// Joins shard files into one table sorted by index. They must be shards of one sweep (same
+/// scenario, grid and shard count, by their provenance lines), not overlap, and together hold
+/// every combination unless `allow_partial`.
+pub fn merge(inputs: &[&Path], mut out: impl Write, allow_partial: bool) -> Result<Merged, String> {
+    let mut first: Option<(Provenance, Vec<String>, String)> = None;
     let mut all: Vec<(usize, Vec<String>)> = Vec::new();
     for path in inputs {
-        let (h, records) = read_rows(path)?;
-        match &header {
-            None => header = Some((h, path.display().to_string())),
-            Some((first, from)) if *first != h => {
-                return Err(format!(
-                    "{} has other columns than {from}: shards of one sweep share a header",
-                    path.display()
-                ));
+        let shown = path.display().to_string();
+        let table = read_rows(path)?;
+        let provenance = table.provenance.ok_or_else(|| {
+            format!("{shown} has no provenance line (# skidpad sweep …): it was not written by skidpad sweep, or by an older version; run that shard again")
+        })?;
+        match &first {
+            None => first = Some((provenance, table.header, shown.clone())),
+            Some((p, h, from)) => {
+                provenance.same_sweep(p).map_err(|why| {
+                    format!("{shown} is not a shard of the sweep in {from}: {why}")
+                })?;
+                if *h != table.header {
+                    return Err(format!(
+                        "{shown} has other columns than {from}: shards of one sweep share a header"
+                    ));
+                }
             }
-            Some(_) => {}
         }
-        for rec in records {
+        for rec in table.records {
             let index = rec[0]
                 .parse::<usize>()
-                .map_err(|_| format!("{}: index {:?} is not a number", path.display(), rec[0]))?;
+                .map_err(|_| format!("{shown}: index {:?} is not a number", rec[0]))?;
             all.push((index, rec));
         }
     }
-    let Some((header, _)) = header else {
+    let Some((provenance, header, _)) = first else {
         return Err("nothing to merge: give the shard CSV files".into());
     };
     all.sort_by_key(|(i, _)| *i);
     if let Some(w) = all.windows(2).find(|w| w[0].0 == w[1].0) {
         return Err(format!("combination {} appears in two shards", w[0].0));
     }
+    let present: std::collections::BTreeSet<usize> = all.iter().map(|(i, _)| *i).collect();
+    let missing: Vec<usize> = (0..provenance.total)
+        .filter(|i| !present.contains(i))
+        .collect();
+    if !missing.is_empty() && !allow_partial {
+        let shards: std::collections::BTreeSet<usize> =
+            missing.iter().map(|i| i % provenance.shard.n + 1).collect();
+        let shards: Vec<String> = shards
+            .iter()
+            .map(|k| format!("{k}/{}", provenance.shard.n))
+            .collect();
+        return Err(format!(
+            "{} of {} combinations are missing (shards {}): merge every shard, or pass \
+             --allow-partial to merge what is there",
+            missing.len(),
+            provenance.total,
+            shards.join(", ")
+        ));
+    }
+    let whole = Provenance {
+        shard: Shard::ALL,
+        ..provenance
+    };
+    writeln!(out, "{}", whole.line()).map_err(|e| e.to_string())?;
     let mut w = csv::Writer::from_writer(out);
     w.write_record(&header).map_err(|e| e.to_string())?;
     for (_, rec) in &all {
         w.write_record(rec).map_err(|e| e.to_string())?;
     }
     w.flush().map_err(|e| e.to_string())?;
-    Ok(all.len())
+    Ok(Merged {
+        rows: all.len(),
+        missing,
+    })
 }
