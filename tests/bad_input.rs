@@ -200,6 +200,109 @@ fn each_bad_input_exits_with_its_code_and_names_the_problem() {
             2,
             "no ground friction model",
         ),
+        // Item 7: each message says what is wrong with what was typed.
+        (
+            vec!["check", "assets"],
+            vec![],
+            2,
+            "is a folder, not a scenario file",
+        ),
+        (
+            vec!["run", "seed000_s1", "--duration", "nan"],
+            vec![],
+            2,
+            "duration: NaN is not a finite number",
+        ),
+        (
+            vec!["run", "seed000_s1", "--compare", "bogus"],
+            vec![],
+            2,
+            "needs the form key=value",
+        ),
+        (
+            vec!["sweep", "seed000_s1", "--vary", "controller.bogus=1:2:2"],
+            vec![],
+            2,
+            "unknown field `bogus`",
+        ),
+        (
+            vec!["sweep", "seed000_s1", "--vary", "controller.kind=1:2:2"],
+            vec![],
+            2,
+            "must be a name: one of geso",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "robot=5"],
+            vec![],
+            2,
+            "is a section",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "controller.k=[1, 2"],
+            vec![],
+            2,
+            "not valid TOML",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "robot.mc=1e400"],
+            vec![],
+            2,
+            "not a finite number",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "wheels.mode=\"locked\""],
+            vec![],
+            2,
+            "no wheel contacts",
+        ),
+        (
+            vec![
+                "check",
+                "seed000_s1",
+                "--set",
+                "obstacles=[{shape=\"circle\",center=[1,1],radius=1}]",
+            ],
+            vec![],
+            2,
+            "no walls or obstacles",
+        ),
+        (
+            vec!["replay", "assets/scenarios/seed000_s1.toml"],
+            vec![],
+            2,
+            "this is a scenario, not a session",
+        ),
+        (
+            vec![
+                "run",
+                "seed000_s1",
+                "--duration",
+                "2",
+                "--compare",
+                "controller.kind=open_loop",
+                "--compare",
+                "controller.value=[100000, 100000]",
+                "--compare",
+                "robot.tau_max=100000",
+            ],
+            vec![],
+            1,
+            "the base run did not",
+        ),
+        // Item 9: a huge run says how big it is and wants --force.
+        (
+            vec![
+                "run",
+                "seed000_s1",
+                "--set",
+                "duration=86400",
+                "--set",
+                "dt=0.00001",
+            ],
+            vec![],
+            2,
+            "--force",
+        ),
     ];
     for (args, env, expected, phrase) in &cases {
         let started = Instant::now();

@@ -90,6 +90,43 @@ proptest! {
     fn set_syntax_never_panics(arg in "[ -~]{0,40}") {
         let _ = scenario::load("seed001_gamma8", &[arg]);
     }
+
+    /// Session files, arbitrary or nearly right (steps, times and edits drawn at random): an
+    /// error or a record, never a panic; a record replays to its end or says why not.
+    #[test]
+    fn session_files_never_panic(
+        until in prop_oneof![Just("0.05".to_string()), Just("-1".to_string()), Just("nan".to_string()), "[0-9.e+-]{1,6}"],
+        step in 0u64..80,
+        edit in prop_oneof![
+            Just("controller.k=[1, 1, 2]".to_string()),
+            Just("controller.bogus=3".to_string()),
+            Just("robot.mc=50".to_string()),
+            Just("controller.kind=computed_torque".to_string()),
+            "[ -~]{0,20}",
+        ],
+        noise in "[ -~\n]{0,40}",
+    ) {
+        let text = format!(
+            "until = {until}\n[scenario]\nduration = 0.1\n[[edits]]\nstep = {step}\nedit = {edit:?}\n{noise}"
+        );
+        if let Ok(record) = skidpad::sim::SessionRecord::from_toml("fuzz", &text) {
+            let _ = Session::replay_record(&record);
+        }
+    }
+
+    /// Arbitrary shard files: `--merge` refuses or merges, never panics.
+    #[test]
+    fn merge_input_never_panics(
+        a in "(# skidpad sweep scenario=s hash=0 shard=1/2 total=[0-9] grid=x=1:2:2\n)?index,x,rms_e_pos\n([0-9]{1,2},[0-9.]{0,4},[ -~]{0,6}\n){0,4}",
+        b in "[ -~\n]{0,80}",
+    ) {
+        let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+        let (pa, pb) = (dir.join("fuzz_merge_a.csv"), dir.join("fuzz_merge_b.csv"));
+        std::fs::write(&pa, &a).unwrap();
+        std::fs::write(&pb, &b).unwrap();
+        let _ = skidpad::sweep::merge(&[pa.as_path(), pb.as_path()], Vec::new(), true);
+        let _ = skidpad::sweep::merge(&[pa.as_path(), pa.as_path()], Vec::new(), false);
+    }
 }
 
 /// Every slider at 0, at its bounds and far beyond: the edit is refused with a reason or the run

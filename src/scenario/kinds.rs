@@ -200,6 +200,23 @@ impl ControllerKind {
     }
 }
 
+/// The names `section.kind` takes, for messages.
+pub fn kind_names(section: &str) -> &'static [&'static str] {
+    match section {
+        "robot" => &["diff_drive", "skid_steer"],
+        "plant" => &["ideal", "rapier"],
+        "controller" => &[
+            "geso",
+            "computed_torque",
+            "oscillator",
+            "kanayama",
+            "open_loop",
+        ],
+        "reference" => &["ellipse", "circle", "line", "figure8", "point"],
+        _ => &[],
+    }
+}
+
 /// The controllers that `robot` accepts on `plant`.
 pub fn controllers_for(robot: RobotKind, plant: PlantKind) -> Vec<ControllerKind> {
     ControllerKind::ALL

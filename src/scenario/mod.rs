@@ -111,16 +111,23 @@ pub fn parse_table(
     let mut scenario: Scenario =
         serde_path_to_error::deserialize(toml::Value::Table(values.clone())).map_err(|e| {
             let key = typed_key(&values, &e);
+            let mut message = e.inner().message().to_string();
+            if let Some(section) = key.strip_suffix(".kind")
+                && message.contains("unit variant")
+            {
+                // A number or a table where a kind's name belongs: serde's words say nothing.
+                message = format!(
+                    "must be a name: one of {}",
+                    kinds::kind_names(section).join(", ")
+                );
+            }
             let from_set = overridden.iter().any(|k| key.starts_with(k.as_str()));
             let hint = if from_set {
                 " (from the command line)"
             } else {
                 ""
             };
-            fail(vec![Problem::new(
-                key,
-                format!("{}{hint}", e.inner().message()),
-            )])
+            fail(vec![Problem::new(key, format!("{message}{hint}"))])
         })?;
     let kinds = Kinds::of(&scenario);
     let (mut problems, _) = params::check_explicit(&source, kinds);
