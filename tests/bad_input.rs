@@ -182,6 +182,18 @@ fn each_bad_input_exits_with_its_code_and_names_the_problem() {
             "is a folder",
         ),
         (
+            vec!["run", "seed000_s1", "--mcap", "/tmp/x.txt"],
+            vec![],
+            2,
+            "must end in .mcap",
+        ),
+        (
+            vec!["replay", &refused, "--csv", "/nonexistent/x.csv"],
+            vec![],
+            2,
+            "does not exist",
+        ),
+        (
             vec![
                 "sweep",
                 "seed000_s1",

@@ -389,4 +389,12 @@ fn without_a_display_open_says_what_to_use_instead() {
         err.contains("skidpad run") && err.contains("skidpad shot"),
         "{err}"
     );
+    assert!(
+        err.contains("DISPLAY is set"),
+        "says what is missing: {err}"
+    );
+    assert!(
+        !err.contains(".cargo") && !err.contains(".rs:"),
+        "no source paths: {err}"
+    );
 }

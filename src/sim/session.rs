@@ -649,6 +649,28 @@ mod tests {
     }
 
     #[test]
+    fn a_variant_that_refuses_an_edit_says_so_and_a_new_scenario_ends_it() {
+        let mut session = open_loop();
+        session.compare(vec!["dt=0.01".into()]).unwrap();
+        // ω_o·dt = 2 is refused by the variant (dt = 10 ms), accepted at dt = 1 ms.
+        session.edit("controller.kind=geso".into());
+        session.edit("controller.omega_o=200".into());
+        session.run_until(0.1);
+        let refused = session
+            .variant()
+            .unwrap()
+            .refused
+            .clone()
+            .unwrap_or_default();
+        assert!(refused.contains("omega_o"), "{refused}");
+        session.load(scenario::load("seed000_s1", &[]).unwrap());
+        assert!(
+            session.variant().is_none(),
+            "the comparison ends with its scenario"
+        );
+    }
+
+    #[test]
     fn a_variant_runs_beside_in_its_own_world_and_shares_edits() {
         let mut session = open_loop();
         session
