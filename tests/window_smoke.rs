@@ -99,26 +99,65 @@ fn distinct(pixels: &[[u8; 3]]) -> usize {
 
 /// Moves the pointer to `at` and presses and releases the key with `keysym`, through XTEST.
 fn press_key(conn: &impl Connection, root: Window, keysym: u32, at: (u16, u16)) {
-    let setup = conn.setup();
-    let (min, max) = (setup.min_keycode, setup.max_keycode);
-    let map = conn
-        .get_keyboard_mapping(min, max - min + 1)
-        .unwrap()
-        .reply()
-        .unwrap();
-    let per = usize::from(map.keysyms_per_keycode);
-    let index = map
-        .keysyms
-        .chunks(per)
-        .position(|syms| syms.contains(&keysym))
-        .expect("the keyboard has the key");
-    let code = min + index as u8;
+    let code = keycode(conn, keysym);
     // Event types of XTEST's FakeInput: 2 key press, 3 key release, 6 motion.
     conn.xtest_fake_input(6, 0, 0, root, at.0 as i16, at.1 as i16, 0)
         .unwrap();
     conn.xtest_fake_input(2, code, 0, root, 0, 0, 0).unwrap();
     conn.xtest_fake_input(3, code, 0, root, 0, 0, 0).unwrap();
     conn.flush().unwrap();
+}
+
+/// The app on `display` with `args`, and its top-level window once it appears.
+struct Launched {
+    app: Guard,
+    conn: x11rb::rust_connection::RustConnection,
+    screen: x11rb::protocol::xproto::Screen,
+    window: Window,
+}
+
+/// Starts `skidpad ARGS` on `display` in `workdir`, with a private runtime directory, and waits
+/// for its window.
+fn launch(display: u32, args: &[&str], workdir: &std::path::Path) -> Launched {
+    let runtime = workdir.join("xdg-runtime");
+    std::fs::create_dir_all(&runtime).unwrap();
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
+    }
+    let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(args)
+        .current_dir(workdir)
+        .env("DISPLAY", format!(":{display}"))
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut app = Guard(app);
+    let (conn, screen_num) = x11rb::connect(Some(&format!(":{display}"))).unwrap();
+    let screen = conn.setup().roots[screen_num].clone();
+    let started = Instant::now();
+    let window = loop {
+        if let Some(w) = find_window(&conn, screen.root) {
+            break w;
+        }
+        if let Ok(Some(status)) = app.0.try_wait() {
+            panic!("skidpad exited early with {status}");
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "no skidpad window appeared"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    Launched {
+        app,
+        conn,
+        screen,
+        window,
+    }
 }
 
 /// The keycode of `keysym` on this server's keyboard.
@@ -154,33 +193,18 @@ fn cpu_seconds(pid: u32) -> f64 {
 fn a_finished_window_idles_and_ctrl_q_quits() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (_xvfb, display) = start_xvfb();
-    let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime-idle");
-    std::fs::create_dir_all(&runtime).unwrap();
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
-    let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
-        .args(["open", "seed000_s1", "--set", "duration=0.5"])
-        .env("DISPLAY", format!(":{display}"))
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut app = Guard(app);
-    let (conn, screen_num) = x11rb::connect(Some(&format!(":{display}"))).unwrap();
-    let screen = conn.setup().roots[screen_num].clone();
-    let started = Instant::now();
-    let window = loop {
-        if let Some(w) = find_window(&conn, screen.root) {
-            break w;
-        }
-        assert!(app.0.try_wait().unwrap().is_none(), "skidpad exited early");
-        assert!(started.elapsed() < Duration::from_secs(30), "no window");
-        std::thread::sleep(Duration::from_millis(100));
-    };
+    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_idle");
+    std::fs::create_dir_all(&workdir).unwrap();
+    let Launched {
+        mut app,
+        conn,
+        screen,
+        window,
+    } = launch(
+        display,
+        &["open", "seed000_s1", "--set", "duration=0.5"],
+        &workdir,
+    );
     // The 0.5 s run is over well within 4 s; then nothing changes.
     std::thread::sleep(Duration::from_secs(4));
     let pid = app.0.id();
@@ -218,43 +242,15 @@ fn a_finished_window_idles_and_ctrl_q_quits() {
 fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (_xvfb, display) = start_xvfb();
-    let runtime = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("xdg-runtime");
-    std::fs::create_dir_all(&runtime).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
     let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_smoke");
     let _ = std::fs::remove_dir_all(&workdir);
     std::fs::create_dir_all(&workdir).unwrap();
-    let app = Command::new(env!("CARGO_BIN_EXE_skidpad"))
-        .args(["open", "seed000_s1"])
-        .current_dir(&workdir)
-        .env("DISPLAY", format!(":{display}"))
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut app = Guard(app);
-    let (conn, screen_num) = x11rb::connect(Some(&format!(":{display}"))).unwrap();
-    let screen = conn.setup().roots[screen_num].clone();
-    let started = Instant::now();
-    let window = loop {
-        if let Some(w) = find_window(&conn, screen.root) {
-            break w;
-        }
-        if let Ok(Some(status)) = app.0.try_wait() {
-            panic!("skidpad exited early with {status}");
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(30),
-            "no skidpad window appeared"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    };
+    let Launched {
+        mut app,
+        conn,
+        screen,
+        window,
+    } = launch(display, &["open", "seed000_s1"], &workdir);
     std::thread::sleep(Duration::from_secs(3));
 
     let (w, h) = (screen.width_in_pixels, screen.height_in_pixels);
