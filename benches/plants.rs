@@ -4,7 +4,7 @@
 //! dt = 1 ms); simulated time divided by the time per run is the real-time factor.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use rapier2d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
+use rapier2d_f64::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
 
 use skidpad::scenario;
 use skidpad::sim::Sim;

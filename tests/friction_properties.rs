@@ -1,16 +1,18 @@
-//! Property tests of the implicit friction step (D9)–(D11) over random slip states, loads and μ.
+//! Property tests of the implicit friction step (D9)–(D11), with rolling resistance (H3) and the
+//! stiff law at rest (H3b), over random slip states, loads and μ.
 
 use glam::DVec2;
 use proptest::prelude::*;
 use skidpad::plant::rapier::{Contact, FrictionStep};
 
-fn contact(offset: (f64, f64), heading: f64, spin: usize, capacity: f64) -> Contact {
+fn contact(offset: (f64, f64), heading: f64, spin: usize, capacity: f64, k: f64) -> Contact {
     Contact {
         offset: DVec2::new(offset.0, offset.1),
         forward: DVec2::from_angle(heading),
         radius: 0.15,
         spin,
         capacity,
+        k,
     }
 }
 
@@ -32,19 +34,20 @@ proptest! {
         heading in -3.2f64..3.2,
         mu in 0.05f64..1.5,
         load in 1.0f64..200.0,
-        k_f in prop::sample::select(vec![10.0, 100.0, 1000.0]),
+        k_f in prop::sample::select(vec![10.0, 100.0, 1000.0, 10_000.0]),
+        rolling in 0.0f64..0.5,
         locked in any::<bool>(),
     ) {
         let contacts = [
-            contact((0.1, -0.15), heading, 0, mu * load),
-            contact((0.1, 0.15), heading, 1, mu * load * 0.7),
+            contact((0.1, -0.15), heading, 0, mu * load, k_f),
+            contact((0.1, 0.15), heading, 1, mu * load * 0.7, 10_000.0),
         ];
         let step = FrictionStep {
             mass: 32.0,
             inertia: 12.0,
             spin_inertia: [0.005, 0.005],
             free: [!locked, true],
-            k_f,
+            rolling: [rolling, rolling],
             dt: 1e-3,
             contacts: &contacts,
         };
@@ -60,6 +63,14 @@ proptest! {
             momentum[2] += c.offset.perp_dot(p);
             momentum[3 + c.spin] -= c.radius * c.forward.dot(p);
         }
+        for j in 0..2 {
+            // (H3): the rolling-resistance impulse opposes the spin and never exceeds C_rr N r dt.
+            let p = out.rolling_impulses[j];
+            prop_assert!(p.abs() <= rolling * step.dt * (1.0 + 1e-12));
+            prop_assert!(p * out.velocity[3 + j] <= 0.0);
+            momentum[3 + j] += p;
+        }
+        prop_assert!(out.converged, "Newton did not converge");
         let m = [32.0, 32.0, 12.0, 0.005, 0.005];
         for k in 0..3 {
             let lhs = m[k] * (out.velocity[k] - u_star[k]);

@@ -90,8 +90,12 @@ fn on_ice_the_geso_wins() {
 
 #[test]
 fn when_traction_runs_out_the_geso_is_lost_and_the_baseline_recovers() {
-    let geso = run("ellipse_ice_skid", &[]);
-    let base = run("ellipse_ice_skid", &["controller.kind=computed_torque"]);
+    // 26 s: the last ice crossing ends near 18 s, and the baseline needs about 4 s to recover.
+    let geso = run("ellipse_ice_skid", &["duration=26"]);
+    let base = run(
+        "ellipse_ice_skid",
+        &["controller.kind=computed_torque", "duration=26"],
+    );
     assert!(geso.last().unwrap().e_pos > 1.0);
     assert!(base.last().unwrap().e_pos < 0.01);
     let runaway = peak(&geso, |r| r.disturbance_estimate.unwrap()[0]);

@@ -57,13 +57,13 @@ fn run_geso_variant(mutate: impl FnOnce(Geso) -> Geso) -> Vec<Row> {
     };
     let model = DiffDriveModel::nominal(robot);
     let mut rows = Vec::new();
-    Sim::with_controller(&s, |plant| {
+    Sim::with_controller(&s, |measured| {
         let geso = Geso::new(
             model,
             KanayamaGains([1.0, 1.0, 2.0]),
             [20.0, 20.0],
             100.0,
-            &plant.measure(0.0),
+            measured,
         );
         Box::new(mutate(geso))
     })
@@ -122,7 +122,11 @@ fn ice_exits(rows: &[Row]) -> Vec<f64> {
 
 #[test]
 fn when_traction_runs_out_the_baseline_recovers_and_the_geso_winds_up() {
-    let baseline = run("ellipse_ice_skid", &["controller.kind=computed_torque"]);
+    // 26 s: the last ice crossing ends near 18 s, and recovery takes about 4 s.
+    let baseline = run(
+        "ellipse_ice_skid",
+        &["controller.kind=computed_torque", "duration=26"],
+    );
     let exits = ice_exits(&baseline);
     assert!(!exits.is_empty(), "the path crosses the ice");
     for exit in exits {

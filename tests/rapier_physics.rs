@@ -4,7 +4,7 @@
 mod common;
 
 use common::{icr_reach_after, peak, run};
-use skidpad::control::{Command, Measurement};
+use skidpad::control::Command;
 use skidpad::plant::Plant;
 use skidpad::plant::rapier::RapierPlant;
 use skidpad::scenario;
@@ -231,7 +231,7 @@ fn stability_sweep_under_bang_bang_torques() {
                 ];
                 let s = scenario::load(robot, &overrides).unwrap();
                 let mut plant = RapierPlant::new(&s);
-                let tau = plant.layout().tau_max;
+                let tau = plant.layout().drive.tau_stall;
                 let dt = s.dt;
                 for n in 0..3000u32 {
                     let t = f64::from(n) * dt;
@@ -256,7 +256,7 @@ fn stability_sweep_under_bang_bang_torques() {
                         assert!(value.is_finite() && value.abs() < bound, "{name} = {value}");
                     }
                 }
-                let m: Measurement = plant.measure(3.0);
+                let m = plant.state(3.0);
                 assert!(
                     m.v.abs() < 50.0,
                     "{robot} μ = {mu} k_f = {k_f}: v = {}",

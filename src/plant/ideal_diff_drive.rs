@@ -10,7 +10,7 @@ use super::{
     POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, WheelState, YAW_RATE_BOUND,
 };
 use crate::robot::DiffDriveModel;
-use crate::robot::{Command, Measurement};
+use crate::robot::{Command, TrueState};
 use crate::scenario::{DiffDriveConfig, DisturbanceConfig, InitialConfig, TerrainConfig};
 
 /// The ideal differential-drive plant.
@@ -90,15 +90,15 @@ impl IdealDiffDrive {
 }
 
 impl Plant for IdealDiffDrive {
-    fn measure(&self, t: f64) -> Measurement {
+    fn state(&self, t: f64) -> TrueState {
         let z = self.body_velocity(t);
         let z_w = DVec2::new(self.state[3], self.state[4]);
-        Measurement {
-            t,
+        TrueState {
             pose: [self.state[0], self.state[1], self.state[2]],
             v: z.x,
+            v_lat: self.skid(t),
             omega: z.y,
-            wheel_rates: self.true_model.wheel_rates(z_w),
+            spins: self.true_model.wheel_rates(z_w),
         }
     }
 
@@ -112,9 +112,10 @@ impl Plant for IdealDiffDrive {
         // (D7): ζ_i = θ̇_i − v_body(p_i)_x / r with wheels at (0, ∓b).
         let rates = self.true_model.wheel_rates(z_w);
         let (r, b) = (self.true_model.r, self.true_model.b);
+        let limit = self.true_model.tau_max;
         PlantTruth {
-            v_lat: self.skid(t),
             applied_torque: Some(tau.to_array()),
+            torque_limited: Some(tau.abs().max_element() >= limit * (1.0 - 1e-12)),
             lumped_disturbance: Some(f.to_array()),
             slips: [
                 Some(rates[0] - (z.x + b * z.y) / r),
@@ -122,6 +123,8 @@ impl Plant for IdealDiffDrive {
                 None,
                 None,
             ],
+            wheel_rates: [Some(rates[0]), Some(rates[1]), None, None],
+            mu: [None; 4],
         }
     }
 
@@ -186,7 +189,7 @@ mod tests {
         for n in 0..1000 {
             plant.step(n as f64 * dt, dt, &Command::Torque([tau, tau]));
         }
-        let m = plant.measure(1.0);
+        let m = plant.state(1.0);
         let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
         let a = 2.0 * tau / (model.r * model.mbar); // (A12) with ω = 0
         assert!((m.v - a).abs() < 1e-9, "v = {} vs a t = {a}", m.v);
@@ -216,6 +219,6 @@ mod tests {
         let inj = SkidSlipInjection::new(&d);
         assert!((truth.slips[0].unwrap() - inj.slip(t)[0]).abs() < 1e-12);
         assert!((truth.slips[1].unwrap() - inj.slip(t)[1]).abs() < 1e-12);
-        assert_eq!(truth.v_lat, inj.skid(t));
+        assert_eq!(plant.state(t).v_lat, inj.skid(t));
     }
 }

@@ -6,7 +6,7 @@
 use super::rk4::rk4;
 use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
 use crate::robot::SkidSteerModel;
-use crate::robot::{Command, Measurement};
+use crate::robot::{Command, TrueState};
 use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
 
 /// The ideal skid-steering plant.
@@ -33,21 +33,18 @@ impl IdealSkidSteer {
 }
 
 impl Plant for IdealSkidSteer {
-    fn measure(&self, t: f64) -> Measurement {
-        Measurement {
-            t,
+    fn state(&self, _t: f64) -> TrueState {
+        TrueState {
             pose: [self.state[0], self.state[1], self.state[2]],
             v: self.velocity[0],
+            v_lat: self.state[3],
             omega: self.velocity[1],
-            wheel_rates: [0.0, 0.0],
+            spins: [0.0, 0.0],
         }
     }
 
     fn truth(&self, _t: f64, _command: &Command) -> PlantTruth {
-        PlantTruth {
-            v_lat: self.state[3],
-            ..Default::default()
-        }
+        PlantTruth::default()
     }
 
     fn step(&mut self, t: f64, dt: f64, command: &Command) {
@@ -122,7 +119,7 @@ mod tests {
         for n in 0..5000 {
             plant.step(n as f64 * 1e-3, 1e-3, &cmd);
         }
-        let v_y = plant.truth(5.0, &cmd).v_lat;
+        let v_y = plant.state(5.0).v_lat;
         let residual = -0.2 * 2.0 - plant.model.lateral_force(v_y, 2.0) / plant.model.m;
         assert!(residual.abs() < 1e-6, "v_y has not settled: {residual}");
         let x_icr = -v_y / 2.0;

@@ -1,8 +1,9 @@
 //! Plants: what integrates the robot between controller samples.
 //!
 //! The ideal plants are the seed papers' own ODE models (SPEC A.4 and B.2), integrated with RK4
-//! at the scenario's step; the rapier plant (SPEC D) makes skid and slip happen. A plant reports two things: the [`Measurement`] a controller may read,
-//! and the [`PlantTruth`] that only the telemetry sees.
+//! at the scenario's step; the rapier plant (SPEC D, H) makes skid and slip happen. A plant reports
+//! its [`TrueState`], from which the robot's sensors build what a controller reads
+//! ([`Sensors`](crate::robot::Sensors)), and the [`PlantTruth`] that only the telemetry sees.
 
 mod ideal_diff_drive;
 mod ideal_skid_steer;
@@ -14,27 +15,56 @@ pub mod terrain;
 pub use ideal_diff_drive::IdealDiffDrive;
 pub use ideal_skid_steer::IdealSkidSteer;
 pub use injection::SkidSlipInjection;
+pub use rapier::RapierPlant;
 
-use crate::robot::{Command, Measurement};
+use crate::robot::{Command, TrueState};
 use crate::scenario::{PlantKind, RobotConfig, Scenario, TerrainConfig};
 
-/// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F).
+/// How often the rapier plant's friction solve (D10) missed its tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolverReport {
+    /// Steps whose Newton solve stopped before it converged.
+    pub unconverged: u64,
+    /// Time of the first such step [s].
+    pub first: Option<f64>,
+}
+
+impl SolverReport {
+    /// Counts a step at `t` whose solve stopped after `iterations` without converging.
+    pub fn record_failure(&mut self, t: f64, iterations: usize) {
+        if self.first.is_none() {
+            log::warn!(
+                "t = {t:.3} s: the friction solve (D10) stopped after {iterations} Newton \
+                 iterations without meeting its tolerance; the step used its last iterate"
+            );
+        }
+        self.unconverged += 1;
+        self.first.get_or_insert(t);
+    }
+}
+
+/// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F, H).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantTruth {
-    /// Lateral velocity of the reference point in the body frame [m/s] (the skid velocity μ).
-    pub v_lat: f64,
-    /// The torques the wheels actually receive [τ_right, τ_left] [N m].
+    /// The torques the wheels actually receive, after the motor envelope (H1, H2)
+    /// [τ_right, τ_left] [N m].
     pub applied_torque: Option<[f64; 2]>,
+    /// The torque limit or the motor envelope cut the command this step (H1).
+    pub torque_limited: Option<bool>,
     /// The lumped disturbance f seen by a velocity controller, (A14) [m/s², rad/s²].
     pub lumped_disturbance: Option<[f64; 2]>,
     /// Wheel slip rates ζ_i [rad/s] (D7).
     pub slips: [Option<f64>; 4],
+    /// True spin rate of each wheel [rad/s].
+    pub wheel_rates: [Option<f64>; 4],
+    /// Friction coefficient μ_i under each wheel (D2).
+    pub mu: [Option<f64>; 4],
 }
 
 /// A simulated robot that a controller drives.
 pub trait Plant {
-    /// What the controller reads at time `t`.
-    fn measure(&self, t: f64) -> Measurement;
+    /// The true motion at time `t`.
+    fn state(&self, t: f64) -> TrueState;
     /// The truth at time `t` while `command` is applied.
     fn truth(&self, t: f64, command: &Command) -> PlantTruth;
     /// Integrates from `t` to `t + dt` with `command` held.
@@ -45,6 +75,10 @@ pub trait Plant {
     fn set_terrain(&mut self, terrain: &TerrainConfig);
     /// What the scene draws of the robot: wheel contacts with their slip and friction force.
     fn wheels(&self) -> Vec<WheelState>;
+    /// How the plant's own solver fared; plants without one never miss.
+    fn solver_report(&self) -> SolverReport {
+        SolverReport::default()
+    }
 }
 
 /// One wheel as the scene draws it.
@@ -58,6 +92,8 @@ pub struct WheelState {
     pub force: Option<[f64; 2]>,
     /// Friction capacity μN [N] (rapier plant only).
     pub capacity: Option<f64>,
+    /// The wheel runs at its motor's free speed (H1).
+    pub at_free_speed: bool,
 }
 
 /// Builds the plant a validated scenario names.

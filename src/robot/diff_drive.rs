@@ -83,7 +83,11 @@ impl DiffDriveModel {
                 b: r.c,
                 d: 0.0,
                 tau_max: r.tau_max,
-                caster_load: 0.0,
+                caster_load: None,
+                caster_x: None,
+                free_speed: r.free_speed,
+                motor_lag: r.motor_lag,
+                rolling_resistance: r.rolling_resistance,
             }),
         }
     }

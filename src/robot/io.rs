@@ -1,8 +1,25 @@
-//! The signals between a plant and a controller, in the room both share: what a controller
-//! reads ([`Measurement`]) and what it asks ([`Command`]).
+//! The signals between a plant and a controller, in the room both share: the robot's true motion
+//! ([`TrueState`], which its sensors sense), what a controller reads ([`Measurement`]) and what
+//! it asks ([`Command`]).
 //! `plant` and `control` both import these and never each other.
 
-/// What a controller reads of the plant (SPEC F).
+/// The robot's true motion now: what its sensors sense, and the telemetry's truth.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrueState {
+    /// Pose [x, y, θ] of the reference point; θ is not wrapped.
+    pub pose: [f64; 3],
+    /// Forward body velocity of the reference point over the ground [m/s].
+    pub v: f64,
+    /// Lateral velocity of the reference point in the body frame [m/s] (the skid velocity μ).
+    pub v_lat: f64,
+    /// Yaw rate [rad/s].
+    pub omega: f64,
+    /// Spin rates of the wheel spin states [rad/s]: diff-drive [right, left], skid-steer
+    /// [right side, left side]; plants without wheel spins report the rolling rates or zeros.
+    pub spins: [f64; 2],
+}
+
+/// What a controller reads of the plant: built by the robot's sensors (SPEC F, H.4).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
     /// Time [s].

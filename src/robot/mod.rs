@@ -2,14 +2,17 @@
 //!
 //! Both the plants and the controllers read these models: a plant builds its *true* model (which
 //! may carry the S1 model error of SPEC A.6), a controller builds the *nominal* one from the same
-//! scenario fields. Nothing here integrates anything.
+//! scenario fields. The robot's sensors ([`Sensors`]) turn the plant's true motion into the
+//! [`Measurement`] that a controller reads (SPEC H.4).
 
 mod diff_drive;
 mod io;
 mod outline;
+mod sensors;
 mod skid_steer;
 
 pub use diff_drive::DiffDriveModel;
-pub use io::{Command, Measurement};
+pub use io::{Command, Measurement, TrueState};
 pub use outline::Outline;
+pub use sensors::Sensors;
 pub use skid_steer::SkidSteerModel;

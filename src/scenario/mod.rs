@@ -197,6 +197,11 @@ fn probe_error<T: serde::de::DeserializeOwned>(
 }
 
 impl Scenario {
+    /// The control period 1 / f_c [s]: `controller.rate`, or one sample per step (H11).
+    pub fn control_period(&self) -> f64 {
+        self.controller.rate.map_or(self.dt, |rate| 1.0 / rate)
+    }
+
     /// This scenario as a file holds it: every value that runs (the defaults filled in), the
     /// keys it set explicitly, and none of the defaults that its kinds do not read.
     pub fn to_toml(&self) -> Result<String, ScenarioError> {

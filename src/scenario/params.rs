@@ -59,7 +59,7 @@ impl Value {
     }
 }
 
-/// The allowed values of a number: `(lo, hi]` or `[lo, hi]`.
+/// The allowed values of a number: `(lo, hi]` or `[lo, hi]`, and `inf` where that means "none".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
     /// Lower bound.
@@ -68,6 +68,8 @@ pub struct Range {
     pub lo_open: bool,
     /// Upper bound (included).
     pub hi: f64,
+    /// `inf` is allowed too (no limit).
+    pub infinite: bool,
 }
 
 impl Range {
@@ -77,6 +79,7 @@ impl Range {
             lo,
             lo_open: false,
             hi,
+            infinite: false,
         }
     }
 
@@ -86,11 +89,23 @@ impl Range {
             lo: 0.0,
             lo_open: true,
             hi,
+            infinite: false,
+        }
+    }
+
+    /// The same range, with `inf` allowed as well.
+    pub const fn or_infinite(self) -> Self {
+        Self {
+            infinite: true,
+            ..self
         }
     }
 
     /// True if `v` is finite and inside.
     pub fn contains(self, v: f64) -> bool {
+        if self.infinite && v == f64::INFINITY {
+            return true;
+        }
         v.is_finite()
             && v <= self.hi
             && if self.lo_open {
@@ -108,7 +123,8 @@ impl Range {
         } else {
             format!(" {unit}")
         };
-        format!("{open}{}, {}]{unit}", self.lo, self.hi)
+        let infinite = if self.infinite { " or inf" } else { "" };
+        format!("{open}{}, {}]{unit}{infinite}", self.lo, self.hi)
     }
 }
 
@@ -356,6 +372,7 @@ const DYNAMIC: &[ControllerKind] = &[Geso, ComputedTorque];
 const OSCILLATOR: &[ControllerKind] = &[Oscillator];
 const SERVOED: &[ControllerKind] = &[Oscillator, Kanayama, OpenLoop];
 const DD: &[RobotKind] = &[DiffDrive];
+const BOTH: &[RobotKind] = &[DiffDrive, SkidSteer];
 const SS: &[RobotKind] = &[SkidSteer];
 const CURVES: &[ReferenceKind] = &[Ellipse, Circle, Figure8];
 
@@ -376,12 +393,22 @@ pub const MU: Range = Range::closed(0.0, 3.0);
 const REF_RATE: Range = Range::closed(1e-4, 10.0);
 const REF_SIZE: Range = Range::closed(1e-3, 10_000.0);
 const FLAG: Range = Range::closed(0.0, 1.0);
+const NOISE: Range = Range::closed(0.0, 10.0);
 
 /// k_f: the seed-001 smoothing on the ideal skid-steer plant, SPEC D's default on rapier.
 fn default_k_f(k: Kinds) -> Value {
     match k.plant {
         PlantKind::Ideal => Number(10.0),
         PlantKind::Rapier => Number(100.0),
+    }
+}
+
+/// The rapier plant measures with the robot's own sensors (SPEC H.4); the ideal plants keep the
+/// seed papers' exact measurement.
+fn default_sensors(plant: PlantKind) -> super::schema::SensorKind {
+    match plant {
+        PlantKind::Ideal => super::schema::SensorKind::Ideal,
+        PlantKind::Rapier => super::schema::SensorKind::Onboard,
     }
 }
 
@@ -400,8 +427,10 @@ pub static PARAMS: &[Param] = &[
     row("robot.r", &["r"], "m", "(A1) wheel radius", Number(0.15), LENGTH).robots(DD),
     row("robot.b", &["b"], "m", "(A1) half track", Number(0.15), LENGTH).robots(DD),
     row("robot.d", &["d"], "m", "(A1) distance from P0 back to the platform's centre of mass", Number(0.3), Range::closed(0.0, 100.0)).robots(DD),
-    row("robot.tau_max", &["τ_max"], "N m", "(A15) torque limit per wheel", Number(250.0), TORQUE).robots(DD),
-    row("robot.caster_load", &["caster load"], "", "(D2) fraction of the weight on the passive caster", Number(0.0), Range::closed(0.0, 0.95)).robots(DD).needs(Need::WheelContacts),
+    row("robot.tau_max", &["τ_max"], "N m", "(A15), (H1) torque limit per wheel: the motor's stall torque", Number(250.0), TORQUE).robots(DD),
+    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motor's torque falls to 0 there", Number(120.0), Range::positive(1e6).or_infinite()).robots(DD).needs(Need::WheelContacts),
+    row("robot.caster_x", &["x_c"], "m", "(H4) caster position behind P0: it carries m g l / x_c", Value::Derived("none: the seed's model, no caster position"), LENGTH).robots(DD).needs(Need::WheelContacts),
+    row("robot.caster_load", &["caster load"], "", "(D2), (H4) fraction of the weight on the passive caster", Value::Derived("l / caster_x with a caster position, else 0"), Range::closed(0.0, 0.95)).robots(DD).needs(Need::WheelContacts),
     // The skid-steering robot, SPEC B.2 and D.
     row("robot.a", &["a"], "m", "(B1) COM to rear axle", Number(0.039), LENGTH).robots(SS),
     row("robot.b", &["b"], "m", "(B1) COM to front axle", Number(0.039), LENGTH).robots(SS),
@@ -411,12 +440,26 @@ pub static PARAMS: &[Param] = &[
     row("robot.r", &["r"], "m", "(B1) wheel radius", Number(0.0265), LENGTH).robots(SS),
     row("robot.iw", &["I_w"], "kg m²", "(D5) spin inertia of one wheel", Number(2e-5), SPIN_INERTIA).robots(SS),
     row("robot.mu_wheel", &["μ_w1", "μ_w2", "μ_w3", "μ_w4"], "", "(B5) per-wheel friction factor (rear-left, front-left, front-right, rear-right), times terrain.mu", List(&[1.0, 0.8, 0.8, 1.0]), Range::closed(0.0, 2.0)).robots(SS).needs(Need::Friction),
-    row("robot.tau_max", &["τ_max"], "N m", "(E4) torque limit per side", Number(0.5), TORQUE).robots(SS),
+    row("robot.tau_max", &["τ_max"], "N m", "(E4), (H1) torque limit per side: the motors' stall torque", Number(0.5), TORQUE).robots(SS),
+    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motors' torque falls to 0 there", Number(300.0), Range::positive(1e6).or_infinite()).robots(SS).needs(Need::WheelContacts),
+    // Both robots.
+    row("robot.motor_lag", &["T_e"], "s", "(H2) electrical time constant of the torque; 0 for none", Number(0.0), Range::closed(0.0, 10.0)).robots(BOTH).needs(Need::WheelContacts),
+    row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
     row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s)", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction),
     row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
+    row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
+    row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-3.1416, 3.1416).live().needs(Need::WheelContacts),
     // Wheel drive mode on the rapier plant.
+    row("sensors.encoder_cpr", &["encoder CPR"], "", "(H6) encoder counts per wheel revolution; 0 = the exact angle", Number(0.0), Range::closed(0.0, 1e7)).needs(Need::WheelContacts),
+    row("sensors.gyro_noise", &["σ_g"], "rad/s", "(H7) gyro white noise per control sample", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
+    row("sensors.gyro_bias_walk", &["σ_b"], "rad/s/√s", "(H7) gyro bias random-walk density", Number(0.0), NOISE).slider(0.0, 0.01).needs(Need::WheelContacts),
+    row("sensors.pose_noise_xy", &["σ_xy"], "m", "(H8) pose-fix noise per axis", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
+    row("sensors.pose_noise_theta", &["σ_θ"], "rad", "(H8) pose-fix heading noise", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
+    row("sensors.pose_rate", &["f_loc"], "Hz", "(H8) pose-fix rate; 0 = a fix at every control sample", Number(0.0), Range::closed(0.0, 100_000.0)).needs(Need::WheelContacts),
+    row("sensors.pose_latency", &["L"], "s", "(H8), (H9) age of a pose fix when it arrives", Number(0.0), Range::closed(0.0, 10.0)).needs(Need::WheelContacts),
+    row("sensors.seed", &["noise seed"], "", "seed of the generator that draws every noise sample", Number(0.0), Range::closed(0.0, 9_007_199_254_740_992.0)).needs(Need::WheelContacts),
     row("wheels.from", &["from"], "s", "when wheels.mode takes over from torque drive", Number(0.0), TIME).needs(Need::WheelContacts),
     row("wheels.rates", &["ω_right", "ω_left"], "rad/s", "prescribed wheel spin rates (wheels.mode = prescribed)", List(&[0.0, 0.0]), Range::closed(-10_000.0, 10_000.0)).needs(Need::WheelContacts),
     // The velocity servo, SPEC E.
@@ -445,6 +488,8 @@ pub static PARAMS: &[Param] = &[
     row("reference.speed", &["speed"], "m/s", "speed along the line", Number(1.0), Range::closed(0.0, 100.0)).references(&[Line]),
     row("reference.pose", &["x", "y", "θ"], "m, m, rad", "target pose (regulation)", List(&[0.0, 0.0, 0.0]), COORD).references(&[Point]),
     // Controllers.
+    row("controller.rate", &["f_c"], "Hz", "(H11) control rate; must divide 1/dt", Value::Derived("1/dt: a sample every step"), Range::positive(1e6)),
+    row("controller.latency", &["L_a"], "s", "(H11) actuation latency: a command acts from its sample time + L_a", Number(0.0), Range::closed(0.0, 10.0)),
     row("controller.k", &["k1", "k2", "k3"], "", "(A29) kinematic gains: along-track, lateral, heading", List(&[1.0, 1.0, 2.0]), GAIN).slider(0.0, 200.0).controllers(TRACKING),
     row("controller.lambda", &["λ_v", "λ_ω"], "1/s", "(A36) velocity-loop poles", List(&[20.0, 20.0]), RATE).log_slider(0.5, 200.0).controllers(DYNAMIC),
     row("controller.omega_o", &["ω_o"], "rad/s", "(A34) observer bandwidth; ω_o·dt ≤ 1", Number(100.0), RATE).log_slider(1.0, 1000.0).controllers(&[Geso]),
@@ -568,6 +613,10 @@ pub fn resolve(table: &mut toml::Table) {
         ("plant", toml::Value::try_from(kinds.plant)),
         ("controller", toml::Value::try_from(kinds.controller)),
         ("reference", toml::Value::try_from(kinds.reference)),
+        (
+            "sensors",
+            toml::Value::try_from(default_sensors(kinds.plant)),
+        ),
     ] {
         if let (Some(t), Ok(kind)) = (section_mut(table, section), kind) {
             t.entry("kind").or_insert(kind);
@@ -719,6 +768,9 @@ mod tests {
         // row that forgot its unit fails.
         let pure = [
             "robot.caster_load",
+            "robot.rolling_resistance",
+            "sensors.encoder_cpr",
+            "sensors.seed",
             "robot.mu_wheel",
             "terrain.mu",
             "servo.rate_limiter",

@@ -44,6 +44,8 @@ pub struct Scenario {
     pub servo: ServoConfig,
     /// Wheel drive mode: torque-driven, locked (a brake) or spinning at prescribed rates.
     pub wheels: WheelsConfig,
+    /// What the controller measures: exact truth, or the robot's own sensors (SPEC H.4).
+    pub sensors: SensorsConfig,
     /// Walls and obstacles that collide with the chassis (rapier plant).
     #[serde(default)]
     pub obstacles: Vec<ObstacleConfig>,
@@ -101,8 +103,54 @@ pub struct DiffDriveConfig {
     pub d: f64,
     /// Torque limit per wheel [N m].
     pub tau_max: f64,
-    /// Fraction of the weight carried by the passive caster (rapier plant, SPEC D).
-    pub caster_load: f64,
+    /// Fraction of the weight carried by the passive caster (rapier plant, SPEC D); unset, it
+    /// follows from `caster_x` (H4), or is 0 without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub caster_load: Option<f64>,
+    /// Caster position behind P0 [m] (H4); unset, the caster has no position and no rolling
+    /// resistance (the seed's model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub caster_x: Option<f64>,
+    /// No-load speed of a wheel under its own torque [rad/s]; `inf` for no back-EMF (H1).
+    pub free_speed: f64,
+    /// Electrical time constant T_e of the torque [s]; 0 for none (H2).
+    pub motor_lag: f64,
+    /// Rolling-resistance coefficient C_rr (H3).
+    pub rolling_resistance: f64,
+}
+
+/// A robot's drive train on the rapier plant: the motor envelope (H1), its lag (H2) and the
+/// wheels' rolling resistance (H3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveTrain {
+    /// Stall torque per spin state: `robot.tau_max` [N m] (H1).
+    pub tau_stall: f64,
+    /// No-load speed of a wheel under its own torque [rad/s]; `inf` for no back-EMF (H1).
+    pub free_speed: f64,
+    /// Electrical time constant T_e of the torque [s]; 0 for none (H2).
+    pub motor_lag: f64,
+    /// Rolling-resistance coefficient C_rr (H3).
+    pub rolling_resistance: f64,
+}
+
+impl RobotConfig {
+    /// The drive train of either robot.
+    pub fn drive_train(&self) -> DriveTrain {
+        match self {
+            Self::DiffDrive(r) => DriveTrain {
+                tau_stall: r.tau_max,
+                free_speed: r.free_speed,
+                motor_lag: r.motor_lag,
+                rolling_resistance: r.rolling_resistance,
+            },
+            Self::SkidSteer(r) => DriveTrain {
+                tau_stall: r.tau_max,
+                free_speed: r.free_speed,
+                motor_lag: r.motor_lag,
+                rolling_resistance: r.rolling_resistance,
+            },
+        }
+    }
 }
 
 /// Parameters of the skid-steering robot, SPEC B.2 and D (seed values by default).
@@ -128,6 +176,12 @@ pub struct SkidSteerConfig {
     pub mu_wheel: [f64; 4],
     /// Torque limit per side [N m].
     pub tau_max: f64,
+    /// No-load speed of a wheel under its own torque [rad/s]; `inf` for no back-EMF (H1).
+    pub free_speed: f64,
+    /// Electrical time constant T_e of the torque [s]; 0 for none (H2).
+    pub motor_lag: f64,
+    /// Rolling-resistance coefficient C_rr (H3).
+    pub rolling_resistance: f64,
 }
 
 /// Which model integrates the robot.
@@ -171,6 +225,10 @@ pub struct TerrainConfig {
     pub k_f: f64,
     /// Gravity [m/s²].
     pub g: f64,
+    /// Tilt α of the ground plane [rad] (H5).
+    pub slope_angle: f64,
+    /// Downhill direction ψ of the tilt, world frame [rad] (H5).
+    pub slope_direction: f64,
     /// Patches with their own μ; where patches overlap, the last one listed wins.
     #[serde(default)]
     pub patches: Vec<PatchConfig>,
@@ -441,6 +499,51 @@ pub enum OpenLoopSignal {
     Velocity,
 }
 
+/// What the measurement a controller reads is built from (SPEC H.4).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorKind {
+    /// The exact pose and the true over-ground v, ω (the seed papers' set-up).
+    #[default]
+    Ideal,
+    /// Encoders, a gyro and a pose fix with dead reckoning (H6)–(H10).
+    Onboard,
+}
+
+impl SensorKind {
+    /// The `sensors.kind` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ideal => "ideal",
+            Self::Onboard => "onboard",
+        }
+    }
+}
+
+/// The robot's sensors (SPEC H.4); only `kind = "onboard"` reads the other fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorsConfig {
+    /// Exact truth or onboard sensors.
+    pub kind: SensorKind,
+    /// Encoder counts per wheel revolution; 0 = the exact angle (H6).
+    pub encoder_cpr: f64,
+    /// Gyro white noise σ_g per control sample [rad/s] (H7).
+    pub gyro_noise: f64,
+    /// Gyro bias random-walk density σ_b [rad/s/√s] (H7).
+    pub gyro_bias_walk: f64,
+    /// Pose-fix position noise σ_xy per axis [m] (H8).
+    pub pose_noise_xy: f64,
+    /// Pose-fix heading noise σ_θ [rad] (H8).
+    pub pose_noise_theta: f64,
+    /// Pose-fix rate f_loc [Hz]; 0 = a fix at every control sample (H8).
+    pub pose_rate: f64,
+    /// Pose-fix latency L [s] (H8), (H9).
+    pub pose_latency: f64,
+    /// Seed of the one generator that draws every noise sample.
+    pub seed: f64,
+}
+
 /// One step of an open-loop schedule: from time `t` on, output `value`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -458,6 +561,11 @@ pub struct ScheduleStep {
 pub struct ControllerConfig {
     /// Which controller runs.
     pub kind: ControllerKind,
+    /// Control rate f_c [Hz]; unset, one sample per step (H11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Actuation latency L_a [s]: a command acts from its sample time + L_a (H11).
+    pub latency: f64,
     /// Kinematic gains [k1, k2, k3] of (A29).
     pub k: [f64; 3],
     /// Velocity-loop poles Λ = diag(λ_v, λ_ω) [1/s] (A36).
@@ -558,6 +666,7 @@ defaults_from_table! {
     Figure8Config => "reference.kind = 'figure8'", "reference";
     PointConfig => "reference.kind = 'point'", "reference";
     ControllerConfig => "", "controller";
+    SensorsConfig => "", "sensors";
     DisturbanceConfig => "", "disturbance";
     InitialConfig => "", "initial";
 }

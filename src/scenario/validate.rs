@@ -7,8 +7,8 @@ use super::error::Problem;
 use super::kinds::{Kinds, Signal};
 use super::params::{COORD, MU, Range as Allowed};
 use super::schema::{
-    ControllerConfig, ObstacleConfig, OpenLoopSignal, PatchConfig, Scenario, TerrainConfig,
-    WheelMode,
+    ControllerConfig, ObstacleConfig, OpenLoopSignal, PatchConfig, RobotConfig, Scenario,
+    SensorKind, TerrainConfig, WheelMode,
 };
 
 /// Collects problems while walking a scenario.
@@ -53,6 +53,8 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
     check_terrain(&mut c, &s.terrain);
     check_obstacles(&mut c, &s.obstacles);
     check_controller(&mut c, &s.controller, s.dt);
+    check_timing(&mut c, s);
+    check_robot(&mut c, s);
     check_fit(&mut c, s);
     c.problems
 }
@@ -185,6 +187,95 @@ fn check_controller(c: &mut Checker, k: &ControllerConfig, dt: f64) {
     }
 }
 
+/// True if `value` is a whole multiple of `unit` (to round-off).
+fn is_multiple(value: f64, unit: f64) -> bool {
+    let ratio = value / unit;
+    (ratio - ratio.round()).abs() <= 1e-9 * ratio.abs().max(1.0)
+}
+
+/// (H11), (H8): the control period is whole steps, and latencies and fix periods are whole
+/// control periods; counts and seeds are whole numbers.
+fn check_timing(c: &mut Checker, s: &Scenario) {
+    let dt = s.dt;
+    if let Some(rate) = s.controller.rate
+        && rate > 0.0
+        && (!is_multiple(1.0 / rate, dt) || 1.0 / rate < dt * (1.0 - 1e-9))
+    {
+        c.fail(
+            "controller.rate",
+            format!(
+                "{rate} Hz does not divide 1/dt = {} Hz: the control period must be a whole \
+                 number of steps of dt = {dt} s",
+                1.0 / dt
+            ),
+        );
+        return;
+    }
+    let period = s.control_period();
+    if !is_multiple(s.controller.latency, dt) {
+        c.fail(
+            "controller.latency",
+            format!(
+                "{} s is not a whole number of steps of dt = {dt} s",
+                s.controller.latency
+            ),
+        );
+    }
+    let sensors = &s.sensors;
+    if sensors.kind != SensorKind::Onboard {
+        return;
+    }
+    if !is_multiple(sensors.pose_latency, period) {
+        c.fail(
+            "sensors.pose_latency",
+            format!(
+                "{} s is not a whole number of control periods of {period} s",
+                sensors.pose_latency
+            ),
+        );
+    }
+    if sensors.pose_rate > 0.0
+        && (!is_multiple(1.0 / sensors.pose_rate, period)
+            || 1.0 / sensors.pose_rate < period * (1.0 - 1e-9))
+    {
+        c.fail(
+            "sensors.pose_rate",
+            format!(
+                "{} Hz does not divide the control rate {} Hz: a fix comes every whole number \
+                 of control samples",
+                sensors.pose_rate,
+                1.0 / period
+            ),
+        );
+    }
+    for (key, value) in [
+        ("sensors.encoder_cpr", sensors.encoder_cpr),
+        ("sensors.seed", sensors.seed),
+    ] {
+        if value.is_finite() && value.fract() != 0.0 {
+            c.fail(key, format!("{value} is not a whole number"));
+        }
+    }
+}
+
+/// (H4): a caster behind the centre of mass.
+fn check_robot(c: &mut Checker, s: &Scenario) {
+    if let RobotConfig::DiffDrive(r) = &s.robot
+        && let Some(x) = r.caster_x
+    {
+        let l = r.mc * r.d / (r.mc + 2.0 * r.mw);
+        if x <= l {
+            c.fail(
+                "robot.caster_x",
+                format!(
+                    "{x} m is not behind the centre of mass (l = m_c d / m = {l:.4} m): the \
+                     caster would carry more than the weight (H4)"
+                ),
+            );
+        }
+    }
+}
+
 fn check_fit(c: &mut Checker, s: &Scenario) {
     let kinds = Kinds::of(s);
     let kind = kinds.controller;
@@ -266,12 +357,21 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
             s.wheels.mode != WheelMode::Torque,
             uses.wheel_contacts,
         ),
+        (
+            "sensors.kind",
+            s.sensors.kind == SensorKind::Onboard,
+            uses.wheel_contacts,
+        ),
     ];
     for (key, set, modelled) in structure {
         if set && !modelled {
             let what = match key {
                 "obstacles" => "the ideal plants have no walls or obstacles",
                 "wheels.mode" => "the ideal plants have no wheel contacts to lock or drive",
+                "sensors.kind" => {
+                    "the ideal plants keep the seed papers' exact measurement (sensors.kind = \
+                     ideal); onboard sensors read wheel encoders"
+                }
                 _ => "the ideal plants have uniform ground",
             };
             c.fail(key, format!("needs plant.kind = rapier; {what}"));

@@ -22,13 +22,14 @@ pub use summary::Summary;
 pub use telemetry::{COLUMNS, Column, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, wheel_size};
 
+use std::collections::VecDeque;
 use std::fmt;
 
 use crate::control::{self, Command, ControlOutput, Controller, Measurement, Reference};
 use crate::plant::terrain::Terrain;
-use crate::plant::{self, Plant, PlantTruth};
-use crate::robot::Outline;
-use crate::scenario::{ReferenceConfig, Scenario, ScenarioError};
+use crate::plant::{self, Plant, PlantTruth, SolverReport};
+use crate::robot::{Outline, Sensors, TrueState};
+use crate::scenario::{Kinds, ReferenceConfig, Scenario, ScenarioError, Signal};
 
 /// Why a run stopped early: a state or command left its sane bounds.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -58,10 +59,25 @@ impl fmt::Display for Divergence {
 }
 
 /// A deterministic fixed-step run of one scenario.
+///
+/// Each step the plant's true state is sensed; at every control sample (H11) the sensors build
+/// the [`Measurement`] and the controller computes a command, which acts from the sample time plus
+/// the actuation latency and is held until the next one takes over.
 pub struct Sim {
     scenario: Scenario,
     plant: Box<dyn Plant>,
+    sensors: Sensors,
     controller: Box<dyn Controller>,
+    /// Plant steps per control sample.
+    steps_per_sample: u64,
+    /// Actuation latency in plant steps.
+    latency_steps: u64,
+    /// Computed outputs waiting for their step, oldest first.
+    pending: VecDeque<(u64, ControlOutput)>,
+    /// The output acting now.
+    acting: ControlOutput,
+    /// The measurement of the last control sample (the first one, before step 0).
+    measured: Measurement,
     reference: Reference,
     clock: Clock,
     step_index: u64,
@@ -105,25 +121,47 @@ const COMMAND_BOUND: f64 = 1e9;
 impl Sim {
     /// Builds the run of a validated scenario at t = 0.
     pub fn new(scenario: &Scenario) -> Self {
-        Self::with_controller(scenario, |plant| {
-            control::build(scenario, &plant.measure(0.0))
-        })
+        Self::with_controller(scenario, |m| control::build(scenario, m))
     }
 
     /// Builds the run with a controller of the caller's making (for experiments and tests);
-    /// `make` receives the plant at t = 0.
+    /// `make` receives the first measurement, at t = 0.
     pub fn with_controller(
         scenario: &Scenario,
-        make: impl FnOnce(&dyn Plant) -> Box<dyn Controller>,
+        make: impl FnOnce(&Measurement) -> Box<dyn Controller>,
     ) -> Self {
-        let plant = plant::build(scenario);
-        let controller = make(plant.as_ref());
+        Self::with_plant(scenario, plant::build(scenario), make)
+    }
+
+    /// Builds the run on a plant of the caller's making (for tests of what a controller reads).
+    pub fn with_plant(
+        scenario: &Scenario,
+        plant: Box<dyn Plant>,
+        make: impl FnOnce(&Measurement) -> Box<dyn Controller>,
+    ) -> Self {
+        let period = scenario.control_period();
+        let initial = plant.state(0.0);
+        let mut sensors = Sensors::new(&scenario.sensors, &scenario.robot, period, &initial);
+        let measured = sensors.measure(0.0, &initial);
+        let controller = make(&measured);
         let reference = Reference::new(&scenario.reference);
+        // What acts before the first command arrives (a latency): nothing.
+        let zero = if Kinds::of(scenario).plant_uses().input == Signal::Velocity {
+            Command::Velocity([0.0; 2])
+        } else {
+            Command::Torque([0.0; 2])
+        };
         Self {
             path: std::sync::Arc::new(sample_path(scenario, &reference)),
             scenario: scenario.clone(),
             plant,
+            sensors,
             controller,
+            steps_per_sample: (period / scenario.dt).round().max(1.0) as u64,
+            latency_steps: (scenario.controller.latency / scenario.dt).round() as u64,
+            pending: VecDeque::new(),
+            acting: ControlOutput::command(zero),
+            measured,
             reference,
             clock: Clock::new(scenario.dt),
             step_index: 0,
@@ -145,8 +183,7 @@ impl Sim {
             return Ok(EditEffect::NeedsReset);
         }
         if updated.controller.kind != self.scenario.controller.kind {
-            let m = self.plant.measure(self.time());
-            self.controller = control::build(&updated, &m);
+            self.controller = control::build(&updated, &self.measured);
         } else {
             self.controller.retune(&updated);
         }
@@ -166,9 +203,8 @@ impl Sim {
     /// What the scene shows now; `icr` is the body-frame ICR of the last row, if any.
     pub fn view(&self, icr: Option<[f64; 2]>) -> SceneView {
         let t = self.time();
-        let m = self.plant.measure(t);
         let robot = RobotView {
-            pose: m.pose,
+            pose: self.plant.state(t).pose,
             outline: Outline::of(&self.scenario.robot),
             wheels: self.plant.wheels(),
             wheel_size: wheel_size(&self.scenario.robot),
@@ -210,8 +246,8 @@ impl Sim {
         self.step_index > self.total_steps
     }
 
-    /// Samples the current instant (measurement, control, truth), returns its row and advances
-    /// the plant by one step.
+    /// Samples the current instant (sensors and control at a control sample, truth), returns its
+    /// row and advances the plant by one step.
     pub fn step(&mut self) -> Result<Row, Divergence> {
         let t = self.time();
         let dt = self.scenario.dt;
@@ -225,15 +261,39 @@ impl Sim {
                 });
             }
         }
-        let m = self.plant.measure(t);
+        let state = self.plant.state(t);
         let r = self.reference.sample(t);
-        let out = self.controller.control(&m, &r, dt);
-        check_command(t, &out.command)?;
-        let truth = self.plant.truth(t, &out.command);
-        let row = make_row(&m, &r.pose, &out, &truth);
-        self.plant.step(t, dt, &out.command);
+        if self.step_index.is_multiple_of(self.steps_per_sample) {
+            // The first measurement was taken when the controller was built.
+            if self.step_index > 0 {
+                self.measured = self.sensors.measure(t, &state);
+            }
+            let period = dt * self.steps_per_sample as f64;
+            let out = self.controller.control(&self.measured, &r, period);
+            check_command(t, &out.command)?;
+            self.pending
+                .push_back((self.step_index + self.latency_steps, out));
+        }
+        // (H11): a command acts from its sample time + L_a and is held until the next one.
+        while let Some(&(from, out)) = self.pending.front() {
+            if from > self.step_index {
+                break;
+            }
+            self.acting = out;
+            self.pending.pop_front();
+        }
+        let command = self.acting.command;
+        let truth = self.plant.truth(t, &command);
+        let row = make_row(t, &state, &self.measured, &r.pose, &self.acting, &truth);
+        self.plant.step(t, dt, &command);
+        self.sensors.advance(&self.plant.state(t + dt), dt);
         self.step_index += 1;
         Ok(row)
+    }
+
+    /// How the plant's friction solve fared so far.
+    pub fn solver_report(&self) -> SolverReport {
+        self.plant.solver_report()
     }
 
     /// Runs to the end, handing every row to `on_row`; stops at the first divergence.
@@ -263,23 +323,36 @@ fn check_command(t: f64, command: &Command) -> Result<(), Divergence> {
     Ok(())
 }
 
-fn make_row(m: &Measurement, reference: &[f64; 3], out: &ControlOutput, truth: &PlantTruth) -> Row {
-    let error: [f64; 3] = std::array::from_fn(|i| m.pose[i] - reference[i]);
+/// The row of one step: the truth (pose, velocities, errors), what the controller measured at its
+/// last sample and the output acting now.
+fn make_row(
+    t: f64,
+    state: &TrueState,
+    m: &Measurement,
+    reference: &[f64; 3],
+    out: &ControlOutput,
+    truth: &PlantTruth,
+) -> Row {
+    let error: [f64; 3] = std::array::from_fn(|i| state.pose[i] - reference[i]);
     Row {
-        t: m.t,
-        pose: m.pose,
+        t,
+        pose: state.pose,
         reference: *reference,
         error,
         e_pos: error[0].hypot(error[1]),
-        v: m.v,
-        v_lat: truth.v_lat,
-        omega: m.omega,
-        icr: Row::icr_of(m.v, truth.v_lat, m.omega),
+        v: state.v,
+        v_lat: state.v_lat,
+        omega: state.omega,
+        icr: Row::icr_of(state.v, state.v_lat, state.omega),
         torque: truth.applied_torque,
+        torque_limited: truth.torque_limited,
         velocity_command: out.velocity_command,
         disturbance: truth.lumped_disturbance,
         disturbance_estimate: out.disturbance_estimate,
-        mu_true: truth.v_lat,
+        measured_pose: m.pose,
+        measured_velocity: [m.v, m.omega],
+        wheel_rates: truth.wheel_rates,
+        mu: truth.mu,
         slips: truth.slips,
         gamma_used: out.gamma_used,
     }

@@ -5,7 +5,7 @@ use super::Row;
 /// Accumulates the headline metrics of a run, row by row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
-    tau_max: Option<f64>,
+    torque_driven: bool,
     rows: u64,
     last_t: f64,
     final_e_pos: f64,
@@ -16,10 +16,11 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// An empty summary; `tau_max` is the torque limit that counts as saturation, if any.
-    pub fn new(tau_max: Option<f64>) -> Self {
+    /// An empty summary; `torque_driven` says whether torques drive the plant, so that the
+    /// share of steps whose torque hit its limit means something.
+    pub fn new(torque_driven: bool) -> Self {
         Self {
-            tau_max,
+            torque_driven,
             rows: 0,
             last_t: 0.0,
             final_e_pos: 0.0,
@@ -30,15 +31,11 @@ impl Summary {
         }
     }
 
-    /// An empty summary for a scenario's robot: its torque limit counts as saturation wherever
-    /// torques drive it (not on the ideal skid-steer plant, which takes velocities).
+    /// An empty summary for a scenario: saturation counts wherever torques drive the robot
+    /// (not on the ideal skid-steer plant, which takes velocities).
     pub fn for_scenario(s: &crate::scenario::Scenario) -> Self {
-        use crate::scenario::{PlantKind, RobotConfig};
-        Self::new(match (&s.robot, s.plant.kind) {
-            (RobotConfig::DiffDrive(r), _) => Some(r.tau_max),
-            (RobotConfig::SkidSteer(r), PlantKind::Rapier) => Some(r.tau_max),
-            (RobotConfig::SkidSteer(_), PlantKind::Ideal) => None,
-        })
+        use crate::scenario::{Kinds, Signal};
+        Self::new(Kinds::of(s).plant_uses().input == Signal::Torque)
     }
 
     /// Adds one row.
@@ -49,9 +46,7 @@ impl Summary {
         self.sum_sq_e_pos += row.e_pos * row.e_pos;
         self.max_e_pos = self.max_e_pos.max(row.e_pos);
         self.max_velocity_product = self.max_velocity_product.max((row.v * row.omega).abs());
-        if let (Some(limit), Some(tau)) = (self.tau_max, row.torque)
-            && tau.iter().any(|t| t.abs() >= limit * (1.0 - 1e-12))
-        {
+        if row.torque_limited == Some(true) {
             self.saturated += 1;
         }
     }
@@ -85,10 +80,11 @@ impl Summary {
         self.max_e_pos
     }
 
-    /// Percentage of rows with a wheel torque at its limit, or `None` for velocity-driven plants.
+    /// Percentage of rows whose torque the limit or the motor envelope cut (H1), or `None` for
+    /// velocity-driven plants.
     pub fn saturation_percent(&self) -> Option<f64> {
-        self.tau_max
-            .map(|_| 100.0 * self.saturated as f64 / self.rows.max(1) as f64)
+        self.torque_driven
+            .then(|| 100.0 * self.saturated as f64 / self.rows.max(1) as f64)
     }
 
     /// Largest measured |v ω| [m/s²].
@@ -103,7 +99,7 @@ mod tests {
 
     #[test]
     fn metrics_of_three_rows() {
-        let mut s = Summary::new(Some(250.0));
+        let mut s = Summary::new(true);
         for (t, e, tau) in [(0.0, 3.0, 250.0), (0.1, 4.0, 10.0), (0.2, 0.0, -250.0)] {
             s.add(&Row {
                 t,
@@ -111,6 +107,7 @@ mod tests {
                 v: 2.0,
                 omega: -t,
                 torque: Some([tau, 0.0]),
+                torque_limited: Some(f64::abs(tau) >= 250.0),
                 ..Default::default()
             });
         }

@@ -58,17 +58,30 @@ columns! {
     YIcr => "y_icr", "m", "ICR in the body frame (B2)", "icr",
     TauRight => "tau_right", "N m", "applied (saturated) torque, right wheel or side", "torque",
     TauLeft => "tau_left", "N m", "applied (saturated) torque, left wheel or side", "torque",
+    Saturated => "saturated", "", "1 where the torque limit or the motor envelope (H1) cut the command", "torque",
     VCmd => "v_cmd", "m/s", "velocity command z_c (A29) or the kinematic law's output", "command",
     OmegaCmd => "omega_cmd", "rad/s", "yaw-rate command", "command",
     FV => "f_v", "m/s²", "true lumped disturbance (A14), (D8)", "disturbance",
     FOmega => "f_omega", "rad/s²", "true lumped disturbance (A14), (D8)", "disturbance",
     FVHat => "f_v_hat", "m/s²", "the GESO's estimate (A33)", "disturbance",
     FOmegaHat => "f_omega_hat", "rad/s²", "the GESO's estimate (A33)", "disturbance",
-    MuTrue => "mu_true", "m/s", "the skid μ (a copy of v_lat)", "velocity",
     Slip1 => "slip_1", "rad/s", "wheel slip ζ_1 (D7)", "wheels",
     Slip2 => "slip_2", "rad/s", "wheel slip ζ_2 (D7)", "wheels",
     Slip3 => "slip_3", "rad/s", "wheel slip ζ_3 (D7)", "wheels",
     Slip4 => "slip_4", "rad/s", "wheel slip ζ_4 (D7)", "wheels",
+    WheelRate1 => "wheel_rate_1", "rad/s", "true spin rate of wheel 1", "wheels",
+    WheelRate2 => "wheel_rate_2", "rad/s", "true spin rate of wheel 2", "wheels",
+    WheelRate3 => "wheel_rate_3", "rad/s", "true spin rate of wheel 3", "wheels",
+    WheelRate4 => "wheel_rate_4", "rad/s", "true spin rate of wheel 4", "wheels",
+    Mu1 => "mu_1", "", "friction coefficient under wheel 1 (D2)", "wheels",
+    Mu2 => "mu_2", "", "friction coefficient under wheel 2 (D2)", "wheels",
+    Mu3 => "mu_3", "", "friction coefficient under wheel 3 (D2)", "wheels",
+    Mu4 => "mu_4", "", "friction coefficient under wheel 4 (D2)", "wheels",
+    XMeas => "x_meas", "m", "the pose the controller saw (H8), (H9)", "sensors",
+    YMeas => "y_meas", "m", "the pose the controller saw", "sensors",
+    ThetaMeas => "theta_meas", "rad", "the heading the controller saw", "sensors",
+    VMeas => "v_meas", "m/s", "the forward velocity the controller saw (H10)", "sensors",
+    OmegaMeas => "omega_meas", "rad/s", "the yaw rate the controller saw (H10)", "sensors",
     GammaUsed => "gamma_used", "m/s²", "|v_x ω| after velocity scaling (B35)", "scaling",
 }
 
@@ -110,16 +123,24 @@ pub struct Row {
     pub icr: Option<[f64; 2]>,
     /// Applied torques [τ_right, τ_left] [N m].
     pub torque: Option<[f64; 2]>,
+    /// The torque limit or the motor envelope cut the command (H1).
+    pub torque_limited: Option<bool>,
     /// Velocity command [v, ω].
     pub velocity_command: Option<[f64; 2]>,
     /// True lumped disturbance f (A14), (D8).
     pub disturbance: Option<[f64; 2]>,
     /// The GESO's estimate f̂.
     pub disturbance_estimate: Option<[f64; 2]>,
-    /// Skid velocity (D7) [m/s].
-    pub mu_true: f64,
     /// Wheel slips (D7) [rad/s].
     pub slips: [Option<f64>; 4],
+    /// True wheel spin rates [rad/s].
+    pub wheel_rates: [Option<f64>; 4],
+    /// Friction coefficient under each wheel (D2).
+    pub mu: [Option<f64>; 4],
+    /// The pose the controller saw at its last sample [m, m, rad].
+    pub measured_pose: [f64; 3],
+    /// The velocities [v, ω] the controller saw at its last sample [m/s, rad/s].
+    pub measured_velocity: [f64; 2],
     /// |v_x ω| after velocity scaling (B35) [m/s²].
     pub gamma_used: Option<f64>,
 }
@@ -133,7 +154,7 @@ fn pair(p: Option<[f64; 2]>) -> [Option<f64>; 2] {
 
 impl Row {
     /// The cells in [`COLUMNS`] order.
-    pub fn cells(&self) -> [Option<f64>; 30] {
+    pub fn cells(&self) -> [Option<f64>; COLUMNS.len()] {
         let [x_icr, y_icr] = pair(self.icr);
         let [tau_r, tau_l] = pair(self.torque);
         let [v_cmd, w_cmd] = pair(self.velocity_command);
@@ -143,6 +164,10 @@ impl Row {
         let [r0, r1, r2] = self.reference.map(Some);
         let [e0, e1, e2] = self.error.map(Some);
         let [s1, s2, s3, s4] = self.slips;
+        let [w1, w2, w3, w4] = self.wheel_rates;
+        let [mu1, mu2, mu3, mu4] = self.mu;
+        let [xm, ym, thm] = self.measured_pose.map(Some);
+        let [vm, wm] = self.measured_velocity.map(Some);
         [
             Some(self.t),
             p0,
@@ -162,23 +187,36 @@ impl Row {
             y_icr,
             tau_r,
             tau_l,
+            self.torque_limited.map(f64::from),
             v_cmd,
             w_cmd,
             f_v,
             f_w,
             fh_v,
             fh_w,
-            Some(self.mu_true),
             s1,
             s2,
             s3,
             s4,
+            w1,
+            w2,
+            w3,
+            w4,
+            mu1,
+            mu2,
+            mu3,
+            mu4,
+            xm,
+            ym,
+            thm,
+            vm,
+            wm,
             self.gamma_used,
         ]
     }
 
     /// The row whose [`Row::cells`] are `cells` (its inverse).
-    pub fn from_cells(c: [Option<f64>; 30]) -> Self {
+    pub fn from_cells(c: [Option<f64>; COLUMNS.len()]) -> Self {
         let value = |i: usize| c[i].unwrap_or(f64::NAN);
         let pair = |i: usize| c[i].zip(c[i + 1]).map(|(a, b)| [a, b]);
         Self {
@@ -192,12 +230,16 @@ impl Row {
             omega: value(13),
             icr: pair(14),
             torque: pair(16),
-            velocity_command: pair(18),
-            disturbance: pair(20),
-            disturbance_estimate: pair(22),
-            mu_true: value(24),
+            torque_limited: c[18].map(|flag| flag != 0.0),
+            velocity_command: pair(19),
+            disturbance: pair(21),
+            disturbance_estimate: pair(23),
             slips: [c[25], c[26], c[27], c[28]],
-            gamma_used: c[29],
+            wheel_rates: [c[29], c[30], c[31], c[32]],
+            mu: [c[33], c[34], c[35], c[36]],
+            measured_pose: [value(37), value(38), value(39)],
+            measured_velocity: [value(40), value(41)],
+            gamma_used: c[42],
         }
     }
 
@@ -217,8 +259,9 @@ mod tests {
         assert_eq!(
             joined,
             "t,x,y,theta,x_ref,y_ref,theta_ref,e_x,e_y,e_theta,e_pos,v,v_lat,omega,x_icr,y_icr,\
-             tau_right,tau_left,v_cmd,omega_cmd,f_v,f_omega,f_v_hat,f_omega_hat,mu_true,\
-             slip_1,slip_2,slip_3,slip_4,gamma_used"
+             tau_right,tau_left,saturated,v_cmd,omega_cmd,f_v,f_omega,f_v_hat,f_omega_hat,\
+             slip_1,slip_2,slip_3,slip_4,wheel_rate_1,wheel_rate_2,wheel_rate_3,wheel_rate_4,\
+             mu_1,mu_2,mu_3,mu_4,x_meas,y_meas,theta_meas,v_meas,omega_meas,gamma_used"
         );
     }
 

@@ -1,5 +1,6 @@
 //! Implicit per-wheel Coulomb friction: one backward-Euler velocity step posed as a convex
-//! minimisation and solved by damped Newton (SPEC (D3)–(D4), (D9)–(D11)).
+//! minimisation and solved by damped Newton (SPEC (D3)–(D4), (D9)–(D11)), with the wheels'
+//! rolling resistance (H3) as one more convex term on the spins.
 //!
 //! Unknowns u = [v_com,x, v_com,y, ω, w_0, w_1]: the chassis velocity (world frame) and the free
 //! wheel spin rates. A locked or prescribed spin is a constant, not an unknown.
@@ -18,6 +19,8 @@ const N: usize = 3 + SPINS;
 const SLIP_TOLERANCE: f64 = 1e-9;
 /// Newton iteration cap (D10).
 const MAX_ITERATIONS: usize = 30;
+/// Spin rate that regularises the rolling-resistance torque, tanh(w / 0.05) [rad/s] (H3).
+pub const ROLLING_SPIN: f64 = 0.05;
 
 /// One wheel-ground contact at the start of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,10 +31,12 @@ pub struct Contact {
     pub forward: DVec2,
     /// Wheel radius [m].
     pub radius: f64,
-    /// Index of the spin state that turns this wheel.
+    /// Index of the spin state that turns this wheel (a caster has radius 0 and no spin).
     pub spin: usize,
     /// Friction capacity μ_i N_i [N].
     pub capacity: f64,
+    /// Smoothing gain k_i of this contact's law [s/m]: k_f while it moves, stiffer at rest (H3b).
+    pub k: f64,
 }
 
 /// The data of one friction step.
@@ -45,8 +50,8 @@ pub struct FrictionStep<'a> {
     pub spin_inertia: [f64; SPINS],
     /// Which spin states are unknowns (false: locked or prescribed).
     pub free: [bool; SPINS],
-    /// Smoothing gain k_f [s/m] (D4).
-    pub k_f: f64,
+    /// Rolling-resistance torque of each spin state at speed, C_rr Σ N_i r [N m] (H3).
+    pub rolling: [f64; SPINS],
     /// Step [s].
     pub dt: f64,
     /// The contacts (at most [`MAX_CONTACTS`]).
@@ -62,8 +67,12 @@ pub struct FrictionSolution {
     pub impulses: [DVec2; MAX_CONTACTS],
     /// Slip velocity s_i⁺ at each contact [m/s].
     pub slips: [DVec2; MAX_CONTACTS],
+    /// Rolling-resistance impulse on each spin state, −dt C_rr N r tanh(w⁺/0.05) [N m s] (H3).
+    pub rolling_impulses: [f64; SPINS],
     /// Newton iterations used.
     pub iterations: usize,
+    /// Newton met its tolerance (D10); false if it hit the iteration cap or a singular step.
+    pub converged: bool,
 }
 
 impl FrictionStep<'_> {
@@ -101,8 +110,12 @@ impl FrictionStep<'_> {
         let dissipation: f64 = self
             .contacts
             .iter()
-            .map(|c| c.capacity / self.k_f * log_cosh(self.k_f * self.slip(c, u).length()))
-            .sum();
+            .map(|c| c.capacity / c.k * log_cosh(c.k * self.slip(c, u).length()))
+            .sum::<f64>()
+            + (0..SPINS)
+                .filter(|&j| self.free[j])
+                .map(|j| self.rolling[j] * ROLLING_SPIN * log_cosh(u[3 + j] / ROLLING_SPIN))
+                .sum::<f64>();
         kinetic + self.dt * dissipation
     }
 
@@ -120,6 +133,7 @@ impl FrictionStep<'_> {
         }
         let mut value = self.objective(&u, &u_star);
         let mut iterations = 0;
+        let mut converged = false;
         while iterations < MAX_ITERATIONS {
             iterations += 1;
             let (grad, hess) = self.gradient_and_hessian(&u, &u_star, &m);
@@ -145,7 +159,11 @@ impl FrictionStep<'_> {
                 .iter()
                 .map(|c| self.slip_change(c, &moved).length())
                 .fold(0.0, f64::max);
-            if largest < SLIP_TOLERANCE {
+            let spin_change = (0..SPINS)
+                .map(|j| (moved[3 + j] * ROLLING_SPIN).abs())
+                .fold(0.0, f64::max);
+            if largest.max(spin_change) < SLIP_TOLERANCE {
+                converged = true;
                 break;
             }
         }
@@ -154,13 +172,22 @@ impl FrictionStep<'_> {
         for (i, c) in self.contacts.iter().enumerate() {
             let s = self.slip(c, &u);
             slips[i] = s;
-            impulses[i] = -self.dt * friction_law(s, c.capacity, self.k_f).0; // (D11)
+            impulses[i] = -self.dt * friction_law(s, c.capacity, c.k).0; // (D11)
         }
+        let rolling_impulses = std::array::from_fn(|j| {
+            if self.free[j] {
+                -self.dt * self.rolling[j] * (u[3 + j] / ROLLING_SPIN).tanh() // (H3)
+            } else {
+                0.0
+            }
+        });
         FrictionSolution {
             velocity: u,
             impulses,
             slips,
+            rolling_impulses,
             iterations,
+            converged,
         }
     }
 
@@ -178,7 +205,7 @@ impl FrictionStep<'_> {
             row[k] = m[k];
         }
         for c in self.contacts {
-            let (force, weight) = friction_law(self.slip(c, u), c.capacity, self.k_f);
+            let (force, weight) = friction_law(self.slip(c, u), c.capacity, c.k);
             let cols = self.jacobian_columns(c);
             let weighted = cols.map(|col| self.dt * weight.mul_vec2(col));
             for a in 0..N {
@@ -197,7 +224,13 @@ impl FrictionStep<'_> {
             }
         }
         for j in 0..SPINS {
-            if !self.free[j] {
+            if self.free[j] {
+                // (H3): d/dw of dt R w0 ln cosh(w / w0) is dt R tanh(w / w0).
+                let tanh = (u[3 + j] / ROLLING_SPIN).tanh();
+                grad[3 + j] += self.dt * self.rolling[j] * tanh;
+                hess[3 + j][3 + j] +=
+                    self.dt * self.rolling[j] * (1.0 - tanh * tanh) / ROLLING_SPIN;
+            } else {
                 let k = 3 + j;
                 grad[k] = 0.0;
                 for other in 0..N {
@@ -216,7 +249,7 @@ impl FrictionStep<'_> {
         cols[0] = DVec2::X;
         cols[1] = DVec2::Y;
         cols[2] = c.offset.perp();
-        if self.free[c.spin] {
+        if self.free[c.spin] && c.radius > 0.0 {
             cols[3 + c.spin] = -c.radius * c.forward;
         }
         cols
@@ -319,13 +352,14 @@ mod tests {
             radius: 0.1,
             spin: 0,
             capacity: 9.81,
+            k: 100.0,
         }];
         let step = FrictionStep {
             mass: 1.0,
             inertia: 1.0,
             spin_inertia: [1e-3, 1e-3],
             free: [false, false],
-            k_f: 100.0,
+            rolling: [0.0; SPINS],
             dt: 1e-3,
             contacts: &contacts,
         };

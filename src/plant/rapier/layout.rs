@@ -3,7 +3,9 @@
 use glam::DVec2;
 
 use crate::robot::{DiffDriveModel, Outline};
-use crate::scenario::{DiffDriveConfig, DisturbanceConfig, RobotConfig, SkidSteerConfig};
+use crate::scenario::{
+    DiffDriveConfig, DisturbanceConfig, DriveTrain, RobotConfig, SkidSteerConfig,
+};
 
 use super::friction::SPINS;
 
@@ -14,7 +16,7 @@ pub struct Wheel {
     pub position: DVec2,
     /// Spin state that turns it: 0 = right, 1 = left.
     pub spin: usize,
-    /// Static normal load N_i [N] (D2).
+    /// Static normal load N_i on flat ground [N] (D2), (H4); a slope scales it by cos α (H5).
     pub normal: f64,
     /// Per-wheel factor on the terrain's μ (D2).
     pub mu_factor: f64,
@@ -35,10 +37,13 @@ pub struct Layout {
     pub inertia: f64,
     /// Centre of mass relative to the body origin [m].
     pub com: DVec2,
-    /// Torque limit per spin state [N m].
-    pub tau_max: f64,
+    /// The motor envelope and rolling resistance of each spin state (H1)–(H3).
+    pub drive: DriveTrain,
     /// Viscous loss β on each spin [N m s/rad] (D5).
     pub beta: f64,
+    /// A caster placed behind P0 (H4): its position from the body origin and its normal load on
+    /// flat ground [N]. It takes rolling resistance and no lateral force (it swivels).
+    pub caster: Option<(DVec2, f64)>,
     /// Chassis outline relative to the body origin.
     pub outline: Outline,
 }
@@ -57,7 +62,16 @@ impl Layout {
             (DiffDriveModel::nominal(robot), 0.0)
         };
         let first_moment = model.mc * model.d;
-        let normal = (1.0 - robot.caster_load) * model.m * g / 2.0;
+        let weight = model.m * g;
+        // (H4): a caster at x_c behind P0 carries m g l / x_c, l = m_c d / m; an explicit
+        // caster_load overrides it.
+        let l = first_moment / model.m;
+        let caster_fraction = match (robot.caster_load, robot.caster_x) {
+            (Some(load), _) => load,
+            (None, Some(x)) => l / x,
+            (None, None) => 0.0,
+        };
+        let normal = (1.0 - caster_fraction) * weight / 2.0;
         let wheel = |y: f64, spin: usize| Wheel {
             position: DVec2::new(0.0, y),
             spin,
@@ -71,8 +85,11 @@ impl Layout {
             mass: model.m,
             inertia: model.i - first_moment * first_moment / model.m,
             com: DVec2::new(-first_moment / model.m, 0.0),
-            tau_max: robot.tau_max,
+            drive: RobotConfig::DiffDrive(robot.clone()).drive_train(),
             beta,
+            caster: robot
+                .caster_x
+                .map(|x| (DVec2::new(-x, 0.0), caster_fraction * weight)),
             outline: Outline::of(&RobotConfig::DiffDrive(robot.clone())),
         }
     }
@@ -101,8 +118,9 @@ impl Layout {
             mass: robot.m,
             inertia: robot.i,
             com: DVec2::ZERO,
-            tau_max: robot.tau_max,
+            drive: RobotConfig::SkidSteer(robot.clone()).drive_train(),
             beta: 0.0,
+            caster: None,
             outline: Outline::of(&RobotConfig::SkidSteer(robot.clone())),
         }
     }
@@ -122,6 +140,28 @@ mod tests {
         let about_p0 = layout.inertia + layout.mass * layout.com.length_squared();
         assert!((about_p0 - 15.855).abs() < 1e-9);
         assert!((layout.wheels[0].normal - 32.0 * 9.81 / 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_placed_caster_takes_the_statically_consistent_load() {
+        // (H4): x_c = 0.45 m for the seed robot gives N_caster ≈ 0.63 m g, and the moments of
+        // the three loads about the centre of mass balance.
+        let robot = DiffDriveConfig {
+            caster_x: Some(0.45),
+            ..DiffDriveConfig::default()
+        };
+        let layout = Layout::diff_drive(&robot, &DisturbanceConfig::default(), 9.81);
+        let weight = layout.mass * 9.81;
+        let (at, caster) = layout.caster.expect("a placed caster");
+        assert!(
+            (caster / weight - 0.625).abs() < 1e-3,
+            "{}",
+            caster / weight
+        );
+        let wheels: f64 = layout.wheels.iter().map(|w| w.normal).sum();
+        assert!((wheels + caster - weight).abs() < 1e-9);
+        let moment = caster * (at.x - layout.com.x) + wheels * (0.0 - layout.com.x);
+        assert!(moment.abs() < 1e-9, "moment about the COM {moment}");
     }
 
     #[test]

@@ -1,28 +1,38 @@
-//! The rapier plant (SPEC D): the chassis is a rapier2d rigid body in a top-down world with no
-//! gravity in the plane, and every wheel-ground contact is an implicit regularised Coulomb
-//! friction impulse computed here. Skidding and slipping come out of the physics.
+//! The rapier plant (SPEC D): the chassis is a rapier2d rigid body (f64 build) in a top-down
+//! world, and every wheel-ground contact is an implicit regularised Coulomb friction impulse
+//! computed here. Skidding and slipping come out of the physics. The drive train of SPEC H.1–H.3
+//! sits between the command and the wheels: the motor envelope and its lag, rolling resistance,
+//! a placed caster and a tilted ground.
 
+mod drive;
 mod friction;
 mod layout;
 
-pub use friction::{Contact, FrictionSolution, FrictionStep, MAX_CONTACTS, SPINS};
+pub use drive::Motors;
+pub use friction::{Contact, FrictionSolution, FrictionStep, MAX_CONTACTS, ROLLING_SPIN, SPINS};
 pub use layout::{Layout, Wheel};
 
 use glam::DVec2;
-use rapier2d::prelude::{
+use rapier2d_f64::prelude::{
     ColliderBuilder, MassProperties, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
 
 use super::terrain::Terrain;
-use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
+use super::{
+    POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SolverReport, WheelState, YAW_RATE_BOUND,
+};
 use crate::robot::DiffDriveModel;
-use crate::robot::{Command, Measurement};
+use crate::robot::{Command, TrueState};
 use crate::scenario::{
     ObstacleConfig, RobotConfig, Scenario, TerrainConfig, WheelMode, WheelsConfig,
 };
 
 /// Wheel spin rates beyond this count as diverged [rad/s].
 pub const SPIN_BOUND: f64 = 1e6;
+/// Law stiffness of a contact at rest, k_rest of (H3b) [s/m].
+const K_REST: f64 = 1e4;
+/// Ground speed over which a contact's law blends from k_rest to k_f, v_st of (H3b) [m/s].
+const REST_SPEED: f64 = 0.01;
 
 /// The friction force of one wheel during the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -35,6 +45,27 @@ pub struct WheelForce {
     pub capacity: f64,
     /// Slip velocity s_i⁺ [m/s].
     pub slip: DVec2,
+    /// Friction coefficient under the wheel μ_i (D2).
+    pub mu: f64,
+}
+
+/// The ground plane's tilt (H5): the in-plane pull of gravity and the factor on normal loads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Slope {
+    /// g sin α along the downhill direction ψ [m/s²].
+    pull: DVec2,
+    /// cos α.
+    load_factor: f64,
+}
+
+impl Slope {
+    fn of(t: &TerrainConfig) -> Self {
+        let (sin, cos) = t.slope_angle.sin_cos();
+        Self {
+            pull: t.g * sin * DVec2::from_angle(t.slope_direction),
+            load_factor: cos,
+        }
+    }
 }
 
 /// A robot on the rapier plant.
@@ -43,9 +74,11 @@ pub struct RapierPlant {
     body: RigidBodyHandle,
     layout: Layout,
     terrain: Terrain,
+    slope: Slope,
     k_f: f64,
     dt: f64,
     wheels_mode: WheelsConfig,
+    motors: Motors,
     spins: [f64; SPINS],
     /// Unwrapped heading θ (rapier's angle is wrapped to (−π, π]).
     heading: f64,
@@ -54,14 +87,7 @@ pub struct RapierPlant {
     /// Measured z and applied torque at the previous sample, for (D8).
     previous: Option<(DVec2, DVec2)>,
     forces: Vec<WheelForce>,
-}
-
-fn v32(v: DVec2) -> Vector {
-    Vector::new(v.x as f32, v.y as f32)
-}
-
-fn v64(v: Vector) -> DVec2 {
-    DVec2::new(f64::from(v.x), f64::from(v.y))
+    solver: SolverReport,
 }
 
 impl RapierPlant {
@@ -77,8 +103,10 @@ impl RapierPlant {
             RobotConfig::SkidSteer(r) => (Layout::skid_steer(r, g), None),
         };
         let mut world = PhysicsWorld::new();
+        // Gravity's in-plane pull on a slope is an impulse of this plant's (H5), so that the
+        // friction solve sees it.
         world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = s.dt as f32;
+        world.integration_parameters.dt = s.dt;
         // One solver pass per 1 ms step is plenty for the chassis against walls; rapier's
         // default of 4 substeps makes a step about 50 % slower.
         world.integration_parameters.num_solver_iterations = 1;
@@ -87,34 +115,38 @@ impl RapierPlant {
         let rotation = DVec2::from_angle(theta);
         let com_velocity = rotation.rotate(DVec2::new(v, 0.0) + omega * layout.com.perp());
         let body = RigidBodyBuilder::dynamic()
-            .translation(Vector::new(x as f32, y as f32))
-            .rotation(theta as f32)
-            .linvel(v32(com_velocity))
-            .angvel(omega as f32)
+            .translation(Vector::new(x, y))
+            .rotation(theta)
+            .linvel(com_velocity)
+            .angvel(omega)
             .additional_mass_properties(MassProperties::new(
-                v32(layout.com),
-                layout.mass as f32,
-                layout.inertia as f32,
+                layout.com,
+                layout.mass,
+                layout.inertia,
             ))
             .can_sleep(false);
         let outline = layout.outline;
-        let chassis = ColliderBuilder::cuboid(outline.half[0] as f32, outline.half[1] as f32)
-            .translation(v32(DVec2::from(outline.center)))
+        let chassis = ColliderBuilder::cuboid(outline.half[0], outline.half[1])
+            .translation(DVec2::from(outline.center))
             .density(0.0)
             .friction(0.3)
             .restitution(0.0);
         let (body, _) = world.insert(body, chassis);
+        // A new body has the collider's centre as its centre of mass and no mass until rapier's
+        // first step; the first friction impulse must see the true ones.
+        world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
         for obstacle in &s.obstacles {
             let collider = match obstacle {
                 ObstacleConfig::Box {
                     center,
                     half_extents,
                     angle,
-                } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
-                    .translation(Vector::new(center[0] as f32, center[1] as f32))
-                    .rotation(*angle as f32),
-                ObstacleConfig::Circle { center, radius } => ColliderBuilder::ball(*radius as f32)
-                    .translation(Vector::new(center[0] as f32, center[1] as f32)),
+                } => ColliderBuilder::cuboid(half_extents[0], half_extents[1])
+                    .translation(DVec2::from(*center))
+                    .rotation(*angle),
+                ObstacleConfig::Circle { center, radius } => {
+                    ColliderBuilder::ball(*radius).translation(DVec2::from(*center))
+                }
             };
             world.insert(RigidBodyBuilder::fixed(), collider.friction(0.3));
         }
@@ -128,14 +160,17 @@ impl RapierPlant {
             body,
             k_f: s.terrain.k_f,
             terrain: Terrain::new(&s.terrain),
+            slope: Slope::of(&s.terrain),
             dt: s.dt,
             wheels_mode: s.wheels.clone(),
+            motors: Motors::new(&layout, s.dt),
             spins,
             heading: theta,
             nominal,
             previous: None,
             layout,
             forces: Vec::new(),
+            solver: SolverReport::default(),
         }
     }
 
@@ -157,16 +192,16 @@ impl RapierPlant {
     /// Pose of the body origin (the reference point) and its rotation.
     fn pose(&self) -> (DVec2, DVec2) {
         let body = &self.world.bodies[self.body];
-        (v64(body.translation()), DVec2::from_angle(self.heading))
+        (body.translation(), DVec2::from_angle(self.heading))
     }
 
     /// Body-frame [forward, lateral] velocity of the reference point and the yaw rate.
     fn body_velocity(&self) -> (DVec2, f64) {
         let body = &self.world.bodies[self.body];
         let (origin, rotation) = self.pose();
-        let world = v64(body.velocity_at_point(v32(origin)));
+        let world = body.velocity_at_point(origin);
         let local = DVec2::new(world.dot(rotation), world.dot(rotation.perp()));
-        (local, f64::from(body.angvel()))
+        (local, body.angvel())
     }
 
     /// Spins held by the wheel mode at time `t`: `None` while the torques drive them.
@@ -180,34 +215,87 @@ impl RapierPlant {
         }
     }
 
-    fn torque(&self, command: &Command) -> DVec2 {
+    fn commanded(command: &Command) -> [f64; SPINS] {
         match command {
-            Command::Torque(tau) => DVec2::from(*tau).clamp(
-                DVec2::splat(-self.layout.tau_max),
-                DVec2::splat(self.layout.tau_max),
-            ),
+            Command::Torque(tau) => *tau,
             Command::Velocity(_) => {
                 debug_assert!(false, "a servo turns velocity commands into torques");
-                DVec2::ZERO
+                [0.0; SPINS]
             }
         }
+    }
+
+    /// The wheel contacts (and a placed caster) at the start of a step at time `t`, with their
+    /// world points: capacity μ_i N_i cos α (D2), (H5) and the law's stiffness of (H3b).
+    fn contacts(&self, t: f64) -> (Vec<Contact>, Vec<(DVec2, f64)>) {
+        let layout = &self.layout;
+        let (origin, rotation) = self.pose();
+        let body = &self.world.bodies[self.body];
+        let com = body.center_of_mass();
+        // (H3b): k_i = k_f + (k_rest − k_f) exp(−u_i / v_st), u_i the contact's ground speed.
+        let stiffness = |point: DVec2| {
+            let speed = body.velocity_at_point(point).length();
+            self.k_f + (K_REST - self.k_f) * (-speed / REST_SPEED).exp()
+        };
+        let load = self.slope.load_factor;
+        let mut contacts = Vec::with_capacity(MAX_CONTACTS);
+        let mut points = Vec::with_capacity(MAX_CONTACTS);
+        for w in &layout.wheels {
+            let point = origin + rotation.rotate(w.position);
+            let mu = self.terrain.mu_at(point.to_array(), t) * w.mu_factor;
+            contacts.push(Contact {
+                offset: point - com,
+                forward: rotation,
+                radius: layout.radius,
+                spin: w.spin,
+                capacity: mu * w.normal * load,
+                k: stiffness(point),
+            });
+            points.push((point, mu));
+        }
+        // (H4): the caster swivels, so its rolling resistance C_rr N_c opposes its point's motion
+        // in any direction: a contact of that capacity with no spin.
+        if let Some((at, normal)) = layout.caster {
+            let point = origin + rotation.rotate(at);
+            contacts.push(Contact {
+                offset: point - com,
+                forward: rotation,
+                radius: 0.0,
+                spin: 0,
+                capacity: layout.drive.rolling_resistance * normal * load,
+                k: stiffness(point),
+            });
+            points.push((point, 0.0));
+        }
+        (contacts, points)
+    }
+
+    /// Rolling-resistance torque amplitude of each spin state, C_rr Σ N_i r cos α (H3).
+    fn rolling(&self) -> [f64; SPINS] {
+        let layout = &self.layout;
+        let mut rolling = [0.0; SPINS];
+        for w in &layout.wheels {
+            rolling[w.spin] +=
+                layout.drive.rolling_resistance * w.normal * self.slope.load_factor * layout.radius;
+        }
+        rolling
     }
 }
 
 impl Plant for RapierPlant {
-    fn measure(&self, t: f64) -> Measurement {
+    fn state(&self, _t: f64) -> TrueState {
         let (origin, _) = self.pose();
         let (velocity, omega) = self.body_velocity();
-        Measurement {
-            t,
+        TrueState {
             pose: [origin.x, origin.y, self.heading],
             v: velocity.x,
+            v_lat: velocity.y,
             omega,
-            wheel_rates: self.spins,
+            spins: self.spins,
         }
     }
 
-    fn truth(&self, _t: f64, command: &Command) -> PlantTruth {
+    fn truth(&self, t: f64, command: &Command) -> PlantTruth {
         let (velocity, omega) = self.body_velocity();
         let z = DVec2::new(velocity.x, omega);
         // (D8): f = ż − (B τ_applied + g(z)), ż by backward difference over the last step.
@@ -219,57 +307,48 @@ impl Plant for RapierPlant {
             _ => None,
         };
         // (D7): ζ_i = w_i − v_body(p_i)_x / r
+        let (origin, rotation) = self.pose();
         let mut slips = [None; 4];
-        for (slot, w) in slips.iter_mut().zip(&self.layout.wheels) {
+        let mut wheel_rates = [None; 4];
+        let mut mu = [None; 4];
+        for (i, w) in self.layout.wheels.iter().enumerate() {
             let rolling = (velocity.x - omega * w.position.y) / self.layout.radius;
-            *slot = Some(self.spins[w.spin] - rolling);
+            slips[i] = Some(self.spins[w.spin] - rolling);
+            wheel_rates[i] = Some(self.spins[w.spin]);
+            let point = origin + rotation.rotate(w.position);
+            mu[i] = Some(self.terrain.mu_at(point.to_array(), t) * w.mu_factor);
         }
+        let drive = self.motors.preview(Self::commanded(command), self.spins);
         PlantTruth {
-            v_lat: velocity.y,
-            applied_torque: Some(self.torque(command).to_array()),
+            applied_torque: Some(drive.applied),
+            torque_limited: Some(drive.limited),
             lumped_disturbance: lumped,
             slips,
+            wheel_rates,
+            mu,
         }
     }
 
     fn step(&mut self, t: f64, dt: f64, command: &Command) {
-        let tau = self.torque(command);
+        let tau = self.motors.apply(Self::commanded(command), self.spins);
         let (velocity, omega) = self.body_velocity();
-        self.previous = Some((DVec2::new(velocity.x, omega), tau));
-        let layout = &self.layout;
-        let (origin, rotation) = self.pose();
-        let body = &self.world.bodies[self.body];
-        let com = v64(body.center_of_mass());
+        self.previous = Some((DVec2::new(velocity.x, omega), DVec2::from(tau)));
         let fixed = self.fixed_spins(t);
-        let mut contacts = [Contact {
-            offset: DVec2::ZERO,
-            forward: rotation,
-            radius: layout.radius,
-            spin: 0,
-            capacity: 0.0,
-        }; MAX_CONTACTS];
-        let mut points = [DVec2::ZERO; MAX_CONTACTS];
-        for (i, w) in layout.wheels.iter().enumerate() {
-            let point = origin + rotation.rotate(w.position);
-            points[i] = point;
-            let mu = self.terrain.mu_at(point.to_array(), t) * w.mu_factor;
-            contacts[i].offset = point - com;
-            contacts[i].spin = w.spin;
-            contacts[i].capacity = mu * w.normal;
-        }
-        let contacts = &contacts[..layout.wheels.len()];
-        // (D9): u* = u_n + dt M⁻¹ [0, 0, 0, τ_j − β w_j]
+        let (contacts, points) = self.contacts(t);
+        let layout = &self.layout;
+        // (D9): u* = u_n + dt M⁻¹ [m g sin α ψ̂ (H5), 0, τ_j − β w_j]
         let spin_star: [f64; SPINS] = match fixed {
             Some(rates) => rates,
             None => std::array::from_fn(|j| {
                 self.spins[j] + dt * (tau[j] - layout.beta * self.spins[j]) / layout.spin_inertia[j]
             }),
         };
-        let linvel = v64(body.linvel());
+        let body = &self.world.bodies[self.body];
+        let linvel = body.linvel() + dt * self.slope.pull;
         let u_star = [
             linvel.x,
             linvel.y,
-            f64::from(body.angvel()),
+            body.angvel(),
             spin_star[0],
             spin_star[1],
         ];
@@ -278,10 +357,11 @@ impl Plant for RapierPlant {
             inertia: layout.inertia,
             spin_inertia: layout.spin_inertia,
             free: [fixed.is_none(); SPINS],
-            k_f: self.k_f,
+            rolling: self.rolling(),
             dt,
-            contacts,
+            contacts: &contacts,
         };
+        // Warm start from the last step's velocities (D10).
         let guess = [
             u_star[0],
             u_star[1],
@@ -290,42 +370,58 @@ impl Plant for RapierPlant {
             self.spins[1],
         ];
         let solution = problem.solve(u_star, guess);
+        if !solution.converged {
+            self.solver.record_failure(t, solution.iterations);
+        }
         // (D11): impulses on the chassis at the contact points, and the spins' reaction.
         let body = &mut self.world.bodies[self.body];
+        let mass = layout.mass;
+        body.apply_impulse(mass * dt * self.slope.pull, true);
         let mut spins = spin_star;
         self.forces.clear();
         for (i, c) in contacts.iter().enumerate() {
             let impulse = solution.impulses[i];
-            body.apply_impulse_at_point(v32(impulse), v32(points[i]), true);
+            let (point, mu) = points[i];
+            body.apply_impulse_at_point(impulse, point, true);
             if fixed.is_none() {
                 spins[c.spin] -= c.radius * c.forward.dot(impulse) / layout.spin_inertia[c.spin];
             }
-            self.forces.push(WheelForce {
-                point: points[i],
-                force: impulse / dt,
-                capacity: c.capacity,
-                slip: solution.slips[i],
-            });
+            if i < layout.wheels.len() {
+                self.forces.push(WheelForce {
+                    point,
+                    force: impulse / dt,
+                    capacity: c.capacity,
+                    slip: solution.slips[i],
+                    mu,
+                });
+            }
+        }
+        for (spin, (impulse, inertia)) in spins.iter_mut().zip(
+            solution
+                .rolling_impulses
+                .iter()
+                .zip(layout.spin_inertia.iter()),
+        ) {
+            *spin += impulse / inertia;
         }
         self.spins = spins;
-        let before = f64::from(self.world.bodies[self.body].rotation().angle());
+        let before = self.world.bodies[self.body].rotation().angle();
         self.world.step();
-        let after = f64::from(self.world.bodies[self.body].rotation().angle());
+        let after = self.world.bodies[self.body].rotation().angle();
         let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
             - std::f64::consts::PI;
         self.heading += turn;
     }
 
     fn state_bounds(&self) -> Vec<(&'static str, f64, f64)> {
-        let m = self.measure(0.0);
-        let (velocity, _) = self.body_velocity();
+        let s = self.state(0.0);
         vec![
-            ("x", m.pose[0], POSITION_BOUND),
-            ("y", m.pose[1], POSITION_BOUND),
-            ("theta", m.pose[2], POSITION_BOUND),
-            ("v", m.v, SPEED_BOUND),
-            ("v_lat", velocity.y, SPEED_BOUND),
-            ("omega", m.omega, YAW_RATE_BOUND),
+            ("x", s.pose[0], POSITION_BOUND),
+            ("y", s.pose[1], POSITION_BOUND),
+            ("theta", s.pose[2], POSITION_BOUND),
+            ("v", s.v, SPEED_BOUND),
+            ("v_lat", s.v_lat, SPEED_BOUND),
+            ("omega", s.omega, YAW_RATE_BOUND),
             ("wheel_rate_right", self.spins[0], SPIN_BOUND),
             ("wheel_rate_left", self.spins[1], SPIN_BOUND),
         ]
@@ -333,6 +429,7 @@ impl Plant for RapierPlant {
 
     fn set_terrain(&mut self, terrain: &TerrainConfig) {
         self.terrain = Terrain::new(terrain);
+        self.slope = Slope::of(terrain);
         self.k_f = terrain.k_f;
     }
 
@@ -349,8 +446,13 @@ impl Plant for RapierPlant {
                     slip: truth.slips[i].unwrap_or(0.0),
                     force: force.map(|f| f.force.to_array()),
                     capacity: force.map(|f| f.capacity),
+                    at_free_speed: self.motors.at_free_speed(self.spins[w.spin]),
                 }
             })
             .collect()
+    }
+
+    fn solver_report(&self) -> SolverReport {
+        self.solver
     }
 }

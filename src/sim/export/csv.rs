@@ -68,7 +68,7 @@ impl<W: Write> CsvWriter<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::Column;
+    use crate::sim::{COLUMNS, Column};
 
     fn table(rows: &[Row], selection: Selection) -> String {
         let mut out = Vec::new();
@@ -92,7 +92,7 @@ mod tests {
         let text = table(&[row], Selection::default());
         let line = text.lines().nth(1).unwrap();
         let cells: Vec<&str> = line.split(',').collect();
-        assert_eq!(cells.len(), 30);
+        assert_eq!(cells.len(), COLUMNS.len());
         assert_eq!(
             cells[1].parse::<f64>().unwrap(),
             1.0 / 3.0,
