@@ -152,6 +152,10 @@ fn rapier_and_ideal_plants_agree_on_high_friction() {
         "disturbance.model_error=false",
         "terrain.mu=1.5",
         "terrain.k_f=1000",
+        // The seed papers' set-up: exact sensing, no rolling resistance, no back-EMF.
+        "sensors.kind=ideal",
+        "robot.rolling_resistance=0",
+        "robot.free_speed=inf",
     ];
     // The same robot, reference and start on the seed's ODE plant, which has no terrain keys.
     let ideal = [

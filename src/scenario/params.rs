@@ -448,6 +448,7 @@ pub static PARAMS: &[Param] = &[
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
     row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s)", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction),
+    row("terrain.k_rest", &["k_rest"], "s/m", "(H3b) law stiffness of a contact at rest, so that loads below breakaway do not creep; k_f switches it off", Number(1e4), Range::closed(1e-3, 1e6)).log_slider(10.0, 1e5).live().needs(Need::WheelContacts),
     row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
     row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
     row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-3.1416, 3.1416).live().needs(Need::WheelContacts),

@@ -223,6 +223,8 @@ pub struct TerrainConfig {
     /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
     /// (ideal skid-steer 10, rapier 100).
     pub k_f: f64,
+    /// Law stiffness of a contact at rest, k_rest of (H3b) [s/m].
+    pub k_rest: f64,
     /// Gravity [m/s²].
     pub g: f64,
     /// Tilt α of the ground plane [rad] (H5).

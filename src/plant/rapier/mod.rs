@@ -29,8 +29,6 @@ use crate::scenario::{
 
 /// Wheel spin rates beyond this count as diverged [rad/s].
 pub const SPIN_BOUND: f64 = 1e6;
-/// Law stiffness of a contact at rest, k_rest of (H3b) [s/m].
-const K_REST: f64 = 1e4;
 /// Ground speed over which a contact's law blends from k_rest to k_f, v_st of (H3b) [m/s].
 const REST_SPEED: f64 = 0.01;
 
@@ -76,6 +74,7 @@ pub struct RapierPlant {
     terrain: Terrain,
     slope: Slope,
     k_f: f64,
+    k_rest: f64,
     dt: f64,
     wheels_mode: WheelsConfig,
     motors: Motors,
@@ -159,6 +158,7 @@ impl RapierPlant {
             world,
             body,
             k_f: s.terrain.k_f,
+            k_rest: s.terrain.k_rest,
             terrain: Terrain::new(&s.terrain),
             slope: Slope::of(&s.terrain),
             dt: s.dt,
@@ -235,7 +235,7 @@ impl RapierPlant {
         // (H3b): k_i = k_f + (k_rest − k_f) exp(−u_i / v_st), u_i the contact's ground speed.
         let stiffness = |point: DVec2| {
             let speed = body.velocity_at_point(point).length();
-            self.k_f + (K_REST - self.k_f) * (-speed / REST_SPEED).exp()
+            self.k_f + (self.k_rest - self.k_f) * (-speed / REST_SPEED).exp()
         };
         let load = self.slope.load_factor;
         let mut contacts = Vec::with_capacity(MAX_CONTACTS);
@@ -268,6 +268,16 @@ impl RapierPlant {
             points.push((point, 0.0));
         }
         (contacts, points)
+    }
+
+    /// Applies half of each (linear, angular about the centre of mass) impulse to the chassis;
+    /// the arms are those at the start of the step, so both halves add up to (D11).
+    fn apply_halves(&mut self, impulses: &[(DVec2, f64)]) {
+        let body = &mut self.world.bodies[self.body];
+        for &(linear, angular) in impulses {
+            body.apply_impulse(0.5 * linear, true);
+            body.apply_torque_impulse(0.5 * angular, true);
+        }
     }
 
     /// Rolling-resistance torque amplitude of each spin state, C_rr Σ N_i r cos α (H3).
@@ -373,16 +383,18 @@ impl Plant for RapierPlant {
         if !solution.converged {
             self.solver.record_failure(t, solution.iterations);
         }
-        // (D11): impulses on the chassis at the contact points, and the spins' reaction.
-        let body = &mut self.world.bodies[self.body];
-        let mass = layout.mass;
-        body.apply_impulse(mass * dt * self.slope.pull, true);
+        // (D11): impulses on the chassis at the contact points, and the spins' reaction. Half of
+        // each acts before rapier integrates the pose and half after, so that the pose moves with
+        // the mean velocity over the step (exact for a constant deceleration: a brake stops after
+        // v0²/(2μg), not v0·dt/2 short of it), while the velocity is the backward-Euler u⁺.
+        let mut impulses = Vec::with_capacity(contacts.len() + 1);
+        impulses.push((layout.mass * dt * self.slope.pull, 0.0));
         let mut spins = spin_star;
         self.forces.clear();
         for (i, c) in contacts.iter().enumerate() {
             let impulse = solution.impulses[i];
             let (point, mu) = points[i];
-            body.apply_impulse_at_point(impulse, point, true);
+            impulses.push((impulse, c.offset.perp_dot(impulse)));
             if fixed.is_none() {
                 spins[c.spin] -= c.radius * c.forward.dot(impulse) / layout.spin_inertia[c.spin];
             }
@@ -405,9 +417,11 @@ impl Plant for RapierPlant {
             *spin += impulse / inertia;
         }
         self.spins = spins;
+        self.apply_halves(&impulses);
         let before = self.world.bodies[self.body].rotation().angle();
         self.world.step();
         let after = self.world.bodies[self.body].rotation().angle();
+        self.apply_halves(&impulses);
         let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
             - std::f64::consts::PI;
         self.heading += turn;
@@ -431,6 +445,7 @@ impl Plant for RapierPlant {
         self.terrain = Terrain::new(terrain);
         self.slope = Slope::of(terrain);
         self.k_f = terrain.k_f;
+        self.k_rest = terrain.k_rest;
     }
 
     fn wheels(&self) -> Vec<WheelState> {
