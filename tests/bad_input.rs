@@ -301,6 +301,61 @@ fn each_bad_input_exits_with_its_code_and_names_the_problem() {
             1,
             "the base run did not",
         ),
+        // The drive train and sensors (SPEC H): each bad value names its key and what is allowed.
+        (
+            vec!["check", "ellipse_ice", "--set", "controller.rate=300"],
+            vec![],
+            2,
+            "controller.rate: 300 Hz does not divide 1/dt",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "controller.latency=0.0005"],
+            vec![],
+            2,
+            "controller.latency: 0.0005 s is not a whole number of steps",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "sensors.kind=onboard"],
+            vec![],
+            2,
+            "sensors.kind: needs plant.kind = rapier",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "sensors.kind=perfect"],
+            vec![],
+            2,
+            "sensors.kind",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "robot.caster_x=0.2"],
+            vec![],
+            2,
+            "robot.caster_x: 0.2 m is not behind the centre of mass",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "robot.free_speed=-5"],
+            vec![],
+            2,
+            "robot.free_speed",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "sensors.encoder_cpr=10.5"],
+            vec![],
+            2,
+            "sensors.encoder_cpr: 10.5 is not a whole number",
+        ),
+        (
+            vec!["check", "ellipse_ice", "--set", "sensors.pose_rate=300"],
+            vec![],
+            2,
+            "sensors.pose_rate: 300 Hz does not divide the control rate",
+        ),
+        (
+            vec!["check", "seed000_s1", "--set", "terrain.slope_angle=0.1"],
+            vec![],
+            2,
+            "terrain.slope_angle",
+        ),
         // Item 9: a huge run says how big it is and wants --force.
         (
             vec![

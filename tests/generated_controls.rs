@@ -12,8 +12,10 @@ use skidpad::ui::{UiState, control_rows, draw};
 /// Sliders of the table for a scenario: one per element of each generated row.
 fn table_sliders(s: &scenario::Scenario) -> usize {
     let kinds = Kinds::of(s);
-    ["controller", "servo", "terrain"]
+    let sensors = s.sensors.kind == scenario::SensorKind::Onboard;
+    ["controller", "servo", "terrain", "robot", "sensors"]
         .iter()
+        .filter(|section| **section != "sensors" || sensors)
         .flat_map(|section| control_rows(s, section))
         .filter(|p| !matches!(p.default_for(kinds), Value::Flag(_)))
         .map(|p| p.labels.len())

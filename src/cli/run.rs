@@ -9,6 +9,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 
+use skidpad::plant::SolverReport;
 use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 
@@ -49,6 +50,7 @@ struct Outcome {
     summary: Summary,
     wall: f64,
     diverged: Option<Divergence>,
+    solver: SolverReport,
 }
 
 /// Runs the scenario (and its variant), prints the summary; on divergence the CSV keeps every
@@ -215,6 +217,7 @@ fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError>
         summary,
         wall,
         diverged: outcome.err(),
+        solver: sim.solver_report(),
     })
 }
 
@@ -241,6 +244,12 @@ fn print_summary(name: &str, o: &Outcome) {
         "  max |v_x ω|            {:.3} m/s²",
         s.max_velocity_product()
     );
+    if let Some(first) = o.solver.first {
+        emit!(
+            "  friction solve         {} steps did not converge (D10), the first at t = {first:.3} s",
+            o.solver.unconverged
+        );
+    }
 }
 
 fn print_comparison(name: &str, changes: &[String], a: &Outcome, b: &Outcome) {

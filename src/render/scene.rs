@@ -256,6 +256,10 @@ fn paint_robot(
             .map(|[u, v]| to_screen(robot.to_world([x + u * length, y + v * width])))
             .collect();
         mesh.convex(&corners, palette::slip_color(wheel.slip));
+        if wheel.at_free_speed {
+            // The motor has no torque left (H1): a red rim.
+            mesh.polyline(&corners, 3.0, palette::VERMILLION, true);
+        }
         if layers.forces
             && let (Some(force), Some(capacity)) = (wheel.force, wheel.capacity)
             && capacity > 0.0

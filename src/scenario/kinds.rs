@@ -213,6 +213,7 @@ pub fn kind_names(section: &str) -> &'static [&'static str] {
             "open_loop",
         ],
         "reference" => &["ellipse", "circle", "line", "figure8", "point"],
+        "sensors" => &["ideal", "onboard"],
         _ => &[],
     }
 }

@@ -428,7 +428,7 @@ pub static PARAMS: &[Param] = &[
     row("robot.b", &["b"], "m", "(A1) half track", Number(0.15), LENGTH).robots(DD),
     row("robot.d", &["d"], "m", "(A1) distance from P0 back to the platform's centre of mass", Number(0.3), Range::closed(0.0, 100.0)).robots(DD),
     row("robot.tau_max", &["τ_max"], "N m", "(A15), (H1) torque limit per wheel: the motor's stall torque", Number(250.0), TORQUE).robots(DD),
-    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motor's torque falls to 0 there", Number(120.0), Range::positive(1e6).or_infinite()).robots(DD).needs(Need::WheelContacts),
+    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motor's torque falls to 0 there", Number(120.0), Range::positive(1e6).or_infinite()).log_slider(10.0, 1000.0).robots(DD).needs(Need::WheelContacts),
     row("robot.caster_x", &["x_c"], "m", "(H4) caster position behind P0: it carries m g l / x_c", Value::Derived("none: the seed's model, no caster position"), LENGTH).robots(DD).needs(Need::WheelContacts),
     row("robot.caster_load", &["caster load"], "", "(D2), (H4) fraction of the weight on the passive caster", Value::Derived("l / caster_x with a caster position, else 0"), Range::closed(0.0, 0.95)).robots(DD).needs(Need::WheelContacts),
     // The skid-steering robot, SPEC B.2 and D.
@@ -441,9 +441,9 @@ pub static PARAMS: &[Param] = &[
     row("robot.iw", &["I_w"], "kg m²", "(D5) spin inertia of one wheel", Number(2e-5), SPIN_INERTIA).robots(SS),
     row("robot.mu_wheel", &["μ_w1", "μ_w2", "μ_w3", "μ_w4"], "", "(B5) per-wheel friction factor (rear-left, front-left, front-right, rear-right), times terrain.mu", List(&[1.0, 0.8, 0.8, 1.0]), Range::closed(0.0, 2.0)).robots(SS).needs(Need::Friction),
     row("robot.tau_max", &["τ_max"], "N m", "(E4), (H1) torque limit per side: the motors' stall torque", Number(0.5), TORQUE).robots(SS),
-    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motors' torque falls to 0 there", Number(300.0), Range::positive(1e6).or_infinite()).robots(SS).needs(Need::WheelContacts),
+    row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motors' torque falls to 0 there", Number(300.0), Range::positive(1e6).or_infinite()).log_slider(10.0, 3000.0).robots(SS).needs(Need::WheelContacts),
     // Both robots.
-    row("robot.motor_lag", &["T_e"], "s", "(H2) electrical time constant of the torque; 0 for none", Number(0.0), Range::closed(0.0, 10.0)).robots(BOTH).needs(Need::WheelContacts),
+    row("robot.motor_lag", &["T_e"], "s", "(H2) electrical time constant of the torque; 0 for none", Number(0.0), Range::closed(0.0, 10.0)).slider(0.0, 0.2).robots(BOTH).needs(Need::WheelContacts),
     row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
@@ -453,13 +453,13 @@ pub static PARAMS: &[Param] = &[
     row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
     row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-3.1416, 3.1416).live().needs(Need::WheelContacts),
     // Wheel drive mode on the rapier plant.
-    row("sensors.encoder_cpr", &["encoder CPR"], "", "(H6) encoder counts per wheel revolution; 0 = the exact angle", Number(0.0), Range::closed(0.0, 1e7)).needs(Need::WheelContacts),
+    row("sensors.encoder_cpr", &["encoder CPR"], "", "(H6) encoder counts per wheel revolution; 0 = the exact angle", Number(0.0), Range::closed(0.0, 1e7)).slider(0.0, 8192.0).needs(Need::WheelContacts),
     row("sensors.gyro_noise", &["σ_g"], "rad/s", "(H7) gyro white noise per control sample", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
     row("sensors.gyro_bias_walk", &["σ_b"], "rad/s/√s", "(H7) gyro bias random-walk density", Number(0.0), NOISE).slider(0.0, 0.01).needs(Need::WheelContacts),
     row("sensors.pose_noise_xy", &["σ_xy"], "m", "(H8) pose-fix noise per axis", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
     row("sensors.pose_noise_theta", &["σ_θ"], "rad", "(H8) pose-fix heading noise", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),
-    row("sensors.pose_rate", &["f_loc"], "Hz", "(H8) pose-fix rate; 0 = a fix at every control sample", Number(0.0), Range::closed(0.0, 100_000.0)).needs(Need::WheelContacts),
-    row("sensors.pose_latency", &["L"], "s", "(H8), (H9) age of a pose fix when it arrives", Number(0.0), Range::closed(0.0, 10.0)).needs(Need::WheelContacts),
+    row("sensors.pose_rate", &["f_loc"], "Hz", "(H8) pose-fix rate; 0 = a fix at every control sample", Number(0.0), Range::closed(0.0, 100_000.0)).slider(0.0, 100.0).needs(Need::WheelContacts),
+    row("sensors.pose_latency", &["L"], "s", "(H8), (H9) age of a pose fix when it arrives", Number(0.0), Range::closed(0.0, 10.0)).slider(0.0, 0.2).needs(Need::WheelContacts),
     row("sensors.seed", &["noise seed"], "", "seed of the generator that draws every noise sample", Number(0.0), Range::closed(0.0, 9_007_199_254_740_992.0)).needs(Need::WheelContacts),
     row("wheels.from", &["from"], "s", "when wheels.mode takes over from torque drive", Number(0.0), TIME).needs(Need::WheelContacts),
     row("wheels.rates", &["ω_right", "ω_left"], "rad/s", "prescribed wheel spin rates (wheels.mode = prescribed)", List(&[0.0, 0.0]), Range::closed(-10_000.0, 10_000.0)).needs(Need::WheelContacts),

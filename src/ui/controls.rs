@@ -38,13 +38,13 @@ fn slider(
     (response.changed() && v.is_finite() && v != value).then_some(v)
 }
 
-/// The rows of `section` that the window offers for `s`: live, read by its kinds, and with a
-/// slider or a switch.
+/// The rows of `section` that the window offers for `s`: read by its kinds, and with a slider or
+/// a switch. Rows that need a reset are offered too: their edit waits for R.
 pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
     let kinds = Kinds::of(s);
     params::PARAMS
         .iter()
-        .filter(|p| p.section() == section && p.live && p.belongs(kinds))
+        .filter(|p| p.section() == section && p.belongs(kinds))
         .filter(|p| p.applies(kinds) == Applies::Used)
         .filter(|p| p.slider.is_some() || matches!(p.default_for(kinds), Value::Flag(_)))
         .collect()
@@ -63,6 +63,14 @@ fn table_controls(
     let kinds = Kinds::of(s);
     for p in control_rows(s, section) {
         let tip = p.tooltip(kinds);
+        // Reset rows say so where they are drawn, not only in the tooltip.
+        let reset_label;
+        let label = if p.live {
+            p.labels[0]
+        } else {
+            reset_label = format!("{} (reset)", p.labels[0]);
+            &reset_label
+        };
         // A unit that differs by element or by mode ("N m or m/s") stays in the tooltip.
         let unit = if p.unit.contains(',') || p.unit.contains(" or ") {
             ""
@@ -72,24 +80,13 @@ fn table_controls(
         match (params::lookup(values, p.key), p.slider) {
             (Some(toml::Value::Boolean(on)), _) => {
                 let mut on = *on;
-                if ui
-                    .checkbox(&mut on, p.labels[0])
-                    .on_hover_text(tip)
-                    .changed()
-                {
+                if ui.checkbox(&mut on, label).on_hover_text(tip).changed() {
                     edits.push(format!("{}={on}", p.key));
                 }
             }
             (Some(toml::Value::Float(v)), Some(range)) => {
-                if let Some(new) = slider(
-                    ui,
-                    p.labels[0],
-                    *v,
-                    range.lo..=range.hi,
-                    unit,
-                    &tip,
-                    range.log,
-                ) {
+                if let Some(new) = slider(ui, label, *v, range.lo..=range.hi, unit, &tip, range.log)
+                {
                     edits.push(format!("{}={new}", p.key));
                 }
             }
@@ -137,6 +134,8 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         compare_section(ui, state, session);
         ui.separator();
         terrain_section(ui, state, session, &values);
+        ui.separator();
+        robot_section(ui, session, &values);
         ui.separator();
         view_section(ui, state);
     });
@@ -408,6 +407,26 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, valu
     if state.paint != PaintTool::None {
         ui.add(egui::Slider::new(&mut state.paint_mu, 0.0..=2.0).text("μ of new patch"));
         ui.label(egui::RichText::new("drag in the scene to paint").small());
+    }
+}
+
+/// The drive train and the sensors (SPEC H): edits that take effect at the next reset (R).
+fn robot_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
+    let s = session.scenario.clone();
+    if control_rows(&s, "robot").is_empty() && control_rows(&s, "sensors").is_empty() {
+        return;
+    }
+    ui.heading("Drive train and sensors");
+    let mut edits = Vec::new();
+    table_controls(ui, &s, values, "robot", &mut edits);
+    if s.sensors.kind == crate::scenario::SensorKind::Onboard {
+        ui.label(egui::RichText::new("onboard sensors (SPEC H.4)").strong());
+        table_controls(ui, &s, values, "sensors", &mut edits);
+    } else {
+        ui.label("ideal sensing: the controller reads the exact pose and velocity");
+    }
+    for edit in edits {
+        session.edit(edit);
     }
 }
 

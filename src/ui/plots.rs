@@ -23,17 +23,20 @@ pub enum PlotKind {
     Gamma,
     /// Wheel slips.
     Slip,
+    /// The velocities the controller measured against the truth (H10).
+    Velocity,
 }
 
 impl PlotKind {
     /// Every plot, top to bottom.
-    pub const ALL: [PlotKind; 6] = [
+    pub const ALL: [PlotKind; 7] = [
         Self::TrackingError,
         Self::Icr,
         Self::Disturbance,
         Self::Torque,
         Self::Gamma,
         Self::Slip,
+        Self::Velocity,
     ];
 
     /// Short name for the toggle buttons.
@@ -45,6 +48,7 @@ impl PlotKind {
             Self::Torque => "torque",
             Self::Gamma => "|v ω|",
             Self::Slip => "slip",
+            Self::Velocity => "v measured",
         }
     }
 
@@ -57,6 +61,7 @@ impl PlotKind {
             Self::Torque => "torque [N m]",
             Self::Gamma => "|v_x ω| [m/s²]",
             Self::Slip => "wheel slip ζ [rad/s]",
+            Self::Velocity => "velocity: measured vs true [m/s, rad/s]",
         }
     }
 }
@@ -94,6 +99,12 @@ fn series(kind: PlotKind) -> Vec<(&'static str, Series, Color32)> {
             ("ζ_2", Column(C::Slip2), palette::BLUE),
             ("ζ_3", Column(C::Slip3), palette::GREEN),
             ("ζ_4", Column(C::Slip4), palette::VERMILLION),
+        ],
+        PlotKind::Velocity => vec![
+            ("v true [m/s]", Column(C::V), palette::ORANGE),
+            ("v measured [m/s]", Column(C::VMeas), palette::BLUE),
+            ("ω true [rad/s]", Column(C::Omega), palette::VERMILLION),
+            ("ω measured [rad/s]", Column(C::OmegaMeas), palette::GREEN),
         ],
     }
 }
