@@ -451,7 +451,7 @@ pub static PARAMS: &[Param] = &[
     row("terrain.k_rest", &["k_rest"], "s/m", "(H3b) law stiffness of a contact at rest, so that loads below breakaway do not creep; k_f switches it off", Number(1e4), Range::closed(1e-3, 1e6)).log_slider(10.0, 1e5).live().needs(Need::WheelContacts),
     row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
     row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
-    row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-3.1416, 3.1416).live().needs(Need::WheelContacts),
+    row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-std::f64::consts::PI, std::f64::consts::PI).live().needs(Need::WheelContacts),
     // Wheel drive mode on the rapier plant.
     row("sensors.encoder_cpr", &["encoder CPR"], "", "(H6) encoder counts per wheel revolution; 0 = the exact angle", Number(0.0), Range::closed(0.0, 1e7)).slider(0.0, 8192.0).needs(Need::WheelContacts),
     row("sensors.gyro_noise", &["σ_g"], "rad/s", "(H7) gyro white noise per control sample", Number(0.0), NOISE).slider(0.0, 0.05).needs(Need::WheelContacts),

@@ -134,6 +134,7 @@ impl FrictionStep<'_> {
         let mut value = self.objective(&u, &u_star);
         let mut iterations = 0;
         let mut converged = false;
+        let mut previous_step = [0.0; N];
         while iterations < MAX_ITERATIONS {
             iterations += 1;
             let (grad, hess) = self.gradient_and_hessian(&u, &u_star, &m);
@@ -152,6 +153,21 @@ impl FrictionStep<'_> {
                 }
                 t *= 0.5;
             }
+            // A step that reverses the last one is Newton zigzagging across a sharp bend of the
+            // law (a contact near rest with a stiff k): along the line the objective is convex,
+            // so shorter steps are tried while they lower it.
+            let reverses: f64 = (0..N).map(|k| step[k] * previous_step[k]).sum();
+            if reverses < 0.0 {
+                while t > 1e-12 {
+                    let shorter: [f64; N] = std::array::from_fn(|k| u[k] + 0.5 * t * step[k]);
+                    let shorter_value = self.objective(&shorter, &u_star);
+                    if shorter_value >= next_value {
+                        break;
+                    }
+                    (next, next_value, t) = (shorter, shorter_value, 0.5 * t);
+                }
+            }
+            previous_step = step;
             let moved: [f64; N] = std::array::from_fn(|k| next[k] - u[k]);
             (u, value) = (next, next_value);
             let largest = self
@@ -159,10 +175,7 @@ impl FrictionStep<'_> {
                 .iter()
                 .map(|c| self.slip_change(c, &moved).length())
                 .fold(0.0, f64::max);
-            let spin_change = (0..SPINS)
-                .map(|j| (moved[3 + j] * ROLLING_SPIN).abs())
-                .fold(0.0, f64::max);
-            if largest.max(spin_change) < SLIP_TOLERANCE {
+            if largest < SLIP_TOLERANCE {
                 converged = true;
                 break;
             }
@@ -367,5 +380,22 @@ mod tests {
         assert!((out.velocity[0] - (5.0 - 9.81e-3)).abs() < 1e-9);
         assert!((out.impulses[0].x + 9.81e-3).abs() < 1e-9);
         assert_eq!(out.velocity[3], 0.0, "a locked spin stays put");
+        assert!(out.converged);
+    }
+
+    #[test]
+    fn a_solve_that_cannot_step_says_it_did_not_converge() {
+        // A massless chassis with no contact on its rows: the Hessian is singular.
+        let step = FrictionStep {
+            mass: 0.0,
+            inertia: 0.0,
+            spin_inertia: [1e-3, 1e-3],
+            free: [true, true],
+            rolling: [0.0; SPINS],
+            dt: 1e-3,
+            contacts: &[],
+        };
+        let out = step.solve([1.0, 0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(!out.converged);
     }
 }
