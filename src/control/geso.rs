@@ -29,6 +29,9 @@ pub struct Geso {
     observer: (f64, f64),
     z_hat: DVec2,
     f_hat: DVec2,
+    /// y_m and g(y_m) of the last sample, held over the period the observer integrates next;
+    /// with the torque the controller asked for, used where no applied torque is measured.
+    last: Option<(DVec2, DVec2, DVec2)>,
 }
 
 impl Geso {
@@ -50,6 +53,7 @@ impl Geso {
             observer: (0.0, 0.0),
             z_hat: DVec2::new(initial.v, initial.omega),
             f_hat: DVec2::ZERO,
+            last: None,
         };
         geso.set_gains(gains, lambda, omega_o);
         geso
@@ -103,6 +107,12 @@ impl Geso {
 
 impl Controller for Geso {
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput {
+        // (A33) over the period that just ended, with y_m held and the torque the motors applied
+        // then (A15), (H1): the envelope's cut is not a disturbance to estimate.
+        if let Some((y_last, g_last, asked)) = self.last {
+            let applied = m.applied_torque.map_or(asked, DVec2::from);
+            self.advance_observer(y_last, self.model.input * applied + g_last, dt);
+        }
         let track = tracking_command(m, r, self.gains);
         let (z_c, z_c_dot) = (DVec2::from(track.z_c), DVec2::from(track.z_c_dot));
         let y = DVec2::new(m.v, m.omega);
@@ -110,13 +120,12 @@ impl Controller for Geso {
         // (A39): τ = B⁻¹(ż_c − g(y_m)) − K_x(ẑ − z_c) + K_d f̂
         let tau =
             self.input_inv * (z_c_dot - g) - self.kx * (self.z_hat - z_c) + self.kd * self.f_hat;
-        let applied = self.model.saturate(tau); // (A15); the observer integrates τ_applied
-        let f_hat = self.f_hat;
-        self.advance_observer(y, self.model.input * applied + g, dt);
+        let asked = self.model.saturate(tau); // (A15)
+        self.last = Some((y, g, asked));
         ControlOutput {
-            command: Command::Torque(applied.to_array()),
+            command: Command::Torque(asked.to_array()),
             velocity_command: Some(track.z_c),
-            disturbance_estimate: Some(f_hat.to_array()),
+            disturbance_estimate: Some(self.f_hat.to_array()),
             gamma_used: None,
         }
     }
@@ -160,6 +169,45 @@ mod tests {
         );
         assert!((kd.x_axis.x + 2.43333).abs() < 1e-5 && (kd.y_axis.x + 7.93250).abs() < 1e-5);
         assert!((kd.x_axis.y + 2.43333).abs() < 1e-5 && (kd.y_axis.y - 7.93250).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_observer_integrates_the_applied_torque_not_the_asked_one() {
+        // A robot held still (a wheel against a wall, or motors at their free speed cut to
+        // nothing) while the controller asks for torque to catch up with a moving reference.
+        let model = DiffDriveModel::nominal(&DiffDriveConfig::default());
+        let run = |applied: Option<[f64; 2]>| {
+            let mut geso = Geso::new(
+                model.clone(),
+                KanayamaGains::from_config(&crate::scenario::ControllerConfig::default()),
+                [20.0, 20.0],
+                100.0,
+                &Measurement::default(),
+            );
+            let r = ReferenceSample {
+                pose: [1.0, 0.0, 0.0],
+                v: 1.0,
+                omega: 0.0,
+                v_dot: 0.0,
+                omega_dot: 0.0,
+            };
+            let mut out = None;
+            for k in 0..2000 {
+                let m = Measurement {
+                    t: f64::from(k) * 1e-3,
+                    applied_torque: applied,
+                    ..Measurement::default()
+                };
+                out = Some(geso.control(&m, &r, 1e-3));
+            }
+            DVec2::from(out.unwrap().disturbance_estimate.unwrap())
+        };
+        // Nothing was applied and nothing moved: there is no disturbance.
+        let f_applied = run(Some([0.0, 0.0]));
+        assert!(f_applied.length() < 1e-6, "f̂ = {f_applied:?}");
+        // Integrating its own command, the observer calls the missing torque a disturbance.
+        let f_asked = run(None);
+        assert!(f_asked.x < -1.0, "f̂ = {f_asked:?}");
     }
 
     #[test]

@@ -33,6 +33,10 @@ pub struct Measurement {
     /// Wheel spin rates [rad/s]: diff-drive [right, left], skid-steer [left, right]; the ideal
     /// skid-steer plant has none and reports zeros.
     pub wheel_rates: [f64; 2],
+    /// The torques the motors applied over the last control period, after the torque limit and
+    /// the motor envelope (H1) [N m], as a motor-current reading gives them; `None` before the
+    /// first period and where velocities drive the plant.
+    pub applied_torque: Option<[f64; 2]>,
 }
 
 /// What a controller asks of the plant.

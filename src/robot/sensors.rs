@@ -104,6 +104,7 @@ impl Sensors {
                 v: state.v,
                 omega: state.omega,
                 wheel_rates: state.spins,
+                applied_torque: None,
             };
         }
         let wheel_rates = self.encoder_rates();
@@ -118,6 +119,7 @@ impl Sensors {
             v,
             omega,
             wheel_rates,
+            applied_torque: None,
         }
     }
 

@@ -78,6 +78,8 @@ pub struct Sim {
     acting: ControlOutput,
     /// The measurement of the last control sample (the first one, before step 0).
     measured: Measurement,
+    /// Sum of the applied torques over the steps since the last control sample [N m s / dt].
+    applied_sum: Option<[f64; 2]>,
     reference: Reference,
     clock: Clock,
     step_index: u64,
@@ -162,6 +164,7 @@ impl Sim {
             pending: VecDeque::new(),
             acting: ControlOutput::command(zero),
             measured,
+            applied_sum: None,
             reference,
             clock: Clock::new(scenario.dt),
             step_index: 0,
@@ -267,6 +270,11 @@ impl Sim {
             // The first measurement was taken when the controller was built.
             if self.step_index > 0 {
                 self.measured = self.sensors.measure(t, &state);
+                let steps = self.steps_per_sample as f64;
+                self.measured.applied_torque = self
+                    .applied_sum
+                    .take()
+                    .map(|sum| sum.map(|tau| tau / steps));
             }
             let period = dt * self.steps_per_sample as f64;
             let out = self.controller.control(&self.measured, &r, period);
@@ -284,6 +292,11 @@ impl Sim {
         }
         let command = self.acting.command;
         let truth = self.plant.truth(t, &command);
+        if let Some(tau) = truth.applied_torque {
+            let sum = self.applied_sum.get_or_insert([0.0; 2]);
+            sum[0] += tau[0];
+            sum[1] += tau[1];
+        }
         let row = make_row(t, &state, &self.measured, &r.pose, &self.acting, &truth);
         self.plant.step(t, dt, &command);
         self.sensors.advance(&self.plant.state(t + dt), dt);
