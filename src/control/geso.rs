@@ -1,11 +1,52 @@
-//! GESO-based robust velocity tracking (A31)–(A39).
+//! GESO-based robust velocity tracking (A31)–(A39), with the kinematic level and the traction rule
+//! of SPEC I: with both off it is the seed's GESO.
 
 use glam::{DMat2, DVec2};
 
-use super::kanayama::{KanayamaGains, tracking_command};
+use super::kanayama::{Compensation, KanayamaGains, compensated_command, pose_errors};
+use super::kinematic_eso::KinematicEso;
+use super::traction::{TractionGains, TractionRule};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
-use crate::scenario::Scenario;
+use crate::scenario::{ControllerConfig, Scenario};
+
+/// What SPEC I adds to the seed's GESO, from `[controller]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Levels {
+    /// The kinematic ESO (I1)–(I3) and its bandwidth ω_k [rad/s], or `None`.
+    pub kinematic: Option<f64>,
+    /// The k3·d̂2 term of (I3).
+    pub skid_compensation: bool,
+    /// The traction rule (I4)–(I7), or `None`.
+    pub traction: Option<TractionGains>,
+    /// Decay rate of f̂ and d̂ while the traction flag is up (I7) [1/s].
+    pub estimate_decay: f64,
+}
+
+impl Levels {
+    /// The seed's GESO: the dynamic level only.
+    pub const SEED: Levels = Levels {
+        kinematic: None,
+        skid_compensation: false,
+        traction: None,
+        estimate_decay: 0.0,
+    };
+
+    /// The levels a scenario's `[controller]` switches on.
+    pub fn from_config(c: &ControllerConfig) -> Self {
+        Self {
+            kinematic: c.kinematic_level.then_some(c.omega_k),
+            skid_compensation: c.skid_compensation,
+            traction: c.traction_rule.then_some(TractionGains {
+                omega_v: c.omega_v,
+                slip_detect: c.slip_detect,
+                slip_hold: c.slip_hold,
+                detect_window: c.detect_window,
+            }),
+            estimate_decay: c.estimate_decay,
+        }
+    }
+}
 
 /// Disturbance compensation gain of (A37):
 /// K_d = −[C_m (A − B K_x)⁻¹ B]⁻¹ C_m (A − B K_x)⁻¹ B_d.
@@ -32,6 +73,11 @@ pub struct Geso {
     /// y_m and g(y_m) of the last sample, held over the period the observer integrates next;
     /// with the torque the controller asked for, used where no applied torque is measured.
     last: Option<(DVec2, DVec2, DVec2)>,
+    levels: Levels,
+    /// The kinematic ESO while `levels.kinematic` is on (made at its first sample).
+    kinematic: Option<KinematicEso>,
+    /// The traction rule while `levels.traction` is on (made at its first sample).
+    traction: Option<TractionRule>,
 }
 
 impl Geso {
@@ -54,6 +100,9 @@ impl Geso {
             z_hat: DVec2::new(initial.v, initial.omega),
             f_hat: DVec2::ZERO,
             last: None,
+            levels: Levels::SEED,
+            kinematic: None,
+            traction: None,
         };
         geso.set_gains(gains, lambda, omega_o);
         geso
@@ -71,6 +120,26 @@ impl Geso {
             DMat2::IDENTITY,
         ); // (A37), which reduces to −B⁻¹ here (A38)
         self.observer = (2.0 * omega_o, omega_o * omega_o); // (A34)
+    }
+
+    /// The same controller with the levels of SPEC I that `levels` switches on.
+    pub fn with_levels(mut self, levels: Levels) -> Self {
+        self.set_levels(levels);
+        self
+    }
+
+    fn set_levels(&mut self, levels: Levels) {
+        self.levels = levels;
+        match (levels.kinematic, self.kinematic.as_mut()) {
+            (Some(omega_k), Some(eso)) => eso.retune(omega_k),
+            (None, _) => self.kinematic = None,
+            (Some(_), None) => {}
+        }
+        match (levels.traction, self.traction.as_mut()) {
+            (Some(gains), Some(rule)) => rule.retune(gains),
+            (None, _) => self.traction = None,
+            (Some(_), None) => {}
+        }
     }
 
     /// K_d as computed from the model by (A37).
@@ -91,10 +160,17 @@ impl Geso {
         self
     }
 
-    /// Advances (A33) over `dt` with RK4, holding y_m and the known input u = B τ + g(y_m).
-    fn advance_observer(&mut self, y: DVec2, u: DVec2, dt: f64) {
+    /// Advances (A33) over `dt` with RK4, holding y_m and the known input u = B τ + g(y_m);
+    /// while `decay` is given (the traction rule, I7) f̂ decays at that rate instead.
+    fn advance_observer(&mut self, y: DVec2, u: DVec2, dt: f64, decay: Option<f64>) {
         let (l1, l2) = self.observer;
-        let deriv = |z: DVec2, f: DVec2| (u + f + l1 * (y - z), l2 * (y - z));
+        let deriv = |z: DVec2, f: DVec2| {
+            let f_dot = match decay {
+                Some(rate) => -rate * f,
+                None => l2 * (y - z),
+            };
+            (u + f + l1 * (y - z), f_dot)
+        };
         let (z0, f0) = (self.z_hat, self.f_hat);
         let (k1z, k1f) = deriv(z0, f0);
         let (k2z, k2f) = deriv(z0 + 0.5 * dt * k1z, f0 + 0.5 * dt * k1f);
@@ -107,13 +183,38 @@ impl Geso {
 
 impl Controller for Geso {
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput {
+        // (I4)–(I6): is a wheel sliding? Then the estimates decay instead of integrating (I7).
+        let sliding = match (self.levels.traction, self.traction.as_mut()) {
+            (Some(_), Some(rule)) => rule.update(m, dt),
+            (Some(gains), None) => {
+                let rule = TractionRule::new(gains, self.model.r, self.model.b, m);
+                self.traction.insert(rule).sliding()
+            }
+            (None, _) => false,
+        };
+        let decay = sliding.then_some(self.levels.estimate_decay);
         // (A33) over the period that just ended, with y_m held and the torque the motors applied
         // then (A15), (H1): the envelope's cut is not a disturbance to estimate.
         if let Some((y_last, g_last, asked)) = self.last {
             let applied = m.applied_torque.map_or(asked, DVec2::from);
-            self.advance_observer(y_last, self.model.input * applied + g_last, dt);
+            self.advance_observer(y_last, self.model.input * applied + g_last, dt, decay);
         }
-        let track = tracking_command(m, r, self.gains);
+        // (I1)–(I3): the kinematic level compensates the pose errors' disturbances.
+        let (e, f) = pose_errors(m, r);
+        let compensation = match self.levels.kinematic {
+            Some(omega_k) => Compensation {
+                d_hat: self
+                    .kinematic
+                    .get_or_insert_with(|| KinematicEso::new(omega_k, e))
+                    .estimates(),
+                skid: self.levels.skid_compensation,
+            },
+            None => Compensation::default(),
+        };
+        if let Some(eso) = self.kinematic.as_mut() {
+            eso.advance(e, f, dt, decay);
+        }
+        let track = compensated_command(m, r, self.gains, compensation);
         let (z_c, z_c_dot) = (DVec2::from(track.z_c), DVec2::from(track.z_c_dot));
         let y = DVec2::new(m.v, m.omega);
         let g = self.model.coupling(y);
@@ -126,6 +227,8 @@ impl Controller for Geso {
             command: Command::Torque(asked.to_array()),
             velocity_command: Some(track.z_c),
             disturbance_estimate: Some(self.f_hat.to_array()),
+            kinematic_estimate: self.levels.kinematic.map(|_| compensation.d_hat),
+            traction_flag: self.levels.traction.map(|_| sliding),
             gamma_used: None,
         }
     }
@@ -133,6 +236,7 @@ impl Controller for Geso {
     fn retune(&mut self, s: &Scenario) {
         let c = &s.controller;
         self.set_gains(KanayamaGains::from_config(c), c.lambda, c.omega_o);
+        self.set_levels(Levels::from_config(c));
     }
 }
 
@@ -224,7 +328,7 @@ mod tests {
         );
         let u = DVec2::new(0.5, -0.25);
         for _ in 0..1000 {
-            geso.advance_observer(DVec2::ZERO, u, 1e-3);
+            geso.advance_observer(DVec2::ZERO, u, 1e-3, None);
         }
         assert!((geso.f_hat + u).length() < 1e-6, "f̂ = {:?}", geso.f_hat);
     }

@@ -24,31 +24,65 @@ pub struct TrackingCommand {
     pub z_c_dot: [f64; 2],
 }
 
+/// The pose errors E_p = (e1, e2, e3) of (A27) and the known part of their rates (A28) with μ = 0
+/// and the measured velocities: f_i of (I1).
+pub fn pose_errors(m: &Measurement, r: &ReferenceSample) -> ([f64; 3], [f64; 3]) {
+    let (s, c) = m.pose[2].sin_cos();
+    let (dx, dy) = (r.pose[0] - m.pose[0], r.pose[1] - m.pose[1]);
+    // (A27): E_p = T(φ)(q_r − q)
+    let e = [c * dx + s * dy, -s * dx + c * dy, r.pose[2] - m.pose[2]];
+    let (s3, c3) = e[2].sin_cos();
+    // (A28) with μ = 0, the known part f of (I1)
+    let f = [
+        m.omega * e[1] - m.v + r.v * c3,
+        -m.omega * e[0] + r.v * s3,
+        r.omega - m.omega,
+    ];
+    (e, f)
+}
+
+/// What the kinematic ESO of SPEC I.1 adds to the law: its estimates d̂ of (I2), and whether
+/// the skid term k3·d̂2 of (I3) is on.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Compensation {
+    /// d̂1 [m/s], d̂2 [m/s], d̂3 [rad/s].
+    pub d_hat: [f64; 3],
+    /// Add k3·d̂2 to ω_c (I3).
+    pub skid: bool,
+}
+
 /// Evaluates (A27)–(A30) with the measured velocities and μ = 0 (SPEC G.1.4).
 pub fn tracking_command(
     m: &Measurement,
     r: &ReferenceSample,
     gains: KanayamaGains,
 ) -> TrackingCommand {
+    compensated_command(m, r, gains, Compensation::default())
+}
+
+/// (A29)–(A30), or with estimates the compensated command (I3) with e' from the ESO's model
+/// e_i' = f_i + d̂_i; with d̂ = 0 the two are the same.
+pub fn compensated_command(
+    m: &Measurement,
+    r: &ReferenceSample,
+    gains: KanayamaGains,
+    compensation: Compensation,
+) -> TrackingCommand {
     let [k1, k2, k3] = gains.0;
-    let (s, c) = m.pose[2].sin_cos();
-    let (dx, dy) = (r.pose[0] - m.pose[0], r.pose[1] - m.pose[1]);
-    // (A27): E_p = T(φ)(q_r − q)
-    let e1 = c * dx + s * dy;
-    let e2 = -s * dx + c * dy;
-    let e3 = r.pose[2] - m.pose[2];
+    let (e, f) = pose_errors(m, r);
+    let d = compensation.d_hat;
+    let (e1, e2, e3) = (e[0], e[1], e[2]);
     let (s3, c3) = e3.sin_cos();
-    // (A28) with μ = 0 and the measured z = (v, ω)
-    let e1_dot = m.omega * e2 - m.v + r.v * c3;
-    let e2_dot = -m.omega * e1 + r.v * s3;
-    let e3_dot = r.omega - m.omega;
-    // (A29)
-    let v_c = r.v * c3 + k1 * e1;
-    let w_c = r.omega + r.v * (k2 * e2 + k3 * s3);
-    // (A30)
-    let v_c_dot = r.v_dot * c3 - r.v * s3 * e3_dot + k1 * e1_dot;
-    let w_c_dot =
-        r.omega_dot + r.v_dot * (k2 * e2 + k3 * s3) + r.v * (k2 * e2_dot + k3 * c3 * e3_dot);
+    let e_dot: [f64; 3] = std::array::from_fn(|i| f[i] + d[i]);
+    let skid = if compensation.skid { k3 * d[1] } else { 0.0 };
+    // (A29), (I3)
+    let v_c = r.v * c3 + k1 * e1 + d[0];
+    let w_c = r.omega + r.v * (k2 * e2 + k3 * s3) + d[2] + skid;
+    // (A30); the derivative of d̂ itself is left to the dynamic GESO (SPEC I.1)
+    let v_c_dot = r.v_dot * c3 - r.v * s3 * e_dot[2] + k1 * e_dot[0];
+    let w_c_dot = r.omega_dot
+        + r.v_dot * (k2 * e2 + k3 * s3)
+        + r.v * (k2 * e_dot[1] + k3 * c3 * e_dot[2]);
     TrackingCommand {
         z_c: [v_c, w_c],
         z_c_dot: [v_c_dot, w_c_dot],

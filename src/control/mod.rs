@@ -6,14 +6,21 @@
 mod computed_torque;
 mod geso;
 mod kanayama;
+mod kinematic_eso;
 mod open_loop;
 mod oscillator;
 mod reference;
 mod servo;
+mod traction;
 
 pub use computed_torque::ComputedTorque;
-pub use geso::{Geso, disturbance_gain};
-pub use kanayama::{Kanayama, KanayamaGains, TrackingCommand, tracking_command};
+pub use geso::{Geso, Levels, disturbance_gain};
+pub use kanayama::{
+    Compensation, Kanayama, KanayamaGains, TrackingCommand, compensated_command, pose_errors,
+    tracking_command,
+};
+pub use kinematic_eso::KinematicEso;
+pub use traction::{TractionGains, TractionRule};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
@@ -32,6 +39,10 @@ pub struct ControlOutput {
     pub velocity_command: Option<[f64; 2]>,
     /// The GESO's disturbance estimate f̂ (A33).
     pub disturbance_estimate: Option<[f64; 2]>,
+    /// The kinematic ESO's estimates d̂1, d̂2, d̂3 (I2).
+    pub kinematic_estimate: Option<[f64; 3]>,
+    /// The traction rule's flag: a wheel slides (I6).
+    pub traction_flag: Option<bool>,
     /// |v_x ω| after velocity scaling (B35) [m/s²].
     pub gamma_used: Option<f64>,
 }
@@ -43,6 +54,8 @@ impl ControlOutput {
             command,
             velocity_command: None,
             disturbance_estimate: None,
+            kinematic_estimate: None,
+            traction_flag: None,
             gamma_used: None,
         }
     }
@@ -69,7 +82,8 @@ pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
             c.lambda,
             c.omega_o,
             initial,
-        )),
+        )
+        .with_levels(Levels::from_config(c))),
         ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(
             DiffDriveModel::nominal_of(&s.robot),
             KanayamaGains::from_config(c),

@@ -574,6 +574,24 @@ pub struct ControllerConfig {
     pub lambda: [f64; 2],
     /// Observer bandwidth ω_o [rad/s] (A34).
     pub omega_o: f64,
+    /// GESO: the kinematic level (I1)–(I3).
+    pub kinematic_level: bool,
+    /// GESO: bandwidth ω_k of the kinematic ESO [rad/s] (I2).
+    pub omega_k: f64,
+    /// GESO: the k3·d̂2 term of (I3).
+    pub skid_compensation: bool,
+    /// GESO: the traction rule (I4)–(I7).
+    pub traction_rule: bool,
+    /// GESO: rim slip that raises the traction flag [m/s] (I6).
+    pub slip_detect: f64,
+    /// GESO: time the flag stays up after [s] (I6).
+    pub slip_hold: f64,
+    /// GESO: decay rate of the estimates while the flag is up [1/s] (I7).
+    pub estimate_decay: f64,
+    /// GESO: bandwidth ω_v of the ground-speed observer on the pose fixes [rad/s] (I4).
+    pub omega_v: f64,
+    /// GESO: window of the wheel rates for the rim slip [s]; 0 = one control period (I5).
+    pub detect_window: f64,
     /// Oscillator: decay rate k1 of z* (B25) [1/s].
     pub k1: f64,
     /// Oscillator: decay rate k2 of z3 (B28) [1/s].

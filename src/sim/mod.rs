@@ -364,6 +364,8 @@ fn make_row(
         disturbance_estimate: out.disturbance_estimate,
         measured_pose: m.pose,
         measured_velocity: [m.v, m.omega],
+        kinematic_estimate: out.kinematic_estimate,
+        traction_flag: out.traction_flag,
         wheel_rates: truth.wheel_rates,
         mu: truth.mu,
         slips: truth.slips,

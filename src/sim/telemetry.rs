@@ -82,6 +82,11 @@ columns! {
     ThetaMeas => "theta_meas", "rad", "the heading the controller saw", "sensors",
     VMeas => "v_meas", "m/s", "the forward velocity the controller saw (H10)", "sensors",
     OmegaMeas => "omega_meas", "rad/s", "the yaw rate the controller saw (H10)", "sensors",
+    VSlip => "v_slip", "m/s", "v_meas − v: the longitudinal slip the encoders see, d1 of (I1)", "sensors",
+    D1Hat => "d1_hat", "m/s", "the kinematic ESO's estimate of d1 (I2)", "kinematic",
+    D2Hat => "d2_hat", "m/s", "the kinematic ESO's estimate of d2 = −v_lat (I2)", "kinematic",
+    D3Hat => "d3_hat", "rad/s", "the kinematic ESO's estimate of the yaw slip d3 (I2)", "kinematic",
+    TractionFlag => "traction_flag", "", "1 while the traction rule sees a wheel slide (I6)", "traction",
     GammaUsed => "gamma_used", "m/s²", "|v_x ω| after velocity scaling (B35)", "scaling",
 }
 
@@ -141,6 +146,10 @@ pub struct Row {
     pub measured_pose: [f64; 3],
     /// The velocities [v, ω] the controller saw at its last sample [m/s, rad/s].
     pub measured_velocity: [f64; 2],
+    /// The kinematic ESO's estimates d̂1, d̂2, d̂3 (I2).
+    pub kinematic_estimate: Option<[f64; 3]>,
+    /// The traction rule's flag (I6).
+    pub traction_flag: Option<bool>,
     /// |v_x ω| after velocity scaling (B35) [m/s²].
     pub gamma_used: Option<f64>,
 }
@@ -168,6 +177,9 @@ impl Row {
         let [mu1, mu2, mu3, mu4] = self.mu;
         let [xm, ym, thm] = self.measured_pose.map(Some);
         let [vm, wm] = self.measured_velocity.map(Some);
+        let [d1, d2, d3] = self
+            .kinematic_estimate
+            .map_or([None; 3], |d| d.map(Some));
         [
             Some(self.t),
             p0,
@@ -211,6 +223,11 @@ impl Row {
             thm,
             vm,
             wm,
+            Some(self.measured_velocity[0] - self.v),
+            d1,
+            d2,
+            d3,
+            self.traction_flag.map(f64::from),
             self.gamma_used,
         ]
     }
@@ -239,7 +256,12 @@ impl Row {
             mu: [c[33], c[34], c[35], c[36]],
             measured_pose: [value(37), value(38), value(39)],
             measured_velocity: [value(40), value(41)],
-            gamma_used: c[42],
+            kinematic_estimate: match (c[43], c[44], c[45]) {
+                (Some(a), Some(b), Some(d)) => Some([a, b, d]),
+                _ => None,
+            },
+            traction_flag: c[46].map(|flag| flag != 0.0),
+            gamma_used: c[47],
         }
     }
 
@@ -261,7 +283,8 @@ mod tests {
             "t,x,y,theta,x_ref,y_ref,theta_ref,e_x,e_y,e_theta,e_pos,v,v_lat,omega,x_icr,y_icr,\
              tau_right,tau_left,saturated,v_cmd,omega_cmd,f_v,f_omega,f_v_hat,f_omega_hat,\
              slip_1,slip_2,slip_3,slip_4,wheel_rate_1,wheel_rate_2,wheel_rate_3,wheel_rate_4,\
-             mu_1,mu_2,mu_3,mu_4,x_meas,y_meas,theta_meas,v_meas,omega_meas,gamma_used"
+             mu_1,mu_2,mu_3,mu_4,x_meas,y_meas,theta_meas,v_meas,omega_meas,v_slip,\
+             d1_hat,d2_hat,d3_hat,traction_flag,gamma_used"
         );
     }
 

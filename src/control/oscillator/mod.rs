@@ -129,10 +129,9 @@ impl Controller for Oscillator {
         self.xi = DVec2::from_angle(rate * u_bar * dt).rotate(xi); // exact: keeps |ξ| (G.1.3)
         self.tau_s += rate * dt;
         ControlOutput {
-            command: Command::Velocity(command),
             velocity_command: Some(command),
-            disturbance_estimate: None,
             gamma_used: Some((command[0] * command[1]).abs()),
+            ..ControlOutput::command(Command::Velocity(command))
         }
     }
 
