@@ -30,13 +30,20 @@ fn travel(rows: &[Row]) -> f64 {
 fn no_wheel_spins_past_its_free_speed_on_ice_or_against_a_wall() {
     // The seed GESO on ice loses traction and winds up (SPEC G.3): its wheels run to the motor's
     // free speed of 120 rad/s and no further; without the envelope they spin far beyond it.
-    let limited = fastest_wheel(&run("ellipse_ice_skid", &[]));
+    let seed = [
+        "controller.kinematic_level=false",
+        "controller.traction_rule=false",
+    ];
+    let limited = fastest_wheel(&run("ellipse_ice_skid", &seed));
     assert!(limited <= 120.0 * (1.0 + 1e-9), "{limited} rad/s");
     assert!(
         limited > 100.0,
         "the GESO does drive them near it: {limited} rad/s"
     );
-    let unlimited = fastest_wheel(&run("ellipse_ice_skid", &["robot.free_speed=inf"]));
+    let unlimited = fastest_wheel(&run(
+        "ellipse_ice_skid",
+        &[seed[0], seed[1], "robot.free_speed=inf"],
+    ));
     assert!(unlimited > 1000.0, "without (H1): {unlimited} rad/s");
     // Full stall torque into a wall: the wheels spin on the ground until the motor's torque
     // meets kinetic friction, 250 (1 − w / 120) = r μ N: w = 114.3 rad/s at μ = 0.5.

@@ -1,4 +1,5 @@
-//! Every lesson: the claim its text makes, checked headless, and its golden screenshot.
+//! Every lesson: the claim its text makes, checked headless, and its golden screenshot. The
+//! lessons of the SPEC I scenarios are checked in `tests/two_level_geso.rs`.
 
 mod common;
 
@@ -36,6 +37,10 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "seed001_gamma40" => ("seed001_gamma40_10s", 10.0),
         "lesson_tracking" => ("lesson_tracking_10s", 10.0),
         "ellipse_ice_skid" => ("lesson_ellipse_ice_skid_6s", 6.0),
+        "ellipse_ice_deep" => ("lesson_ellipse_ice_deep_6s", 6.0),
+        "ellipse_model_error" => ("lesson_ellipse_model_error_10s", 10.0),
+        "ellipse_ice_noisy" => ("lesson_ellipse_ice_noisy_6s", 6.0),
+        "hillside" => ("lesson_hillside_10s", 10.0),
         "lesson_observer" => ("lesson_observer_10s", 10.0),
         "seed000_seed_gains" => ("lesson_seed_gains_5s", 5.0),
         "brake_test" => ("lesson_brake_2s", 2.0),
@@ -74,29 +79,22 @@ fn tracking_with_no_slip_stays_at_millimetres_with_rolling_wheels() {
 }
 
 #[test]
-fn on_ice_the_geso_wins() {
-    let geso = rms(&run("ellipse_ice", &[]), 5.0, 20.0, |r| r.e_pos);
-    let base = rms(
-        &run("ellipse_ice", &["controller.kind=computed_torque"]),
-        5.0,
-        20.0,
-        |r| r.e_pos,
-    );
-    assert!(
-        geso < 0.01 && base > 10.0 * geso,
-        "GESO {geso} m, baseline {base} m"
-    );
-}
-
-#[test]
 fn when_traction_runs_out_the_geso_is_lost_and_the_baseline_recovers() {
     // 26 s: the last ice crossing ends near 18 s, and the baseline needs about 4 s to recover.
-    let geso = run("ellipse_ice_skid", &["duration=26"]);
+    let geso = run(
+        "ellipse_ice_skid",
+        &[
+            "duration=26",
+            "controller.kinematic_level=false",
+            "controller.traction_rule=false",
+        ],
+    );
     let base = run(
         "ellipse_ice_skid",
         &["controller.kind=computed_torque", "duration=26"],
     );
-    assert!(geso.last().unwrap().e_pos > 1.0);
+    let lost = rms(&geso, 5.0, 26.0, |r| r.e_pos);
+    assert!(lost > 1.0, "the seed GESO is lost: RMS error {lost} m");
     assert!(base.last().unwrap().e_pos < 0.01);
     let runaway = peak(&geso, |r| r.disturbance_estimate.unwrap()[0]);
     let truth = peak(&base, |r| r.disturbance.unwrap_or([0.0; 2])[0]);

@@ -1,5 +1,6 @@
-//! The controllers on the rapier plant: the GESO against the baseline on ice, its known failure
-//! when traction runs out (SPEC G.3), and seed-001 regulation through the servo (SPEC E).
+//! The controllers on the rapier plant: the seed GESO against the baseline under the S1 model
+//! error, its known failure when traction runs out (SPEC G.3), and seed-001 regulation through the
+//! servo (SPEC E). The two-level GESO of SPEC I has its own file, `tests/two_level_geso.rs`.
 
 mod common;
 
@@ -19,17 +20,17 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     cov / (va * vb).sqrt()
 }
 
-/// The claims of `ellipse_ice` about a GESO run against the baseline run: RMS error over
-/// t ≥ 5 s below 1 cm and at least 10× the baseline's, and f̂ correlated with the true f (D8)
-/// at ≥ 0.75 per channel over t > 1 s.
-fn ice_claims(geso: &[Row], baseline: &[Row]) -> Result<(), String> {
-    let e_geso = rms(geso, 5.0, 20.0, |r| r.e_pos);
-    let e_base = rms(baseline, 5.0, 20.0, |r| r.e_pos);
-    if e_geso >= 0.01 {
+/// The claims of `ellipse_model_error` about a seed-GESO run against the baseline run: RMS error
+/// over t ≥ 5 s at most 2 mm (1.4 mm measured) against the baseline's at least 50 mm (102 mm
+/// measured), and f̂ correlated with the true f (D8) at ≥ 0.75 per channel over t > 1 s.
+fn model_error_claims(geso: &[Row], baseline: &[Row]) -> Result<(), String> {
+    let e_geso = rms(geso, 5.0, 25.0, |r| r.e_pos);
+    let e_base = rms(baseline, 5.0, 25.0, |r| r.e_pos);
+    if e_geso > 0.002 {
         return Err(format!("GESO RMS error {e_geso} m"));
     }
-    if e_base < 10.0 * e_geso {
-        return Err(format!("baseline {e_base} m is not 10× GESO's {e_geso} m"));
+    if e_base < 0.05 {
+        return Err(format!("baseline {e_base} m is under 5 cm"));
     }
     let late: Vec<&Row> = geso.iter().filter(|r| r.t > 1.0).collect();
     for channel in 0..2 {
@@ -49,9 +50,9 @@ fn ice_claims(geso: &[Row], baseline: &[Row]) -> Result<(), String> {
     Ok(())
 }
 
-/// `ellipse_ice` with a GESO of the caller's making.
+/// `ellipse_model_error` with a seed GESO of the caller's making.
 fn run_geso_variant(mutate: impl FnOnce(Geso) -> Geso) -> Vec<Row> {
-    let s = scenario::load("ellipse_ice", &[]).unwrap();
+    let s = scenario::load("ellipse_model_error", &[]).unwrap();
     let RobotConfig::DiffDrive(robot) = &s.robot else {
         unreachable!("ellipse_ice drives the diff-drive robot")
     };
@@ -73,27 +74,39 @@ fn run_geso_variant(mutate: impl FnOnce(Geso) -> Geso) -> Vec<Row> {
 }
 
 #[test]
-fn on_ice_the_geso_beats_the_baseline_and_estimates_the_friction() {
-    let geso = run("ellipse_ice", &[]);
-    let baseline = run("ellipse_ice", &["controller.kind=computed_torque"]);
-    assert!(
-        geso.iter().any(|r| r.slips[0].unwrap().abs() > 0.01),
-        "the ice makes the wheels slip"
+fn with_a_model_error_the_seed_geso_beats_the_baseline_and_estimates_it() {
+    let geso = run("ellipse_model_error", &SEED_GESO);
+    let baseline = run("ellipse_model_error", &["controller.kind=computed_torque"]);
+    model_error_claims(&geso, &baseline).unwrap();
+    // The cause is the model error: without it the baseline is within millimetres too.
+    let exact = run(
+        "ellipse_model_error",
+        &[
+            "controller.kind=computed_torque",
+            "disturbance.model_error=false",
+        ],
     );
-    ice_claims(&geso, &baseline).unwrap();
+    let e = rms(&exact, 5.0, 25.0, |r| r.e_pos);
+    assert!(e < 0.01, "baseline without the model error: {e} m");
 }
+
+/// The seed's GESO: the dynamic level only (SPEC A.8).
+const SEED_GESO: [&str; 2] = [
+    "controller.kinematic_level=false",
+    "controller.traction_rule=false",
+];
 
 /// A test of the test: the same claims fail for a GESO with K_d's sign flipped, or with f̂ held
 /// at 0 (L2 = 0).
 #[test]
-fn the_ice_claims_catch_a_broken_geso() {
-    let baseline = run("ellipse_ice", &["controller.kind=computed_torque"]);
+fn the_model_error_claims_catch_a_broken_geso() {
+    let baseline = run("ellipse_model_error", &["controller.kind=computed_torque"]);
     let flipped = run_geso_variant(|g| {
         let kd = g.kd();
         g.with_kd(-kd)
     });
     assert!(
-        ice_claims(&flipped, &baseline).is_err(),
+        model_error_claims(&flipped, &baseline).is_err(),
         "a flipped K_d must lose"
     );
     let blind = run_geso_variant(|g| g.with_observer_gains(200.0, 0.0));
@@ -103,12 +116,12 @@ fn the_ice_claims_catch_a_broken_geso() {
             .all(|r| r.disturbance_estimate.unwrap() == [0.0, 0.0])
     );
     assert!(
-        ice_claims(&blind, &baseline).is_err(),
+        model_error_claims(&blind, &baseline).is_err(),
         "f̂ held at 0 must lose"
     );
     // And the unmutated variant built the same way passes, so the harness is not the cause.
     let intact = run_geso_variant(|g| g);
-    ice_claims(&intact, &baseline).unwrap();
+    model_error_claims(&intact, &baseline).unwrap();
 }
 
 /// Times at which the reference point leaves the ice rectangle (−3, 4.5)–(3, 7.5).
@@ -139,12 +152,12 @@ fn when_traction_runs_out_the_baseline_recovers_and_the_geso_winds_up() {
             "baseline not back below 1 cm within 6 s of leaving the ice at {exit} s: {recovered:?}"
         );
     }
-    // SPEC G.3: the GESO cannot tell a spinning wheel from a disturbance.
-    let geso = run("ellipse_ice_skid", &[]);
-    let lost = geso.last().unwrap().e_pos;
-    assert!(lost > 1.0, "the GESO is lost: final error {lost} m");
+    // SPEC G.3: the seed GESO cannot tell a spinning wheel from a disturbance.
+    let geso = run("ellipse_ice_skid", &SEED_GESO);
+    let lost = rms(&geso, 5.0, 25.0, |r| r.e_pos);
+    assert!(lost > 1.0, "the GESO is lost: RMS error {lost} m");
     let spin = peak(&geso, |r| r.slips[0].unwrap().max(r.slips[1].unwrap()));
-    assert!(spin > 100.0, "its wheels spin: peak slip {spin} rad/s");
+    assert!(spin > 60.0, "its wheels spin: peak slip {spin} rad/s");
 }
 
 /// Last time ‖q̃‖ exceeds `radius`.

@@ -152,6 +152,9 @@ fn rapier_and_ideal_plants_agree_on_high_friction() {
         "disturbance.model_error=false",
         "terrain.mu=1.5",
         "terrain.k_f=1000",
+        "duration=20",
+        "controller.kinematic_level=false",
+        "controller.traction_rule=false",
         // The seed papers' set-up: exact sensing, no rolling resistance, no back-EMF.
         "sensors.kind=ideal",
         "robot.rolling_resistance=0",

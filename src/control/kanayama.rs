@@ -80,9 +80,8 @@ pub fn compensated_command(
     let w_c = r.omega + r.v * (k2 * e2 + k3 * s3) + d[2] + skid;
     // (A30); the derivative of d̂ itself is left to the dynamic GESO (SPEC I.1)
     let v_c_dot = r.v_dot * c3 - r.v * s3 * e_dot[2] + k1 * e_dot[0];
-    let w_c_dot = r.omega_dot
-        + r.v_dot * (k2 * e2 + k3 * s3)
-        + r.v * (k2 * e_dot[1] + k3 * c3 * e_dot[2]);
+    let w_c_dot =
+        r.omega_dot + r.v_dot * (k2 * e2 + k3 * s3) + r.v * (k2 * e_dot[1] + k3 * c3 * e_dot[2]);
     TrackingCommand {
         z_c: [v_c, w_c],
         z_c_dot: [v_c_dot, w_c_dot],

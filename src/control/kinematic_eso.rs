@@ -63,7 +63,11 @@ mod tests {
             e[1] += dt * -0.05;
             eso.advance(e, [0.0; 3], dt, None);
         }
-        assert!((eso.estimates()[1] + 0.05).abs() < 1e-4, "{:?}", eso.estimates());
+        assert!(
+            (eso.estimates()[1] + 0.05).abs() < 1e-4,
+            "{:?}",
+            eso.estimates()
+        );
         for _ in 0..300 {
             eso.advance(e, [0.0; 3], dt, Some(10.0));
         }

@@ -20,11 +20,11 @@ pub use kanayama::{
     tracking_command,
 };
 pub use kinematic_eso::KinematicEso;
-pub use traction::{TractionGains, TractionRule};
 pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
 pub use servo::{CascadeGains, Servoed};
+pub use traction::{TractionGains, TractionRule};
 
 use crate::robot::DiffDriveModel;
 pub use crate::robot::{Command, Measurement};
@@ -76,14 +76,16 @@ pub trait Controller {
 pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
     let law: Box<dyn Controller> = match c.kind {
-        ControllerKind::Geso => Box::new(Geso::new(
-            DiffDriveModel::nominal_of(&s.robot),
-            KanayamaGains::from_config(c),
-            c.lambda,
-            c.omega_o,
-            initial,
-        )
-        .with_levels(Levels::from_config(c))),
+        ControllerKind::Geso => Box::new(
+            Geso::new(
+                DiffDriveModel::nominal_of(&s.robot),
+                KanayamaGains::from_config(c),
+                c.lambda,
+                c.omega_o,
+                initial,
+            )
+            .with_levels(Levels::from_config(c)),
+        ),
         ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(
             DiffDriveModel::nominal_of(&s.robot),
             KanayamaGains::from_config(c),

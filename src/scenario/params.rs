@@ -496,7 +496,7 @@ pub static PARAMS: &[Param] = &[
     row("controller.omega_o", &["ω_o"], "rad/s", "(A34) observer bandwidth; ω_o·dt ≤ 1", Number(100.0), RATE).log_slider(1.0, 1000.0).controllers(&[Geso]),
     row("controller.kinematic_level", &["kinematic level (I1)"], "", "(I1)–(I3) the kinematic ESO on the pose errors", Flag(false), FLAG).controllers(&[Geso]),
     row("controller.omega_k", &["ω_k"], "rad/s", "(I2) bandwidth of the kinematic ESO", Number(10.0), RATE).log_slider(1.0, 100.0).controllers(&[Geso]),
-    row("controller.skid_compensation", &["skid term k3·d̂2 (I3)"], "", "(I3) add k3·d̂2 to ω_c: the robot crabs into a steady skid", Flag(true), FLAG).controllers(&[Geso]),
+    row("controller.skid_compensation", &["skid term k3·d2 (I3)"], "", "(I3) add k3·d̂2 to ω_c: the robot crabs into a steady skid", Flag(true), FLAG).controllers(&[Geso]),
     row("controller.traction_rule", &["traction rule (I7)"], "", "(I4)–(I7) decay the estimates while a wheel slides", Flag(false), FLAG).controllers(&[Geso]),
     row("controller.slip_detect", &["s_det"], "m/s", "(I6) rim slip that raises the traction flag", Number(0.15), Range::closed(1e-3, 10.0)).log_slider(0.01, 1.0).controllers(&[Geso]),
     row("controller.slip_hold", &["t_hold"], "s", "(I6) how long the flag stays up after the slip falls", Number(0.3), Range::closed(0.0, 10.0)).slider(0.0, 2.0).controllers(&[Geso]),

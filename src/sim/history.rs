@@ -19,6 +19,8 @@ pub enum Series {
     Column(Column),
     /// |a · b| of two columns.
     AbsProduct(Column, Column),
+    /// −a of one column (such as −v_lat, the skid d2 of (I1)).
+    Negated(Column),
 }
 
 /// Rows per block of the per-column extremes that speed up decimation.
@@ -199,11 +201,19 @@ impl History {
     /// column keeps its minimum and its maximum, in the order they occur, so that spikes survive
     /// any zoom. Empty cells are skipped.
     pub fn decimate(&self, from: f64, to: f64, columns: usize, series: Series) -> Vec<[f64; 2]> {
+        if let Series::Negated(column) = series {
+            // The extremes of −a are those of a, negated.
+            let mut points = self.decimate(from, to, columns, Series::Column(column));
+            for p in &mut points {
+                p[1] = -p[1];
+            }
+            return points;
+        }
         let mut out = Vec::new();
         let archived_until = self.first_full_time().unwrap_or(f64::INFINITY);
         if !self.archive.is_empty() && from < archived_until {
             let c = match series {
-                Series::Column(column) => column as usize,
+                Series::Column(column) | Series::Negated(column) => column as usize,
                 Series::AbsProduct(..) => COLUMNS.len(),
             };
             out = self.archive.decimate(c, from, to, columns, archived_until);
@@ -217,7 +227,7 @@ impl History {
         let range = self.window(from, to);
         let t = &self.columns[0][range.clone()];
         match series {
-            Series::Column(column) => {
+            Series::Column(column) | Series::Negated(column) => {
                 let c = column as usize;
                 self.decimate_column(&self.columns[c], &self.blocks[c], range, from, to, columns)
             }

@@ -177,9 +177,7 @@ impl Row {
         let [mu1, mu2, mu3, mu4] = self.mu;
         let [xm, ym, thm] = self.measured_pose.map(Some);
         let [vm, wm] = self.measured_velocity.map(Some);
-        let [d1, d2, d3] = self
-            .kinematic_estimate
-            .map_or([None; 3], |d| d.map(Some));
+        let [d1, d2, d3] = self.kinematic_estimate.map_or([None; 3], |d| d.map(Some));
         [
             Some(self.t),
             p0,

@@ -87,11 +87,7 @@ impl UiState {
             panels: true,
             help: false,
             layers: Layers::default(),
-            plots: vec![
-                PlotKind::TrackingError,
-                PlotKind::Disturbance,
-                PlotKind::Torque,
-            ],
+            plots: default_plots(scenario),
             window: TimeWindow::Last(10.0),
             paint: PaintTool::None,
             paint_mu: 0.15,
@@ -109,10 +105,17 @@ impl UiState {
     }
 }
 
-/// The plots that show what a scenario is about: the disturbance estimate and torques for the
-/// diff-drive robot, the ICR and |v_x ω| for the skid-steering one (and slips on rapier).
+/// The plots that show what a scenario is about: the disturbance estimate (or with the kinematic
+/// level of SPEC I its estimates) and torques for the diff-drive robot, the ICR and |v_x ω| for the skid-steering one (and slips on rapier).
 pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
     match (&s.robot, s.plant.kind) {
+        (RobotConfig::DiffDrive(_), _) if s.controller.kinematic_level => {
+            vec![
+                PlotKind::TrackingError,
+                PlotKind::Kinematic,
+                PlotKind::Torque,
+            ]
+        }
         (RobotConfig::DiffDrive(_), _) => {
             vec![
                 PlotKind::TrackingError,

@@ -25,11 +25,13 @@ pub enum PlotKind {
     Slip,
     /// The velocities the controller measured against the truth (H10).
     Velocity,
+    /// The kinematic ESO's d̂1, d̂2 against the true slip and skid, with the traction flag (I).
+    Kinematic,
 }
 
 impl PlotKind {
     /// Every plot, top to bottom.
-    pub const ALL: [PlotKind; 7] = [
+    pub const ALL: [PlotKind; 8] = [
         Self::TrackingError,
         Self::Icr,
         Self::Disturbance,
@@ -37,6 +39,7 @@ impl PlotKind {
         Self::Gamma,
         Self::Slip,
         Self::Velocity,
+        Self::Kinematic,
     ];
 
     /// Short name for the toggle buttons.
@@ -49,6 +52,7 @@ impl PlotKind {
             Self::Gamma => "|v ω|",
             Self::Slip => "slip",
             Self::Velocity => "v measured",
+            Self::Kinematic => "kinematic",
         }
     }
 
@@ -62,6 +66,7 @@ impl PlotKind {
             Self::Gamma => "|v_x ω| [m/s²]",
             Self::Slip => "wheel slip ζ [rad/s]",
             Self::Velocity => "velocity: measured vs true [m/s, rad/s]",
+            Self::Kinematic => "kinematic ESO: estimate vs truth [m/s]; shaded: traction flag",
         }
     }
 }
@@ -106,7 +111,41 @@ fn series(kind: PlotKind) -> Vec<(&'static str, Series, Color32)> {
             ("ω true [rad/s]", Column(C::Omega), palette::VERMILLION),
             ("ω measured [rad/s]", Column(C::OmegaMeas), palette::GREEN),
         ],
+        PlotKind::Kinematic => vec![
+            (
+                "d2 true (−v_lat)",
+                Series::Negated(C::VLat),
+                palette::ORANGE,
+            ),
+            ("d2 estimate", Column(C::D2Hat), palette::BLUE),
+            (
+                "d1 true (v_meas − v)",
+                Column(C::VSlip),
+                palette::VERMILLION,
+            ),
+            ("d1 estimate", Column(C::D1Hat), palette::GREEN),
+        ],
     }
+}
+
+/// The intervals [t0, t1] where the traction flag is up, from decimated flag points.
+fn flag_intervals(points: &[[f64; 2]]) -> Vec<(f64, f64)> {
+    let mut intervals = Vec::new();
+    let mut start = None;
+    for p in points {
+        match (p[1] > 0.5, start) {
+            (true, None) => start = Some(p[0]),
+            (false, Some(t0)) => {
+                intervals.push((t0, p[0]));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(t0), Some(last)) = (start, points.last()) {
+        intervals.push((t0, last[0]));
+    }
+    intervals
 }
 
 /// Horizontal reference lines and bands of a plot, from the scenario.
@@ -177,6 +216,19 @@ pub fn show(
             .show(ui, |plot| {
                 plot.set_plot_bounds_x(from..=to);
                 guides(kind, scenario, plot);
+                if kind == PlotKind::Kinematic {
+                    let flags =
+                        history.decimate(from, to, columns, Series::Column(C::TractionFlag));
+                    for (i, (t0, t1)) in flag_intervals(&flags).into_iter().enumerate() {
+                        // One legend entry for all the bands.
+                        let name = if i == 0 { "traction flag" } else { "" };
+                        plot.span(
+                            Span::new(name, t0..=t1)
+                                .axis(Axis::X)
+                                .fill(palette::VERMILLION.gamma_multiply(0.15)),
+                        );
+                    }
+                }
                 for (name, quantity, color) in series(kind) {
                     if let Some(other) = variant {
                         let mut points = other.decimate(from, to, columns, quantity);

@@ -1,0 +1,226 @@
+//! The two-level GESO with the traction rule (SPEC I) on the scenarios where the ice decides.
+//! Every claim is checked against the same run without its cause: without the ice, without the
+//! kinematic level, without the rule, without the skid term. RMS of e_pos over t ≥ 5 s unless
+//! stated; "baseline" is computed torque on the same sensors.
+
+mod common;
+
+use common::{peak, rms, run};
+use skidpad::sim::Row;
+
+/// The seed's GESO: the dynamic level only (SPEC A.8).
+const SEED: [&str; 2] = [
+    "controller.kinematic_level=false",
+    "controller.traction_rule=false",
+];
+const BASELINE: &str = "controller.kind=computed_torque";
+
+fn late_rms(rows: &[Row]) -> f64 {
+    rms(rows, 5.0, rows.last().unwrap().t, |r| r.e_pos)
+}
+
+/// The reference point is on the ice rectangle (−3, 4.5)–(3, 7.5), or left it under 2 s ago.
+fn crossing_plus_2s(rows: &[Row]) -> Vec<&Row> {
+    let on_ice = |r: &Row| r.pose[0].abs() <= 3.0 && (4.5..=7.5).contains(&r.pose[1]);
+    let mut last_on = f64::NEG_INFINITY;
+    rows.iter()
+        .filter(|r| {
+            if on_ice(r) {
+                last_on = r.t;
+            }
+            r.t - last_on <= 2.0
+        })
+        .collect()
+}
+
+fn rms_of(rows: &[&Row]) -> f64 {
+    (rows.iter().map(|r| r.e_pos * r.e_pos).sum::<f64>() / rows.len() as f64).sqrt()
+}
+
+/// Pearson correlation of two series.
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+#[test]
+fn on_ice_the_two_level_geso_tracks_to_a_fraction_of_a_millimetre() {
+    let two_level = late_rms(&run("ellipse_ice", &[]));
+    let seed = late_rms(&run("ellipse_ice", &SEED));
+    let baseline = late_rms(&run("ellipse_ice", &[BASELINE]));
+    // Measured: 0.33 mm, 1.73 mm, 5.07 mm.
+    assert!(two_level <= 6e-4, "two-level {two_level} m");
+    assert!(
+        seed >= 3.0 * two_level,
+        "seed GESO {seed} m against {two_level} m"
+    );
+    assert!(
+        baseline >= 3.0 * two_level,
+        "baseline {baseline} m against {two_level} m"
+    );
+    // The kinematic level is the cause: with the rule alone the gain is gone.
+    let rule_only = late_rms(&run("ellipse_ice", &["controller.kinematic_level=false"]));
+    assert!(seed < 3.0 * rule_only, "rule only {rule_only} m");
+}
+
+#[test]
+fn the_ice_costs_the_geso_and_hardly_the_baseline() {
+    // Over the crossing plus 2 s, removing the ice patch lowers the RMS by at least half for
+    // both GESOs; the baseline's error there is mostly the rolling resistance it does not
+    // compensate, which the ice does not change.
+    let without_ice = |extra: &[&str]| {
+        let mut with: Vec<&str> = extra.to_vec();
+        let iced = run("ellipse_ice", &with);
+        with.push("terrain.patches=[]");
+        let dry = run("ellipse_ice", &with);
+        // The same time windows in both runs: those of the iced run.
+        let window: Vec<f64> = crossing_plus_2s(&iced).iter().map(|r| r.t).collect();
+        let dry_rows: Vec<&Row> = dry.iter().filter(|r| window.contains(&r.t)).collect();
+        (rms_of(&crossing_plus_2s(&iced)), rms_of(&dry_rows))
+    };
+    for (name, extra) in [("two-level", &[][..]), ("seed", &SEED[..])] {
+        let (iced, dry) = without_ice(extra);
+        assert!(
+            dry <= 0.5 * iced,
+            "{name}: {dry} m dry against {iced} m on ice"
+        );
+    }
+    let (iced, dry) = without_ice(&[BASELINE]);
+    assert!(
+        dry > 0.5 * iced,
+        "baseline: {dry} m dry against {iced} m on ice"
+    );
+}
+
+#[test]
+fn the_kinematic_estimate_follows_the_true_skid_on_the_ice() {
+    let rows = run("ellipse_ice", &[]);
+    let window = crossing_plus_2s(&rows);
+    let d2: Vec<f64> = window
+        .iter()
+        .map(|r| r.kinematic_estimate.unwrap()[1])
+        .collect();
+    let truth: Vec<f64> = window.iter().map(|r| -r.v_lat).collect();
+    let c = correlation(&d2, &truth);
+    assert!(c >= 0.7, "d̂2 against −v_lat: correlation {c}");
+}
+
+/// The traction-loss claims of `ellipse_ice_deep` and `ellipse_ice_skid`.
+fn traction_claims(name: &str) {
+    let wound_up = run(name, &SEED);
+    let fastest = |rows: &[Row]| {
+        peak(rows, |r| {
+            r.wheel_rates[0]
+                .unwrap()
+                .abs()
+                .max(r.wheel_rates[1].unwrap().abs())
+        })
+    };
+    assert!(
+        late_rms(&wound_up) >= 0.5,
+        "{name}: seed GESO {} m",
+        late_rms(&wound_up)
+    );
+    assert!(
+        fastest(&wound_up) >= 0.9 * 120.0,
+        "{name}: wheels at {}",
+        fastest(&wound_up)
+    );
+    let ruled = run(name, &[]);
+    let baseline = late_rms(&run(name, &[BASELINE]));
+    let e = late_rms(&ruled);
+    assert!(
+        e <= 1.2 * baseline,
+        "{name}: {e} m against the baseline's {baseline} m"
+    );
+    let last = ruled.last().unwrap().e_pos;
+    assert!(last <= 5e-3, "{name}: final error {last} m");
+    assert!(
+        fastest(&ruled) <= 120.0,
+        "{name}: wheels at {}",
+        fastest(&ruled)
+    );
+    assert!(
+        ruled.iter().any(|r| r.traction_flag == Some(true)),
+        "{name}: the flag goes up"
+    );
+    // Without the rule the two-level GESO winds up as well.
+    let unruled = run(name, &["controller.traction_rule=false"]);
+    let e = late_rms(&unruled);
+    assert!(e > 1.2 * baseline, "{name} without the rule: {e} m");
+}
+
+#[test]
+fn where_traction_runs_out_the_rule_keeps_the_geso_as_good_as_the_baseline() {
+    traction_claims("ellipse_ice_deep");
+    traction_claims("ellipse_ice_skid");
+}
+
+#[test]
+fn a_model_error_is_what_the_dynamic_level_compensates() {
+    let seed = late_rms(&run("ellipse_model_error", &SEED));
+    let baseline = late_rms(&run("ellipse_model_error", &[BASELINE]));
+    let two_level = late_rms(&run("ellipse_model_error", &[]));
+    // Measured: 1.4 mm, 102 mm, 0.1 mm.
+    assert!(seed <= 2e-3, "seed GESO {seed} m");
+    assert!(baseline >= 0.05, "baseline {baseline} m");
+    assert!(two_level <= 5e-4, "two-level {two_level} m");
+}
+
+#[test]
+fn with_sensor_noise_the_observer_bandwidth_must_come_down() {
+    let fast = late_rms(&run(
+        "ellipse_ice_noisy",
+        &[SEED[0], SEED[1], "controller.omega_o=100"],
+    ));
+    let slow = late_rms(&run("ellipse_ice_noisy", &SEED));
+    // Measured: 0.71 m and 16 mm.
+    assert!(fast >= 0.3, "ω_o = 100: {fast} m");
+    assert!(slow <= 0.03, "ω_o = 30: {slow} m");
+    let two_level = late_rms(&run("ellipse_ice_noisy", &[]));
+    let baseline = late_rms(&run("ellipse_ice_noisy", &[BASELINE]));
+    assert!(
+        two_level <= 1.1 * baseline,
+        "{two_level} m against {baseline} m"
+    );
+    let other = late_rms(&run("ellipse_ice_noisy", &["sensors.seed=2"]));
+    assert!(
+        (other / two_level - 1.0).abs() <= 0.2,
+        "two noise draws: {two_level} m and {other} m"
+    );
+}
+
+/// Mean lateral error e2 of (A27) over [10, 15] s and the mean skid d2 = −v_lat there.
+fn hillside(extra: &[&str]) -> (f64, f64) {
+    let rows = run("hillside", extra);
+    let window: Vec<&Row> = rows.iter().filter(|r| r.t >= 10.0).collect();
+    let n = window.len() as f64;
+    let e2 = window
+        .iter()
+        .map(|r| {
+            let (s, c) = r.pose[2].sin_cos();
+            s * r.error[0] - c * r.error[1]
+        })
+        .sum::<f64>()
+        / n;
+    let d2 = window.iter().map(|r| -r.v_lat).sum::<f64>() / n;
+    (e2, d2)
+}
+
+#[test]
+fn on_a_hillside_the_skid_term_makes_the_robot_crab_into_the_slope() {
+    let (e2, d2) = hillside(&[]);
+    assert!(e2.abs() <= 1e-3, "with the skid term: e2 = {e2} m");
+    assert!(d2.abs() > 0.01, "the slope makes it skid: d2 = {d2} m/s");
+    let (e2, d2) = hillside(&["controller.skid_compensation=false"]);
+    // (I3) without the term: e2 = k3 d2 / (k2 v_r) with k2 = 1, k3 = 2, v_r = 2 m/s.
+    let expected = 2.0 * d2 / (1.0 * 2.0);
+    assert!(
+        (e2 / expected - 1.0).abs() <= 0.2,
+        "without it: e2 = {e2} m against {expected} m"
+    );
+}
