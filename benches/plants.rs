@@ -48,27 +48,49 @@ fn ideal_plants(c: &mut Criterion) {
 
 fn rapier_plant(c: &mut Criterion) {
     let group = "rapier_plant";
-    whole_run(c, group, "ellipse_ice", &[], "ellipse_ice_geso_20s");
+    whole_run(
+        c,
+        group,
+        "ellipse_ice",
+        &["duration=20"],
+        "ellipse_ice_geso_20s",
+    );
+    // What the two-level GESO with the traction rule (SPEC I) costs: the seed GESO on the same run.
+    whole_run(
+        c,
+        group,
+        "ellipse_ice",
+        &[
+            "duration=20",
+            "controller.kinematic_level=false",
+            "controller.traction_rule=false",
+        ],
+        "ellipse_ice_seed_geso_20s",
+    );
     // What each part of SPEC H costs: the same run without it.
     whole_run(
         c,
         group,
         "ellipse_ice",
-        &["sensors.kind=ideal"],
+        &["duration=20", "sensors.kind=ideal"],
         "ellipse_ice_geso_20s_ideal_sensing",
     );
     whole_run(
         c,
         group,
         "ellipse_ice",
-        &["terrain.k_rest=100"],
+        &["duration=20", "terrain.k_rest=100"],
         "ellipse_ice_geso_20s_no_creep_fix",
     );
     whole_run(
         c,
         group,
         "ellipse_ice",
-        &["robot.free_speed=inf", "robot.rolling_resistance=0"],
+        &[
+            "duration=20",
+            "robot.free_speed=inf",
+            "robot.rolling_resistance=0",
+        ],
         "ellipse_ice_geso_20s_no_envelope_no_rolling_resistance",
     );
     whole_run(

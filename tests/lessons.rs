@@ -133,6 +133,11 @@ fn the_seed_gains_saturate_the_wheels() {
         seed > 3.0 * recommended,
         "saturated {seed} vs {recommended}"
     );
+    // The lesson's second claim: sampled once per step with the command held, the seed gains
+    // still track at dt = 5 ms (SPEC A.7 expected them to lose track there).
+    let coarse = run("seed000_seed_gains", &["dt=0.005"]);
+    let e = coarse.last().unwrap().e_pos;
+    assert!(e < 0.02, "final error at dt = 5 ms: {e} m");
 }
 
 fn icr_inside(rows: &[skidpad::sim::Row]) -> f64 {

@@ -187,6 +187,15 @@ fn with_sensor_noise_the_observer_bandwidth_must_come_down() {
         two_level <= 1.1 * baseline,
         "{two_level} m against {baseline} m"
     );
+    // At ω_o = 100 it is the rule that saves the two-level GESO: the chattering wheels slip,
+    // the flag goes up and the estimates decay (15 mm); without the rule it is lost (1.1 m).
+    let ruled = late_rms(&run("ellipse_ice_noisy", &["controller.omega_o=100"]));
+    let unruled = late_rms(&run(
+        "ellipse_ice_noisy",
+        &["controller.omega_o=100", "controller.traction_rule=false"],
+    ));
+    assert!(ruled <= 0.03, "ω_o = 100 with the rule: {ruled} m");
+    assert!(unruled >= 0.3, "ω_o = 100 without the rule: {unruled} m");
     let other = late_rms(&run("ellipse_ice_noisy", &["sensors.seed=2"]));
     assert!(
         (other / two_level - 1.0).abs() <= 0.2,

@@ -244,6 +244,12 @@ fn print_summary(name: &str, o: &Outcome) {
         "  max |v_x ω|            {:.3} m/s²",
         s.max_velocity_product()
     );
+    if o.solver.steps > 0 {
+        emit!(
+            "  friction solve         {:.2} Newton iterations a step",
+            o.solver.iterations as f64 / o.solver.steps as f64
+        );
+    }
     if let Some(first) = o.solver.first {
         emit!(
             "  friction solve         {} steps did not converge (D10), the first at t = {first:.3} s",

@@ -20,9 +20,14 @@ pub use rapier::RapierPlant;
 use crate::robot::{Command, TrueState};
 use crate::scenario::{PlantKind, RobotConfig, Scenario, TerrainConfig};
 
-/// How often the rapier plant's friction solve (D10) missed its tolerance.
+/// How the rapier plant's friction solve (D10) fared: its work, and how often it missed its
+/// tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SolverReport {
+    /// Steps solved.
+    pub steps: u64,
+    /// Newton iterations over all steps.
+    pub iterations: u64,
     /// Steps whose Newton solve stopped before it converged.
     pub unconverged: u64,
     /// Time of the first such step [s].
@@ -30,6 +35,12 @@ pub struct SolverReport {
 }
 
 impl SolverReport {
+    /// Counts a solved step and its Newton iterations.
+    pub fn record(&mut self, iterations: usize) {
+        self.steps += 1;
+        self.iterations += iterations as u64;
+    }
+
     /// Counts a step at `t` whose solve stopped after `iterations` without converging.
     pub fn record_failure(&mut self, t: f64, iterations: usize) {
         if self.first.is_none() {

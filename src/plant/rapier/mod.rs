@@ -380,6 +380,7 @@ impl Plant for RapierPlant {
             self.spins[1],
         ];
         let solution = problem.solve(u_star, guess);
+        self.solver.record(solution.iterations);
         if !solution.converged {
             self.solver.record_failure(t, solution.iterations);
         }
