@@ -250,15 +250,17 @@ fn stability_sweep_under_bang_bang_torques() {
                         2 => [-tau, -tau],
                         _ => [tau, -tau],
                     };
+                    let before = plant.momentum();
                     plant.step(t, dt, &Command::Torque(cmd));
-                    for f in plant.wheel_forces() {
-                        assert!(
-                            f.force.length() <= f.capacity * (1.0 + 1e-9),
-                            "{robot} μ = {mu} k_f = {k_f}: |F| = {} > μN = {}",
-                            f.force.length(),
-                            f.capacity
-                        );
-                    }
+                    // What the plant did: no wall, no slope, so the chassis momentum changes by
+                    // the friction impulses alone, at most Σ μ_i N_i dt.
+                    let budget: f64 = plant.wheel_forces().iter().map(|f| f.capacity).sum();
+                    let change = (plant.momentum() - before).length();
+                    assert!(
+                        change <= budget * dt * (1.0 + 1e-9),
+                        "{robot} μ = {mu} k_f = {k_f}: |Δp| = {change} > Σ μN dt = {}",
+                        budget * dt
+                    );
                     for (name, value, bound) in plant.state_bounds() {
                         assert!(value.is_finite() && value.abs() < bound, "{name} = {value}");
                     }

@@ -184,6 +184,11 @@ impl RapierPlant {
         &self.forces
     }
 
+    /// Linear momentum of the chassis, m v_com, world frame [kg m/s].
+    pub fn momentum(&self) -> DVec2 {
+        self.layout.mass * self.world.bodies[self.body].linvel()
+    }
+
     /// Spin rates [right, left] [rad/s].
     pub fn spins(&self) -> [f64; SPINS] {
         self.spins
