@@ -117,6 +117,21 @@ fn the_observer_bandwidth_has_a_sweet_spot() {
     let (slow, good, fast) = (late("10"), late("100"), late("1000"));
     assert!(slow > 5.0 * good, "ω_o = 10: {slow} m vs 100: {good} m");
     assert!(fast > 5.0 * good, "ω_o = 1000: {fast} m vs 100: {good} m");
+    // The lesson's figures: about 3 cm at the end, a millimetre, over a centimetre (measured
+    // 30 mm, 0.65 mm RMS, 14 mm at the end).
+    let end = |w: &str| {
+        run("lesson_observer", &[&format!("controller.omega_o={w}")])
+            .last()
+            .unwrap()
+            .e_pos
+    };
+    assert!(
+        (0.02..0.04).contains(&end("10")),
+        "ω_o = 10 ends {} m off",
+        end("10")
+    );
+    assert!(good < 0.0015, "ω_o = 100: {good} m");
+    assert!(end("1000") > 0.01, "ω_o = 1000 ends {} m off", end("1000"));
 }
 
 #[test]

@@ -236,7 +236,7 @@ fn kanayama_drives_the_diff_drive_robot_through_the_servo() {
         ],
     );
     let e = rms(&rows, 10.0, 20.0, |r| r.e_pos);
-    assert!(e < 0.05, "RMS error {e} m");
+    assert!(e < 0.015, "RMS error {e} m (4.9 mm measured)");
 }
 
 /// The side torques of the skid-steer robot on this plant count towards saturation: none with
