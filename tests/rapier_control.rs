@@ -4,21 +4,11 @@
 
 mod common;
 
-use common::{peak, pose_error_norm, rms, run};
+use common::{correlation, peak, pose_error_norm, rms, run};
 use skidpad::control::{Geso, KanayamaGains};
 use skidpad::robot::DiffDriveModel;
 use skidpad::scenario::{self, RobotConfig};
 use skidpad::sim::{Row, Sim};
-
-/// Pearson correlation of two series.
-fn correlation(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
-    cov / (va * vb).sqrt()
-}
 
 /// The claims of `ellipse_model_error` about a seed-GESO run against the baseline run: RMS error
 /// over t ≥ 5 s at most 2 mm (1.4 mm measured) against the baseline's at least 50 mm (102 mm

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{peak, rms, run};
+use common::{correlation, peak, rms, run};
 use skidpad::sim::Row;
 
 /// The seed's GESO: the dynamic level only (SPEC A.8).
@@ -35,16 +35,6 @@ fn crossing_plus_2s(rows: &[Row]) -> Vec<&Row> {
 
 fn rms_of(rows: &[&Row]) -> f64 {
     (rows.iter().map(|r| r.e_pos * r.e_pos).sum::<f64>() / rows.len() as f64).sqrt()
-}
-
-/// Pearson correlation of two series.
-fn correlation(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
-    cov / (va * vb).sqrt()
 }
 
 #[test]

@@ -47,3 +47,13 @@ pub fn icr_reach_after(rows: &[Row], t: f64) -> f64 {
         .map(|[x, y]| x.hypot(y))
         .fold(0.0, f64::max)
 }
+
+/// Pearson correlation of two series.
+pub fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
