@@ -172,10 +172,14 @@ fn ssmr_on_rapier_with_gamma_8() {
     assert!(settled <= 11.0, "inside 0.1 for good only from {settled} s");
     let lateral = peak(&rows, |r| r.v_lat);
     assert!(lateral <= 0.6, "peak |v_lat| = {lateral}");
-    // What the plant reached, not what the scaling commanded: the servo overshoots Γ = 8 by
-    // about a quarter (10.0 m/s² measured).
+    // What the plant reached, not what the scaling commanded: inside the 8.83 m/s² of (B10)
+    // (8.2 measured) with the exact sensing this scenario keeps; with the encoders' rim speed the
+    // cascade overshoots it (10.0 measured), which is why it keeps exact sensing.
     let reached = peak(&rows, |r| r.v * r.omega);
-    assert!(reached <= 10.5, "reached |v_x ω| = {reached}");
+    assert!(reached <= 8.83, "reached |v_x ω| = {reached}");
+    let onboard = run("ssmr_rapier_gamma8", &["sensors.kind=onboard"]);
+    let reached = peak(&onboard, |r| r.v * r.omega);
+    assert!(reached > 8.83, "with onboard sensing the reached |v_x ω| = {reached}");
     let torque = peak(&rows, |r| {
         r.torque.unwrap()[0].abs().max(r.torque.unwrap()[1].abs())
     });
