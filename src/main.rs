@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, OpenArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs};
+use cli::{CheckArgs, CliError, KeysArgs, OpenArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
@@ -16,6 +16,9 @@ struct Cli {
     /// Without a command, the window opens on the built-in `ellipse_ice` scenario.
     #[command(subcommand)]
     command: Option<Command>,
+    /// Print no warnings, only errors.
+    #[arg(short, long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -32,10 +35,41 @@ enum Command {
     Replay(ReplayArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
     Check(CheckArgs),
-    /// List the built-in scenarios.
+    /// List the built-in scenarios with their robot, plant and controller.
     Scenarios,
     /// List the teaching scenarios with what each one shows.
     Lessons,
+    /// Print the parameter table: every scenario key with its default, range, unit and meaning.
+    Keys(KeysArgs),
+    /// Print a shell completion script: skidpad completions bash > /etc/bash_completion.d/skidpad
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+}
+
+/// Warnings and errors as `warning: …` and `error: …`, the form of skidpad's own messages.
+fn init_logging(quiet: bool) {
+    use std::io::Write as _;
+    let default = if quiet { "error" } else { "warn" };
+    let mut builder =
+        env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(default));
+    if quiet {
+        builder.filter_level(log::LevelFilter::Error);
+    }
+    builder
+        .format(|out, record| {
+            let level = match record.level() {
+                log::Level::Error => "error",
+                log::Level::Warn => "warning",
+                log::Level::Info => "info",
+                log::Level::Debug => "debug",
+                log::Level::Trace => "trace",
+            };
+            writeln!(out, "{level}: {}", record.args())
+        })
+        .init();
 }
 
 /// Vulkan loaders print "error: XDG_RUNTIME_DIR is invalid or not set" twice per process where
@@ -65,10 +99,10 @@ fn ensure_runtime_dir() {
 
 fn main() -> ExitCode {
     ensure_runtime_dir();
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
+    init_logging(cli.quiet);
     let result = match cli.command {
-        None => cli::open(&OpenArgs::default_scenario()),
+        None => cli::open(&OpenArgs::default()),
         Some(Command::Open(args)) => cli::open(&args),
         Some(Command::Run(args)) => cli::run(&args),
         Some(Command::Shot(args)) => cli::shot(&args),
@@ -81,6 +115,17 @@ fn main() -> ExitCode {
         }
         Some(Command::Lessons) => {
             cli::list_lessons();
+            Ok(())
+        }
+        Some(Command::Keys(args)) => cli::keys(&args),
+        Some(Command::Completions { shell }) => {
+            use clap::CommandFactory as _;
+            clap_complete::generate(
+                shell,
+                &mut Cli::command(),
+                "skidpad",
+                &mut std::io::stdout(),
+            );
             Ok(())
         }
     };

@@ -471,3 +471,145 @@ fn a_resumed_sweep_ends_with_the_same_table() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("another sweep"), "{}", stderr(&out));
 }
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn keys_prints_the_parameter_table_filtered_by_kind_and_as_json() {
+    let all = stdout(&skidpad(&["keys"]));
+    for key in [
+        "controller.omega_o",
+        "robot.free_speed",
+        "sensors.gyro_noise",
+        "controller.gamma",
+    ] {
+        assert!(all.contains(key), "{key} missing from `skidpad keys`");
+    }
+    // The oscillator's gains are not the GESO's, and the ideal plant has no sensors.
+    let geso = stdout(&skidpad(&[
+        "keys",
+        "--controller",
+        "geso",
+        "--plant",
+        "ideal",
+    ]));
+    assert!(geso.contains("controller.omega_o") && !geso.contains("controller.gamma"));
+    assert!(!geso.contains("sensors.gyro_noise"), "{geso}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout(&skidpad(&["keys", "--json", "--plant", "rapier"]))).unwrap();
+    let rows = json.as_array().unwrap();
+    let free = rows
+        .iter()
+        .find(|r| r["key"] == "robot.free_speed")
+        .unwrap();
+    assert_eq!(free["default"], "120");
+    assert_eq!(free["unit"], "rad/s");
+    assert_eq!(free["inf_allowed"], true);
+    assert_bad_input(
+        &["keys", "--robot", "tank"],
+        "--robot",
+        "allowed diff_drive, skid_steer",
+    );
+}
+
+#[test]
+fn run_json_is_one_object_and_metric_from_sets_the_error_window() {
+    let summary = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["run", S1, "--json"];
+        args.extend_from_slice(extra);
+        let out = skidpad(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        serde_json::from_str(stdout(&out).trim()).unwrap()
+    };
+    let whole = summary(&[]);
+    assert_eq!(whole["rows"], 20001);
+    assert_eq!(whole["metric_from_s"], 0.0);
+    // From t = 0 the max is the 9.2 m start offset; from 5 s it is the tracking error.
+    assert!(whole["max_e_pos_m"].as_f64().unwrap() > 9.0);
+    let late = summary(&["--metric-from", "5"]);
+    assert!(late["max_e_pos_m"].as_f64().unwrap() < 0.01, "{late}");
+    assert_eq!(late["final_e_pos_m"], whole["final_e_pos_m"]);
+}
+
+#[test]
+fn csv_to_standard_output_keeps_the_summary_on_standard_error() {
+    let out = skidpad(&[
+        "run",
+        S1,
+        "--csv",
+        "-",
+        "--duration",
+        "0.002",
+        "--columns",
+        "t,x",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        stdout(&out),
+        "t,x\n0,1\n0.001,1.0000088176439015\n0.002,1.0000357324930087\n"
+    );
+    assert!(stderr(&out).contains("final position error"));
+    assert_bad_input(
+        &[
+            "run",
+            S1,
+            "--csv",
+            "-",
+            "--compare",
+            "controller.kind=computed_torque",
+        ],
+        "--csv -",
+        "with --compare give a file",
+    );
+}
+
+#[test]
+fn quiet_silences_warnings_and_completions_are_printed() {
+    let unused = ["check", S1, "--set", "controller.gamma=3"];
+    assert!(stderr(&skidpad(&unused)).contains("warning: controller.gamma is set"));
+    let mut quiet = vec!["--quiet"];
+    quiet.extend_from_slice(&unused);
+    let out = skidpad(&quiet);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(stderr(&out).is_empty(), "{}", stderr(&out));
+    for shell in ["bash", "zsh", "fish"] {
+        let script = stdout(&skidpad(&["completions", shell]));
+        assert!(
+            script.contains("skidpad") && script.contains("keys"),
+            "{shell}"
+        );
+    }
+}
+
+#[test]
+fn scenarios_lists_robot_plant_and_controller() {
+    let list = stdout(&skidpad(&["scenarios"]));
+    let line = list.lines().find(|l| l.starts_with("hillside ")).unwrap();
+    assert!(line.contains("diff_drive") && line.contains("rapier") && line.contains("geso"));
+    let line = list
+        .lines()
+        .find(|l| l.starts_with("seed001_gamma8 "))
+        .unwrap();
+    assert!(line.contains("skid_steer") && line.contains("ideal") && line.contains("oscillator"));
+}
+
+#[test]
+fn duration_applies_to_sweep_and_check() {
+    let out = skidpad(&["check", S1, "--duration", "3"]);
+    assert!(stdout(&out).contains("3 s at dt"), "{}", stdout(&out));
+    let out = skidpad(&[
+        "sweep",
+        S1,
+        "--duration",
+        "0.5",
+        "--vary",
+        "controller.omega_o=50:100:2",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        stdout(&out).lines().filter(|l| !l.starts_with('#')).count(),
+        3
+    );
+}

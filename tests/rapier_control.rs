@@ -179,7 +179,10 @@ fn ssmr_on_rapier_with_gamma_8() {
     assert!(reached <= 8.83, "reached |v_x ω| = {reached}");
     let onboard = run("ssmr_rapier_gamma8", &["sensors.kind=onboard"]);
     let reached = peak(&onboard, |r| r.v * r.omega);
-    assert!(reached > 8.83, "with onboard sensing the reached |v_x ω| = {reached}");
+    assert!(
+        reached > 8.83,
+        "with onboard sensing the reached |v_x ω| = {reached}"
+    );
     let torque = peak(&rows, |r| {
         r.torque.unwrap()[0].abs().max(r.torque.unwrap()[1].abs())
     });

@@ -9,6 +9,7 @@ macro_rules! emit {
     }};
 }
 
+mod keys;
 mod output;
 mod progress;
 mod replay;
@@ -19,6 +20,7 @@ mod sweep;
 
 use clap::Args;
 
+pub use keys::{KeysArgs, keys};
 pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
@@ -52,16 +54,36 @@ pub struct ScenarioArgs {
     /// Override a scenario field by its dotted path, e.g. --set controller.k=[1,1,2]
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Simulated time [s], overriding the scenario's `duration`.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub duration: Option<f64>,
 }
 
 impl ScenarioArgs {
-    /// Loads and validates the scenario, with `extra` overrides applied after `--set`.
+    /// The scenario `name` with overrides `set` and no duration of its own.
+    pub fn named(name: String, set: Vec<String>) -> Self {
+        Self {
+            scenario: name,
+            set,
+            duration: None,
+        }
+    }
+
+    /// Loads and validates the scenario, with `--duration` and then `extra` overrides applied
+    /// after `--set`.
     pub fn load(&self, extra: &[String]) -> Result<Scenario, CliError> {
-        let overrides: Vec<String> = self.set.iter().chain(extra).cloned().collect();
+        let duration = self.duration.map(|d| format!("duration={d}"));
+        let overrides: Vec<String> = self
+            .set
+            .iter()
+            .cloned()
+            .chain(duration)
+            .chain(extra.iter().cloned())
+            .collect();
         let scenario = scenario::load(&self.scenario, &overrides)?;
         for key in scenario.unused_keys() {
-            eprintln!(
-                "warning: {key} is set but controller.kind = {} does not use it",
+            log::warn!(
+                "{key} is set but controller.kind = {} does not use it",
                 scenario.controller.kind.name()
             );
         }
@@ -70,30 +92,25 @@ impl ScenarioArgs {
 }
 
 /// Arguments of `skidpad open`.
-#[derive(Debug, Args)]
+#[derive(Debug, Default, Args)]
 pub struct OpenArgs {
-    #[command(flatten)]
-    scenario: ScenarioArgs,
+    /// A scenario file, or the name of a built-in scenario (default: ellipse_ice).
+    scenario: Option<String>,
+    /// Override a scenario field by its dotted path, e.g. --set controller.k=[1,1,2]
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
-/// The scenario the window opens on when no command is given.
+/// The scenario the window opens on when none is named.
 pub const DEFAULT_SCENARIO: &str = "ellipse_ice";
-
-impl OpenArgs {
-    /// `skidpad open ellipse_ice`.
-    pub fn default_scenario() -> Self {
-        Self {
-            scenario: ScenarioArgs {
-                scenario: DEFAULT_SCENARIO.to_string(),
-                set: Vec::new(),
-            },
-        }
-    }
-}
 
 /// `skidpad open`: the window, until it is closed.
 pub fn open(args: &OpenArgs) -> Result<(), CliError> {
-    let scenario = args.scenario.load(&[])?;
+    let name = args
+        .scenario
+        .clone()
+        .unwrap_or_else(|| DEFAULT_SCENARIO.to_string());
+    let scenario = ScenarioArgs::named(name, args.set.clone()).load(&[])?;
     skidpad::app::open(scenario)?;
     Ok(())
 }
@@ -136,12 +153,29 @@ pub fn list_lessons() {
     }
 }
 
-/// `skidpad scenarios`: the built-in scenarios with their descriptions.
+/// `skidpad scenarios`: the built-in scenarios with their robot, plant and controller, and
+/// what each shows.
 pub fn list_scenarios() {
+    emit!(
+        "{:<22} {:<11} {:<7} {:<16} description",
+        "name",
+        "robot",
+        "plant",
+        "controller"
+    );
     for (name, _) in BUILTIN {
-        let description = scenario::load(name, &[])
-            .map(|s| s.description)
-            .unwrap_or_else(|e| format!("(invalid: {e})"));
-        emit!("{name:<22} {description}");
+        match scenario::load(name, &[]) {
+            Ok(s) => emit!(
+                "{name:<22} {:<11} {:<7} {:<16} {}",
+                s.robot.kind_name(),
+                s.plant.kind.name(),
+                s.controller.kind.name(),
+                s.description
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+            Err(e) => emit!("{name:<22} (invalid: {e})"),
+        }
     }
 }

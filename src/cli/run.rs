@@ -2,7 +2,7 @@
 //! telemetry; with `--compare`, a second variant of the same scenario and a side-by-side summary.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -21,7 +21,8 @@ use super::{CliError, ScenarioArgs, output, size};
 pub struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Write the telemetry table (SPEC F) to this CSV file.
+    /// Write the telemetry table (SPEC F) to this CSV file; `-` for standard output (the summary
+    /// then goes to standard error).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
     /// Write the telemetry as MCAP (Foxglove, PlotJuggler, rerun) to this file.
@@ -36,14 +37,21 @@ pub struct RunArgs {
     /// Run even past the size limits (an hour of simulation, or a 20 GB CSV).
     #[arg(long)]
     force: bool,
-    /// Simulated time [s], overriding the scenario's `duration`.
-    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
-    duration: Option<f64>,
     /// Also run a variant with this override (repeat for several); its CSV goes to
     /// FILE.variant.csv, and the summary compares the two.
     #[arg(long, value_name = "KEY=VALUE")]
     compare: Vec<String>,
+    /// The RMS and max position errors count from this time on [s] (the start's offset from the
+    /// reference is not tracking error).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
+    metric_from: f64,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
 }
+
+/// Standard output, for `--csv -`.
+const STDOUT: &str = "-";
 
 /// One finished (or diverged) run.
 struct Outcome {
@@ -56,43 +64,66 @@ struct Outcome {
 /// Runs the scenario (and its variant), prints the summary; on divergence the CSV keeps every
 /// row up to it and the exit code is 1.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let extra: Vec<String> = args
-        .duration
-        .map(|d| format!("duration={d}"))
-        .into_iter()
-        .collect();
     let selection = Selection::parse(args.columns.as_deref(), args.every)
         .map_err(|e| CliError::BadInput(anyhow::anyhow!(e)))?;
+    let csv_to_stdout = args.csv.as_deref() == Some(Path::new(STDOUT));
+    if csv_to_stdout && !args.compare.is_empty() {
+        return Err(CliError::BadInput(anyhow::anyhow!(
+            "--csv -: standard output takes one run; with --compare give a file, whose variant \
+             goes to FILE.variant.csv"
+        )));
+    }
+    if !args.metric_from.is_finite() || args.metric_from < 0.0 {
+        return Err(CliError::BadInput(anyhow::anyhow!(
+            "--metric-from: {} s is not a time in the run: give 0 or more seconds",
+            args.metric_from
+        )));
+    }
     for (path, flag, what, ext) in [
         (&args.csv, "--csv", "CSV file", &[][..]),
         (&args.mcap, "--mcap", "MCAP file", &["mcap"][..]),
     ] {
-        if let Some(path) = path {
+        if let Some(path) = path
+            && path != Path::new(STDOUT)
+        {
             output::check(path, flag, what, ext, &[])?;
         }
     }
-    let scenario = args.scenario.load(&extra)?;
+    let scenario = args.scenario.load(&[])?;
     size::RunSize::of(&scenario, args.every).check(args.csv.is_some(), args.force)?;
     let variant = if args.compare.is_empty() {
         None
     } else {
-        let overrides: Vec<String> = extra.iter().chain(&args.compare).cloned().collect();
-        Some(args.scenario.load(&overrides)?)
+        Some(args.scenario.load(&args.compare)?)
     };
     let outputs = Outputs {
         csv: args.csv.clone(),
         mcap: args.mcap.clone(),
         selection,
+        metric_from: args.metric_from,
     };
     let base = simulate(&scenario, &outputs)?;
     let Some(variant) = variant else {
-        print_summary(&scenario.name, &base);
-        for path in outputs.csv.iter().chain(&outputs.mcap) {
-            emit!(
-                "  telemetry              {} ({} rows)",
-                path.display(),
-                base.summary.rows()
-            );
+        let mut report = if args.json {
+            vec![summary_json(&scenario.name, &base, &outputs).to_string()]
+        } else {
+            summary_lines(&scenario.name, &base)
+        };
+        if !args.json {
+            for path in outputs.csv.iter().chain(&outputs.mcap) {
+                report.push(format!(
+                    "  telemetry              {} ({} rows)",
+                    path.display(),
+                    base.summary.rows()
+                ));
+            }
+        }
+        for line in report {
+            if csv_to_stdout {
+                eprintln!("{line}");
+            } else {
+                emit!("{line}");
+            }
         }
         return base.diverged.map_or(Ok(()), |d| Err(CliError::Diverged(d)));
     };
@@ -100,6 +131,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         csv: outputs.csv.as_deref().map(variant_path),
         mcap: outputs.mcap.as_deref().map(variant_path),
         selection: outputs.selection.clone(),
+        metric_from: outputs.metric_from,
     };
     let other = simulate(&variant, &variant_outputs)?;
     print_comparison(&scenario.name, &args.compare, &base, &other);
@@ -135,16 +167,17 @@ fn variant_path(path: &Path) -> PathBuf {
     path.with_file_name(format!("{stem}.variant.{extension}"))
 }
 
-/// Where a run's telemetry goes, and what of it.
+/// Where a run's telemetry goes, what of it, and the window of its error metrics.
 struct Outputs {
     csv: Option<PathBuf>,
     mcap: Option<PathBuf>,
     selection: Selection,
+    metric_from: f64,
 }
 
 /// The open telemetry files of one run.
 struct Writers {
-    csv: Option<CsvWriter<BufWriter<File>>>,
+    csv: Option<CsvWriter<BufWriter<Box<dyn Write>>>>,
     mcap: Option<McapWriter<BufWriter<File>>>,
 }
 
@@ -155,9 +188,17 @@ impl Writers {
                 .map(BufWriter::new)
                 .with_context(|| format!("cannot write the {what} file {}", path.display()))
         };
+        let open_csv = |path: &Path| -> anyhow::Result<BufWriter<Box<dyn Write>>> {
+            if path == Path::new(STDOUT) {
+                return Ok(BufWriter::new(Box::new(std::io::stdout())));
+            }
+            let file = File::create(path)
+                .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
+            Ok(BufWriter::new(Box::new(file)))
+        };
         let csv = match &o.csv {
             Some(path) => Some(
-                CsvWriter::with_selection(open(path, "CSV")?, o.selection.clone())
+                CsvWriter::with_selection(open_csv(path)?, o.selection.clone())
                     .context("cannot write the CSV header")?,
             ),
             None => None,
@@ -196,7 +237,7 @@ impl Writers {
 fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError> {
     let mut writers = Writers::create(outputs, scenario)?;
     let mut sim = Sim::new(scenario);
-    let mut summary = Summary::for_scenario(scenario);
+    let mut summary = Summary::for_scenario(scenario).with_window_from(outputs.metric_from);
     let mut progress = Progress::new(sim.total_steps() + 1);
     let mut write_error = None;
     let started = Instant::now();
@@ -221,7 +262,8 @@ fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError>
     })
 }
 
-fn print_summary(name: &str, o: &Outcome) {
+/// The summary of one run, line by line.
+fn summary_lines(name: &str, o: &Outcome) -> Vec<String> {
     let s = &o.summary;
     let simulated = s.last_time();
     let factor = if o.wall > 0.0 {
@@ -229,33 +271,66 @@ fn print_summary(name: &str, o: &Outcome) {
     } else {
         f64::INFINITY
     };
-    emit!(
-        "{name}: {simulated:.3} s simulated in {:.3} s wall time ({factor:.0}× real time)",
-        o.wall
-    );
-    emit!("  final position error   {:.4} m", s.final_position_error());
-    emit!("  RMS position error     {:.4} m", s.rms_position_error());
-    emit!("  max position error     {:.4} m", s.max_position_error());
-    match s.saturation_percent() {
-        Some(p) => emit!("  torque saturation      {p:.2} % of steps"),
-        None => emit!("  torque saturation      n/a (velocity-driven plant)"),
-    }
-    emit!(
-        "  max |v_x ω|            {:.3} m/s²",
-        s.max_velocity_product()
-    );
+    let window = format!("(t ≥ {} s)", s.window_from());
+    let mut lines = vec![
+        format!(
+            "{name}: {simulated:.3} s simulated in {:.3} s wall time ({factor:.0}× real time)",
+            o.wall
+        ),
+        format!("  final position error   {:.4} m", s.final_position_error()),
+        format!(
+            "  RMS position error     {:.4} m {window}",
+            s.rms_position_error()
+        ),
+        format!(
+            "  max position error     {:.4} m {window}",
+            s.max_position_error()
+        ),
+        match s.saturation_percent() {
+            Some(p) => format!("  torque saturation      {p:.2} % of steps"),
+            None => "  torque saturation      n/a (velocity-driven plant)".to_string(),
+        },
+        format!(
+            "  max |v_x ω|            {:.3} m/s²",
+            s.max_velocity_product()
+        ),
+    ];
     if o.solver.steps > 0 {
-        emit!(
+        lines.push(format!(
             "  friction solve         {:.2} Newton iterations a step",
             o.solver.iterations as f64 / o.solver.steps as f64
-        );
+        ));
     }
     if let Some(first) = o.solver.first {
-        emit!(
+        lines.push(format!(
             "  friction solve         {} steps did not converge (D10), the first at t = {first:.3} s",
             o.solver.unconverged
-        );
+        ));
     }
+    lines
+}
+
+/// The summary of one run as one JSON object, in SI units.
+fn summary_json(name: &str, o: &Outcome, outputs: &Outputs) -> serde_json::Value {
+    let s = &o.summary;
+    serde_json::json!({
+        "scenario": name,
+        "simulated_s": s.last_time(),
+        "wall_s": o.wall,
+        "rows": s.rows(),
+        "metric_from_s": s.window_from(),
+        "final_e_pos_m": s.final_position_error(),
+        "rms_e_pos_m": s.rms_position_error(),
+        "max_e_pos_m": s.max_position_error(),
+        "saturation_percent": s.saturation_percent(),
+        "max_velocity_product_m_s2": s.max_velocity_product(),
+        "newton_iterations_per_step": (o.solver.steps > 0)
+            .then(|| o.solver.iterations as f64 / o.solver.steps as f64),
+        "unconverged_steps": o.solver.unconverged,
+        "diverged": o.diverged.as_ref().map(ToString::to_string),
+        "csv": outputs.csv.as_ref().map(|p| p.display().to_string()),
+        "mcap": outputs.mcap.as_ref().map(|p| p.display().to_string()),
+    })
 }
 
 fn print_comparison(name: &str, changes: &[String], a: &Outcome, b: &Outcome) {

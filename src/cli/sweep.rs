@@ -23,6 +23,9 @@ pub struct SweepArgs {
     /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Simulated time of every run [s], overriding the scenario's `duration`.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    duration: Option<f64>,
     /// A varied key: key=start:stop:count (repeat for a grid; the first varies slowest).
     #[arg(long, value_name = "KEY=START:STOP:COUNT", value_parser = Vary::parse)]
     vary: Vec<Vary>,
@@ -63,8 +66,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     }
     let name = args.scenario.clone().unwrap_or_default();
     let scenario = ScenarioArgs {
-        scenario: name.clone(),
-        set: args.set.clone(),
+        duration: args.duration,
+        ..ScenarioArgs::named(name.clone(), args.set.clone())
     }
     .load(&[])?;
     if args.vary.is_empty() {

@@ -17,7 +17,7 @@ use std::path::Path;
 pub use builtin::{BUILTIN, builtin_source};
 pub use error::{Problem, ScenarioError};
 pub use kinds::{
-    ControllerInfo, Kinds, PlantUses, ReferenceKind, RobotKind, Signal, controllers_for,
+    ControllerInfo, Kinds, PlantUses, ReferenceKind, RobotKind, Signal, controllers_for, kind_names,
 };
 pub use overrides::Override;
 pub use schema::*;

@@ -6,6 +6,9 @@ use super::Row;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     torque_driven: bool,
+    /// RMS and max errors count rows from this time on [s].
+    from: f64,
+    window_rows: u64,
     rows: u64,
     last_t: f64,
     final_e_pos: f64,
@@ -21,6 +24,8 @@ impl Summary {
     pub fn new(torque_driven: bool) -> Self {
         Self {
             torque_driven,
+            from: 0.0,
+            window_rows: 0,
             rows: 0,
             last_t: 0.0,
             final_e_pos: 0.0,
@@ -38,13 +43,28 @@ impl Summary {
         Self::new(Kinds::of(s).plant_uses().input == Signal::Torque)
     }
 
+    /// The same summary with its RMS and max errors over t ≥ `from` only, so that a start away
+    /// from the reference does not count as tracking error.
+    pub fn with_window_from(mut self, from: f64) -> Self {
+        self.from = from;
+        self
+    }
+
+    /// Start of the window of the RMS and max errors [s].
+    pub fn window_from(&self) -> f64 {
+        self.from
+    }
+
     /// Adds one row.
     pub fn add(&mut self, row: &Row) {
         self.rows += 1;
         self.last_t = row.t;
         self.final_e_pos = row.e_pos;
-        self.sum_sq_e_pos += row.e_pos * row.e_pos;
-        self.max_e_pos = self.max_e_pos.max(row.e_pos);
+        if row.t >= self.from - 1e-12 {
+            self.window_rows += 1;
+            self.sum_sq_e_pos += row.e_pos * row.e_pos;
+            self.max_e_pos = self.max_e_pos.max(row.e_pos);
+        }
         self.max_velocity_product = self.max_velocity_product.max((row.v * row.omega).abs());
         if row.torque_limited == Some(true) {
             self.saturated += 1;
@@ -66,16 +86,16 @@ impl Summary {
         self.final_e_pos
     }
 
-    /// RMS position error over all rows [m].
+    /// RMS position error over the rows of the window [m].
     pub fn rms_position_error(&self) -> f64 {
-        if self.rows == 0 {
+        if self.window_rows == 0 {
             0.0
         } else {
-            (self.sum_sq_e_pos / self.rows as f64).sqrt()
+            (self.sum_sq_e_pos / self.window_rows as f64).sqrt()
         }
     }
 
-    /// Largest position error [m].
+    /// Largest position error over the rows of the window [m].
     pub fn max_position_error(&self) -> f64 {
         self.max_e_pos
     }
