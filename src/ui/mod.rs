@@ -5,6 +5,7 @@ mod camera;
 mod controls;
 mod hud;
 mod plots;
+mod ticks;
 mod top_bar;
 
 pub use camera::SceneCamera;

@@ -2,8 +2,9 @@
 //! every axis.
 
 use egui::Color32;
-use egui_plot::{Axis, HLine, Legend, Line, Plot, PlotPoints, Span};
+use egui_plot::{Axis, AxisHints, HLine, Line, MarkerShape, Plot, PlotPoints, Points, Span};
 
+use super::ticks;
 use crate::render::palette;
 use crate::scenario::{ControllerKind, RobotConfig, Scenario};
 use crate::sim::{Column as C, History, Series};
@@ -148,8 +149,29 @@ fn flag_intervals(points: &[[f64; 2]]) -> Vec<(f64, f64)> {
     intervals
 }
 
-/// Horizontal reference lines and bands of a plot, from the scenario.
-fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
+/// The range x_ICR is drawn in [m]: wide enough around the axle band to see it, so that the
+/// spikes of an undefined ICR (ω → 0) do not flatten it; samples beyond are marked at the edge.
+fn icr_range(s: &Scenario) -> f64 {
+    match &s.robot {
+        RobotConfig::SkidSteer(r) => (4.0 * r.a.max(r.b)).max(0.15),
+        RobotConfig::DiffDrive(_) => 0.5,
+    }
+}
+
+/// The torque limit of the robot [N m].
+fn torque_limit(s: &Scenario) -> f64 {
+    match &s.robot {
+        RobotConfig::DiffDrive(r) => r.tau_max,
+        RobotConfig::SkidSteer(r) => r.tau_max,
+    }
+}
+
+/// Limits are drawn once the data come within this share of them.
+const NEAR_LIMIT: f64 = 0.5;
+
+/// Horizontal reference lines and bands of a plot, from the scenario; `extent` is the largest
+/// |value| of the data shown.
+fn guides(kind: PlotKind, s: &Scenario, extent: f64, plot: &mut egui_plot::PlotUi) {
     let limit = |name: &str, y: f64| HLine::new(name, y).color(palette::VERMILLION).width(1.5);
     match (kind, &s.robot) {
         (PlotKind::Icr, RobotConfig::SkidSteer(r)) => plot.span(
@@ -160,13 +182,13 @@ fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
         (PlotKind::Icr, RobotConfig::DiffDrive(_)) => {
             plot.hline(HLine::new("axle", 0.0).color(palette::GREEN).width(1.0));
         }
-        (PlotKind::Torque, robot) => {
-            let tau = match robot {
-                RobotConfig::DiffDrive(r) => r.tau_max,
-                RobotConfig::SkidSteer(r) => r.tau_max,
-            };
-            plot.hline(limit("+τ_max", tau));
-            plot.hline(limit("−τ_max", -tau));
+        (PlotKind::Torque, _) => {
+            // Scaled to the data: the limits only where the torques come near them.
+            let tau = torque_limit(s);
+            if extent >= NEAR_LIMIT * tau {
+                plot.hline(limit("+τ_max", tau));
+                plot.hline(limit("−τ_max", -tau));
+            }
         }
         (PlotKind::Gamma, robot) => {
             if s.controller.kind == ControllerKind::Oscillator {
@@ -185,8 +207,84 @@ fn guides(kind: PlotKind, s: &Scenario, plot: &mut egui_plot::PlotUi) {
     }
 }
 
+/// One drawn series: its points over the window, split into those in range and those clamped.
+struct Trace {
+    name: &'static str,
+    color: Color32,
+    variant: bool,
+    points: Vec<[f64; 2]>,
+    off_scale: Vec<[f64; 2]>,
+}
+
+/// The traces of a plot: base and variant series, decimated; with `clamp` each value beyond
+/// ±clamp is moved to the edge and marked.
+fn traces(
+    kind: PlotKind,
+    history: &History,
+    variant: Option<&History>,
+    window: (f64, f64, usize),
+    clamp: Option<f64>,
+) -> Vec<Trace> {
+    let (from, to, columns) = window;
+    let mut out = Vec::new();
+    for (name, quantity, color) in series(kind) {
+        for (source, is_variant) in [(variant, true), (Some(history), false)] {
+            let Some(source) = source else { continue };
+            let mut points = source.decimate(from, to, columns, quantity);
+            points.retain(|p| p[1].is_finite());
+            let mut off_scale = Vec::new();
+            if let Some(limit) = clamp {
+                for p in &mut points {
+                    if p[1].abs() > limit {
+                        p[1] = p[1].signum() * limit;
+                        off_scale.push(*p);
+                    }
+                }
+            }
+            out.push(Trace {
+                name,
+                color,
+                variant: is_variant,
+                points,
+                off_scale,
+            });
+        }
+    }
+    out
+}
+
+/// The legend above a plot, where it covers no data: one coloured entry per series (a series
+/// without data is greyed), and how a variant is drawn.
+fn legend_row(ui: &mut egui::Ui, traces: &[Trace], compare: bool) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 10.0;
+        for t in traces.iter().filter(|t| !t.variant) {
+            let color = if t.points.is_empty() {
+                ui.visuals().weak_text_color()
+            } else {
+                t.color
+            };
+            ui.label(
+                egui::RichText::new(format!("— {}", t.name))
+                    .color(color)
+                    .small(),
+            );
+        }
+        if compare {
+            ui.label(egui::RichText::new("solid: base, dashed: variant").small());
+        }
+        if traces.iter().any(|t| !t.off_scale.is_empty()) {
+            ui.label(egui::RichText::new("triangles at the edge: off scale").small());
+        }
+    });
+}
+
+/// Width reserved for the value labels, so that every plot of a stack starts at the same left
+/// edge [px].
+const VALUE_AXIS_WIDTH: f32 = 52.0;
+
 /// Draws the enabled plots over [from, to] seconds, sharing one linked time axis and cursor.
-/// A variant's series are drawn dashed in the same colours (the table above names it).
+/// A variant's series are drawn dashed in the same colours (the legend above each plot says so).
 pub fn show(
     ui: &mut egui::Ui,
     kinds: &[PlotKind],
@@ -198,16 +296,36 @@ pub fn show(
 ) {
     let link = egui::Id::unique("skidpad time axis");
     let count = kinds.len().max(1) as f32;
-    let height = ((ui.available_height() - 28.0 * count) / count).max(90.0);
+    let height = ((ui.available_height() - 46.0 * count) / count).max(90.0);
     let columns = (ui.available_width() * ui.pixels_per_point()).max(50.0) as usize;
     for &kind in kinds {
+        let clamp = (kind == PlotKind::Icr).then(|| icr_range(scenario));
+        let traces = traces(kind, history, variant, (from, to, columns), clamp);
+        let extent = traces
+            .iter()
+            .flat_map(|t| t.points.iter().map(|p| p[1].abs()))
+            .fold(0.0, f64::max);
         ui.label(egui::RichText::new(kind.title()).strong());
+        legend_row(ui, &traces, variant.is_some());
+        let x_labels = ticks::X.hide_below;
+        let y_labels = ticks::Y.hide_below;
         Plot::new(kind.title())
             .height(height)
-            .legend(Legend::default())
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
-            .x_axis_label("t [s]")
+            .custom_x_axes(vec![
+                AxisHints::new_x()
+                    .label("t [s]")
+                    .label_spacing(x_labels..=x_labels + 8.0),
+            ])
+            .custom_y_axes(vec![
+                AxisHints::new_y().label_spacing(y_labels..=y_labels + 4.0),
+            ])
+            .y_axis_min_width(VALUE_AXIS_WIDTH)
+            .x_grid_spacer(ticks::spacer(ticks::X))
+            .y_grid_spacer(ticks::spacer(ticks::Y))
+            .x_axis_formatter(|mark, _| ticks::label(mark))
+            .y_axis_formatter(|mark, _| ticks::label(mark))
             .allow_drag(false)
             .allow_zoom(false)
             .allow_scroll(false)
@@ -215,42 +333,51 @@ pub fn show(
             .include_x(to)
             .show(ui, |plot| {
                 plot.set_plot_bounds_x(from..=to);
-                guides(kind, scenario, plot);
+                if let Some(limit) = clamp {
+                    plot.set_plot_bounds_y(-limit * 1.05..=limit * 1.05);
+                }
+                guides(kind, scenario, extent, plot);
                 if kind == PlotKind::Kinematic {
                     let flags =
                         history.decimate(from, to, columns, Series::Column(C::TractionFlag));
-                    for (i, (t0, t1)) in flag_intervals(&flags).into_iter().enumerate() {
-                        // One legend entry for all the bands.
-                        let name = if i == 0 { "traction flag" } else { "" };
+                    for (t0, t1) in flag_intervals(&flags) {
                         plot.span(
-                            Span::new(name, t0..=t1)
+                            Span::new("traction flag", t0..=t1)
                                 .axis(Axis::X)
                                 .fill(palette::VERMILLION.gamma_multiply(0.15)),
                         );
                     }
                 }
-                for (name, quantity, color) in series(kind) {
-                    if let Some(other) = variant {
-                        let mut points = other.decimate(from, to, columns, quantity);
-                        points.retain(|p| p[1].is_finite());
-                        if !points.is_empty() {
-                            plot.line(
-                                Line::new(format!("{name} variant"), PlotPoints::from(points))
-                                    .color(color)
-                                    .width(2.0)
-                                    .style(egui_plot::LineStyle::dashed_dense()),
+                for t in traces {
+                    let label = if t.variant {
+                        format!("{} variant", t.name)
+                    } else {
+                        t.name.to_string()
+                    };
+                    if !t.off_scale.is_empty() {
+                        let (up, down): (Vec<[f64; 2]>, Vec<[f64; 2]>) =
+                            t.off_scale.iter().partition(|p| p[1] > 0.0);
+                        for (points, shape) in [(up, MarkerShape::Up), (down, MarkerShape::Down)] {
+                            plot.points(
+                                Points::new(format!("{label} off scale"), points)
+                                    .shape(shape)
+                                    .filled(true)
+                                    .radius(3.0)
+                                    .color(t.color),
                             );
                         }
                     }
-                    let mut points = history.decimate(from, to, columns, quantity);
-                    points.retain(|p| p[1].is_finite());
-                    if !points.is_empty() {
-                        plot.line(
-                            Line::new(name, PlotPoints::from(points))
-                                .color(color)
-                                .width(2.0),
-                        );
+                    if t.points.is_empty() {
+                        continue;
                     }
+                    let line = Line::new(label, PlotPoints::from(t.points))
+                        .color(t.color)
+                        .width(2.0);
+                    plot.line(if t.variant {
+                        line.style(egui_plot::LineStyle::dashed_dense())
+                    } else {
+                        line
+                    });
                 }
             });
     }
