@@ -613,3 +613,42 @@ fn duration_applies_to_sweep_and_check() {
         3
     );
 }
+
+#[test]
+fn shot_takes_the_plots_and_layers_to_show_and_names_the_allowed_ones() {
+    let out = temp_path("view.png");
+    let ok = skidpad(&[
+        "shot",
+        S1,
+        "--at",
+        "1",
+        "--duration",
+        "1",
+        "--plots",
+        "error,torque",
+        "--layers",
+        "",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+    assert_bad_input(
+        &[
+            "shot",
+            S1,
+            "--at",
+            "1",
+            "--plots",
+            "eror",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "view.plots[0]",
+        "allowed error, x_icr, disturbance",
+    );
+    assert_bad_input(
+        &["check", S1, "--set", "view.layers=[\"trails\"]"],
+        "view.layers[0]",
+        "allowed trail, icr, forces",
+    );
+}

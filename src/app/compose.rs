@@ -73,11 +73,45 @@ impl Composer {
         }
     }
 
-    /// Replaces the scene mesh with the scene alone filling `viewport`, fitted to the scenario
-    /// (for scene-only shots).
-    pub fn scene_only(&mut self, session: &mut Session, viewport: &Viewport) {
-        self.ui.camera.fit(session, viewport);
-        self.paint_scene(session, viewport);
+    /// A scene-only frame for `input`: the scene fills it, fitted to the scenario, with its scale
+    /// bar and legends and no panels (for scene-only shots).
+    pub fn build_scene_only(
+        &mut self,
+        input: egui::RawInput,
+        session: &mut Session,
+    ) -> Composition {
+        let full = input.screen_rect.map_or(
+            Viewport {
+                x: 0.0,
+                y: 0.0,
+                width: 1.0,
+                height: 1.0,
+            },
+            |r| Viewport {
+                x: 0.0,
+                y: 0.0,
+                width: f64::from(r.width()),
+                height: f64::from(r.height()),
+            },
+        );
+        // Fit first, so that the legends' scale bar measures the camera that paints.
+        self.ui.camera.fit(session, &full);
+        let ui_state = &self.ui;
+        let mut viewport = full;
+        let output = self.ctx.run_ui(input, |ui| {
+            viewport = ui::draw_scene_only(ui, ui_state);
+        });
+        self.paint_scene(session, &viewport);
+        let pixels_per_point = output.pixels_per_point;
+        Composition {
+            egui: OverlayPaint {
+                primitives: self.ctx.tessellate(output.shapes, pixels_per_point),
+                textures: output.textures_delta,
+                pixels_per_point,
+            },
+            platform: output.platform_output,
+            viewport,
+        }
     }
 
     fn paint_scene(&mut self, session: &Session, viewport: &Viewport) {
@@ -110,7 +144,10 @@ impl Composer {
             match scenario::load(&name, &[]) {
                 Ok(s) => {
                     self.ui.save_path = format!("{}_edited.toml", s.name);
-                    self.ui.plots = ui::default_plots(&s);
+                    // The new scenario's view: its plots and layers.
+                    let fresh = UiState::new(&s);
+                    self.ui.plots = fresh.plots;
+                    self.ui.layers = fresh.layers;
                     session.load(s);
                     self.ui.fit_request = true;
                     self.ui.message = None;

@@ -14,9 +14,7 @@
 //! ```
 
 use super::Composer;
-use crate::render::{
-    Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, OverlayPaint, Renderer, Viewport,
-};
+use crate::render::{Gpu, GpuError, OFFSCREEN_FORMAT, OffscreenTarget, OverlayPaint, Renderer};
 use crate::sim::Session;
 
 /// Passes run before the one that is read back, so that panels and plots settle their layout.
@@ -112,19 +110,7 @@ impl Shooter {
             let frame = if ui {
                 builder.build(input(), session)
             } else {
-                let view = Viewport {
-                    x: 0.0,
-                    y: 0.0,
-                    width: f64::from(size[0]),
-                    height: f64::from(size[1]),
-                };
-                let mut frame = builder.build(input(), session);
-                builder.scene_only(session, &view);
-                frame.egui = OverlayPaint {
-                    primitives: Vec::new(),
-                    ..frame.egui
-                };
-                frame
+                builder.build_scene_only(input(), session)
             };
             if pass < WARM_UP_PASSES {
                 target.draw(&self.gpu, &mut self.renderer, &builder.mesh, frame.egui);

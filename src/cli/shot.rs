@@ -25,9 +25,27 @@ pub struct ShotArgs {
     /// Image size in pixels, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: [u32; 2],
-    /// Only the scene, without the panels and plots.
+    /// Only the scene, with its scale bar and legends, without the panels and plots.
     #[arg(long)]
     no_ui: bool,
+    /// The plots to show, comma-separated (error, x_icr, disturbance, torque, gamma, slip,
+    /// velocity, kinematic), instead of the scenario's view.
+    #[arg(long, value_name = "A,B,...")]
+    plots: Option<String>,
+    /// The scene layers to turn on, comma-separated (trail, icr, forces); the others are off.
+    #[arg(long, value_name = "A,B,...")]
+    layers: Option<String>,
+}
+
+/// `--plots a,b` as the override `view.plots=["a", "b"]` (an empty list for "").
+fn view_override(key: &str, list: &str) -> String {
+    let names: Vec<String> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+        .map(|n| format!("{n:?}"))
+        .collect();
+    format!("view.{key}=[{}]", names.join(", "))
 }
 
 /// Parses "1280x720" into [1280, 720], each side 16 to 8192 pixels.
@@ -49,7 +67,11 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
     output::check(&args.out, "--out", "PNG file", &["png"], &[])?;
     let started = Instant::now();
-    let scenario = args.scenario.load(&[])?;
+    let view: Vec<String> = [("plots", &args.plots), ("layers", &args.layers)]
+        .into_iter()
+        .filter_map(|(key, list)| list.as_deref().map(|l| view_override(key, l)))
+        .collect();
+    let scenario = args.scenario.load(&view)?;
     if !(0.0..=scenario.duration).contains(&args.at) {
         return Err(anyhow!(
             "--at {} s is outside the run: allowed 0 to duration = {} s",

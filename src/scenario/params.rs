@@ -720,39 +720,6 @@ pub fn check_explicit(source: &toml::Table, kinds: Kinds) -> (Vec<super::Problem
     (errors, unused)
 }
 
-/// The table as text: one line per key, for `skidpad keys` and `docs/`.
-pub fn describe(kinds: Option<Kinds>) -> String {
-    let mut out = String::new();
-    for p in PARAMS {
-        let (default, applies) = match kinds {
-            Some(k) if !p.belongs(k) => continue,
-            Some(k) => (p.default_for(k).describe(), p.applies(k)),
-            None => (default_text(p), Applies::Used),
-        };
-        if matches!(applies, Applies::Ignored(_)) {
-            continue;
-        }
-        let _ = writeln!(
-            out,
-            "{:<28} {:>16}  {:<22} {:<10} {:<5}  {}",
-            p.key,
-            default,
-            p.range.describe(""),
-            p.unit,
-            if p.live { "live" } else { "reset" },
-            p.meaning
-        );
-    }
-    out
-}
-
-fn default_text(p: &Param) -> String {
-    match p.default {
-        Default::Fixed(v) => v.describe(),
-        Default::Per(_) => "(per plant)".to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

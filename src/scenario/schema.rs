@@ -46,6 +46,9 @@ pub struct Scenario {
     pub wheels: WheelsConfig,
     /// What the controller measures: exact truth, or the robot's own sensors (SPEC H.4).
     pub sensors: SensorsConfig,
+    /// What the window and `shot` show: plots and scene layers.
+    #[serde(default, skip_serializing_if = "ViewConfig::is_default")]
+    pub view: ViewConfig,
     /// Walls and obstacles that collide with the chassis (rapier plant).
     #[serde(default)]
     pub obstacles: Vec<ObstacleConfig>,
@@ -499,6 +502,40 @@ pub enum OpenLoopSignal {
     Torque,
     /// [v, ω] [m/s, rad/s].
     Velocity,
+}
+
+/// The plots a view may name, top to bottom as the window stacks them.
+pub const VIEW_PLOTS: [&str; 8] = [
+    "error",
+    "x_icr",
+    "disturbance",
+    "torque",
+    "gamma",
+    "slip",
+    "velocity",
+    "kinematic",
+];
+/// The scene layers a view may name.
+pub const VIEW_LAYERS: [&str; 3] = ["trail", "icr", "forces"];
+
+/// What a scenario shows when it opens: unset, the window picks plots that suit the robot and
+/// controller, and the trail and ICR layers.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewConfig {
+    /// Plots, by name (see [`VIEW_PLOTS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plots: Option<Vec<String>>,
+    /// Scene layers that are on, by name (see [`VIEW_LAYERS`]); the others are off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers: Option<Vec<String>>,
+}
+
+impl ViewConfig {
+    /// True if it names nothing.
+    pub fn is_default(&self) -> bool {
+        self.plots.is_none() && self.layers.is_none()
+    }
 }
 
 /// What the measurement a controller reads is built from (SPEC H.4).

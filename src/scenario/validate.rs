@@ -8,7 +8,7 @@ use super::kinds::{Kinds, Signal};
 use super::params::{COORD, MU, Range as Allowed};
 use super::schema::{
     ControllerConfig, ObstacleConfig, OpenLoopSignal, PatchConfig, RobotConfig, Scenario,
-    SensorKind, TerrainConfig, WheelMode,
+    SensorKind, TerrainConfig, VIEW_LAYERS, VIEW_PLOTS, WheelMode,
 };
 
 /// Collects problems while walking a scenario.
@@ -54,6 +54,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
     check_obstacles(&mut c, &s.obstacles);
     check_controller(&mut c, &s.controller, s.dt);
     check_timing(&mut c, s);
+    check_view(&mut c, s);
     check_robot(&mut c, s);
     check_fit(&mut c, s);
     c.problems
@@ -254,6 +255,24 @@ fn check_timing(c: &mut Checker, s: &Scenario) {
     ] {
         if value.is_finite() && value.fract() != 0.0 {
             c.fail(key, format!("{value} is not a whole number"));
+        }
+    }
+}
+
+/// Every plot and layer a view names exists.
+fn check_view(c: &mut Checker, s: &Scenario) {
+    let lists = [
+        ("view.plots", &s.view.plots, &VIEW_PLOTS[..]),
+        ("view.layers", &s.view.layers, &VIEW_LAYERS[..]),
+    ];
+    for (key, names, allowed) in lists {
+        for (i, name) in names.iter().flatten().enumerate() {
+            if !allowed.contains(&name.as_str()) {
+                c.fail(
+                    &format!("{key}[{i}]"),
+                    format!("unknown name {name:?}: allowed {}", allowed.join(", ")),
+                );
+            }
         }
     }
 }

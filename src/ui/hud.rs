@@ -8,6 +8,13 @@ use crate::sim::Session;
 
 /// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
 pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
+    legends(ui, rect, camera);
+    state_box(ui, rect, session);
+}
+
+/// The metre scale bar and the μ and slip legends inside `rect`: what even a scene-only frame
+/// keeps, so that it can be read.
+pub fn legends(ui: &Ui, rect: Rect, camera: &Camera) {
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point() as f64;
     let font = FontId::proportional(13.0);
@@ -73,7 +80,11 @@ pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
         font.clone(),
         palette::INK,
     );
-    // HUD: the robot's state, bottom right.
+}
+
+/// The robot's state, bottom right of `rect`.
+fn state_box(ui: &Ui, rect: Rect, session: &Session) {
+    let painter = ui.painter_at(rect);
     if let Some(row) = session.history().last() {
         let mut lines = vec![
             format!("v   {:+7.3} m/s", row.v),
@@ -82,17 +93,14 @@ pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
             format!("e_pos {:6.3} m", row.e_pos),
         ];
         let view = session.view();
-        let terrain = crate::plant::terrain::Terrain::new(&session.scenario.terrain);
-        let friction = crate::scenario::Kinds::of(&session.scenario)
-            .plant_uses()
-            .friction;
         for (i, w) in view.robot.wheels.iter().enumerate() {
-            let p = view.robot.to_world(w.position);
-            let mu = if friction {
-                format!("μ {:.2}  ", terrain.mu_at(p, row.t))
-            } else {
-                String::new()
-            };
+            // μ under the wheel (D2), from the telemetry: only plants with friction report it.
+            let mu = row
+                .mu
+                .get(i)
+                .copied()
+                .flatten()
+                .map_or(String::new(), |mu| format!("μ {mu:.2}  "));
             lines.push(format!("wheel {}: {mu}ζ {:+.2} rad/s", i + 1, w.slip));
         }
         let text = lines.join("\n");

@@ -87,8 +87,27 @@ impl UiState {
         Self {
             panels: true,
             help: false,
-            layers: Layers::default(),
-            plots: default_plots(scenario),
+            layers: scenario
+                .view
+                .layers
+                .as_ref()
+                .map_or_else(Layers::default, |names| {
+                    let on = |layer: &str| names.iter().any(|n| n == layer);
+                    Layers {
+                        trail: on("trail"),
+                        icr: on("icr"),
+                        forces: on("forces"),
+                    }
+                }),
+            plots: scenario.view.plots.as_ref().map_or_else(
+                || default_plots(scenario),
+                |names| {
+                    names
+                        .iter()
+                        .filter_map(|n| PlotKind::from_name(n))
+                        .collect()
+                },
+            ),
             window: TimeWindow::Last(10.0),
             paint: PaintTool::None,
             paint_mu: 0.15,
@@ -171,6 +190,20 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
         })
         .inner;
     hud::help(&ctx, &mut state.help);
+    viewport_of(rect, ctx.pixels_per_point())
+}
+
+/// The overlay of a scene-only frame: the scene fills the frame, with only its scale bar and
+/// legends; returns the scene's viewport.
+pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState) -> Viewport {
+    let ctx = ui.ctx().clone();
+    let rect = egui::CentralPanel::no_frame()
+        .show(ui, |ui| {
+            let rect = ui.max_rect();
+            hud::legends(ui, rect, &state.camera.camera);
+            rect
+        })
+        .inner;
     viewport_of(rect, ctx.pixels_per_point())
 }
 

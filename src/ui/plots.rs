@@ -43,6 +43,16 @@ impl PlotKind {
         Self::Kinematic,
     ];
 
+    /// Its name in a scenario's `[view] plots` and in `shot --plots`.
+    pub fn name(self) -> &'static str {
+        crate::scenario::VIEW_PLOTS[self as usize]
+    }
+
+    /// The plot a view names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
     /// Short name for the toggle buttons.
     pub fn short(self) -> &'static str {
         match self {
@@ -380,5 +390,18 @@ pub fn show(
                     });
                 }
             });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_plot_has_the_view_name_of_its_place() {
+        assert_eq!(PlotKind::ALL.len(), crate::scenario::VIEW_PLOTS.len());
+        for kind in PlotKind::ALL {
+            assert_eq!(PlotKind::from_name(kind.name()), Some(kind));
+        }
     }
 }
