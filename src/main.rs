@@ -7,7 +7,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use cli::{CheckArgs, CliError, KeysArgs, OpenArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs};
+use cli::{
+    CheckArgs, CliError, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs,
+};
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
 #[derive(Debug, Parser)]
@@ -31,6 +33,8 @@ enum Command {
     Shot(ShotArgs),
     /// Run a grid of parameter values in parallel (one metrics row per run), or merge shards.
     Sweep(SweepArgs),
+    /// Overlay sweep tables on one chart (PNG).
+    Plot(PlotArgs),
     /// Replay a saved session (scenario and edits) bit for bit, optionally writing CSV.
     Replay(ReplayArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
@@ -108,6 +112,7 @@ fn main() -> ExitCode {
         Some(Command::Shot(args)) => cli::shot(&args),
         Some(Command::Replay(args)) => cli::replay(&args),
         Some(Command::Sweep(args)) => cli::sweep(&args),
+        Some(Command::Plot(args)) => cli::plot(&args),
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();

@@ -652,3 +652,38 @@ fn shot_takes_the_plots_and_layers_to_show_and_names_the_allowed_ones() {
         "allowed trail, icr, forces",
     );
 }
+
+#[test]
+fn plot_overlays_tables_and_lists_the_diverged_runs() {
+    let table = temp_path("diverged_sweep.csv");
+    std::fs::write(
+        &table,
+        "index,terrain.mu,rms_e_pos,max_e_pos,final_e_pos,saturation_pct,max_v_omega,\
+         icr_in_band,diverged,diverged_at\n\
+         0,0.1,0.5,0.9,0.4,,2,,false,\n\
+         1,0.5,,,,,,,true,3.25\n\
+         2,1,0.01,0.05,0.001,,2,,false,\n",
+    )
+    .unwrap();
+    let png = temp_path("overlay.png");
+    let out = skidpad(&[
+        "plot",
+        table.to_str().unwrap(),
+        table.to_str().unwrap(),
+        "--log-y",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("at terrain.mu = 0.5: diverged"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(image::open(&png).is_ok());
+    assert_bad_input(
+        &["plot", S1, "--out", png.to_str().unwrap()],
+        "seed000_s1.toml",
+        "is not a sweep CSV",
+    );
+}

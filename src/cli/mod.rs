@@ -9,6 +9,7 @@ macro_rules! emit {
     }};
 }
 
+mod chart;
 mod keys;
 mod output;
 mod progress;
@@ -24,7 +25,7 @@ pub use keys::{KeysArgs, keys};
 pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
-pub use sweep::{SweepArgs, sweep};
+pub use sweep::{PlotArgs, SweepArgs, plot, sweep};
 
 use skidpad::scenario::{self, BUILTIN, Scenario};
 use skidpad::sim::Divergence;

@@ -42,9 +42,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "KEY=VALUE")]
     compare: Vec<String>,
     /// The RMS and max position errors count from this time on [s] (the start's offset from the
-    /// reference is not tracking error).
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
-    metric_from: f64,
+    /// reference is not tracking error); the same as --set metric_from=SECONDS.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    metric_from: Option<f64>,
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
@@ -73,12 +73,6 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
              goes to FILE.variant.csv"
         )));
     }
-    if !args.metric_from.is_finite() || args.metric_from < 0.0 {
-        return Err(CliError::BadInput(anyhow::anyhow!(
-            "--metric-from: {} s is not a time in the run: give 0 or more seconds",
-            args.metric_from
-        )));
-    }
     for (path, flag, what, ext) in [
         (&args.csv, "--csv", "CSV file", &[][..]),
         (&args.mcap, "--mcap", "MCAP file", &["mcap"][..]),
@@ -89,18 +83,23 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             output::check(path, flag, what, ext, &[])?;
         }
     }
-    let scenario = args.scenario.load(&[])?;
+    let window: Vec<String> = args
+        .metric_from
+        .map(|t| format!("metric_from={t}"))
+        .into_iter()
+        .collect();
+    let scenario = args.scenario.load(&window)?;
     size::RunSize::of(&scenario, args.every).check(args.csv.is_some(), args.force)?;
     let variant = if args.compare.is_empty() {
         None
     } else {
-        Some(args.scenario.load(&args.compare)?)
+        let overrides: Vec<String> = window.iter().chain(&args.compare).cloned().collect();
+        Some(args.scenario.load(&overrides)?)
     };
     let outputs = Outputs {
         csv: args.csv.clone(),
         mcap: args.mcap.clone(),
         selection,
-        metric_from: args.metric_from,
     };
     let base = simulate(&scenario, &outputs)?;
     let Some(variant) = variant else {
@@ -131,7 +130,6 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         csv: outputs.csv.as_deref().map(variant_path),
         mcap: outputs.mcap.as_deref().map(variant_path),
         selection: outputs.selection.clone(),
-        metric_from: outputs.metric_from,
     };
     let other = simulate(&variant, &variant_outputs)?;
     print_comparison(&scenario.name, &args.compare, &base, &other);
@@ -167,12 +165,11 @@ fn variant_path(path: &Path) -> PathBuf {
     path.with_file_name(format!("{stem}.variant.{extension}"))
 }
 
-/// Where a run's telemetry goes, what of it, and the window of its error metrics.
+/// Where a run's telemetry goes, and what of it.
 struct Outputs {
     csv: Option<PathBuf>,
     mcap: Option<PathBuf>,
     selection: Selection,
-    metric_from: f64,
 }
 
 /// The open telemetry files of one run.
@@ -237,7 +234,7 @@ impl Writers {
 fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError> {
     let mut writers = Writers::create(outputs, scenario)?;
     let mut sim = Sim::new(scenario);
-    let mut summary = Summary::for_scenario(scenario).with_window_from(outputs.metric_from);
+    let mut summary = Summary::for_scenario(scenario);
     let mut progress = Progress::new(sim.total_steps() + 1);
     let mut write_error = None;
     let started = Instant::now();

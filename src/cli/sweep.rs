@@ -12,6 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use skidpad::sweep::{self, Grid, Metric, Provenance, Shard, TableWriter, Vary};
 
+use super::chart::{self, Chart};
 use super::{CliError, ScenarioArgs, output};
 
 /// Arguments of `skidpad sweep`.
@@ -23,6 +24,9 @@ pub struct SweepArgs {
     /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// The error metrics count from this time on [s] (the same as --set metric_from=SECONDS).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    metric_from: Option<f64>,
     /// Simulated time of every run [s], overriding the scenario's `duration`.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     duration: Option<f64>,
@@ -47,6 +51,9 @@ pub struct SweepArgs {
     /// Also draw a chart of --metric against the first varied key into this PNG.
     #[arg(long, value_name = "FILE.png", conflicts_with = "merge")]
     plot: Option<PathBuf>,
+    /// Draw the chart's value axis on a logarithmic scale.
+    #[arg(long, requires = "plot")]
+    log_y: bool,
     /// The metric the chart shows.
     #[arg(long, value_enum, default_value = "rms_e_pos")]
     metric: Metric,
@@ -65,11 +72,16 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         return merge(args);
     }
     let name = args.scenario.clone().unwrap_or_default();
+    let window: Vec<String> = args
+        .metric_from
+        .map(|t| format!("metric_from={t}"))
+        .into_iter()
+        .collect();
     let scenario = ScenarioArgs {
         duration: args.duration,
         ..ScenarioArgs::named(name.clone(), args.set.clone())
     }
-    .load(&[])?;
+    .load(&window)?;
     if args.vary.is_empty() {
         return Err(anyhow!("give at least one --vary key=start:stop:count").into());
     }
@@ -121,7 +133,17 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     }
     let wall = started.elapsed().as_secs_f64();
     if let Some(path) = &args.plot {
-        plot(path, &grid, &rows, args.metric, &name)?;
+        let key = &grid.axes[0].key;
+        let chart = Chart {
+            title: format!("{name}: {} against {key}", args.metric.name()),
+            x_label: chart::key_label(key),
+            metric: args.metric,
+            series: chart::from_rows(&grid, &rows, args.metric, ""),
+            log_y: args.log_y,
+        };
+        for line in chart::render(&chart, path)? {
+            eprintln!("{line}");
+        }
     }
     let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
     let kept = if done.is_empty() {
@@ -135,68 +157,6 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         grid.len(),
         rows.len() as f64 / wall.max(1e-9)
     );
-    Ok(())
-}
-
-/// Draws `metric` against the first varied key (one line per value of the other keys' combination)
-/// through the offscreen renderer.
-fn plot(
-    path: &std::path::Path,
-    grid: &Grid,
-    rows: &[sweep::SweepRow],
-    metric: Metric,
-    name: &str,
-) -> Result<(), CliError> {
-    let value = |r: &sweep::SweepRow| metric.of(r);
-    let inner = grid.len() / grid.axes[0].values.len();
-    let mut lines: Vec<Vec<[f64; 2]>> = vec![Vec::new(); inner.max(1)];
-    for r in rows {
-        if let Some(v) = value(r).filter(|v| v.is_finite()) {
-            lines[r.index % inner.max(1)].push([r.values[0], v]);
-        }
-    }
-    let key = grid.axes[0].key.clone();
-    let y_label = format!("{} {}", metric.name(), metric.unit());
-    let title = format!("{name}: {} against {key}", metric.name());
-    let mut shooter = skidpad::app::Shooter::new()?;
-    let image = shooter
-        .render_ui([1200, 700], |ui| {
-            ui.heading(&title);
-            egui_plot::Plot::new("sweep")
-                .x_axis_label(key.as_str())
-                .y_axis_label(y_label.as_str())
-                .legend(egui_plot::Legend::default())
-                .show(ui, |p| {
-                    for (i, points) in lines.iter().enumerate() {
-                        let label = if inner > 1 {
-                            format!("combination {}", i + 1)
-                        } else {
-                            metric.name().to_string()
-                        };
-                        let color = skidpad::render::palette::SERIES[i % 6];
-                        p.line(
-                            egui_plot::Line::new(
-                                label.clone(),
-                                egui_plot::PlotPoints::from(points.clone()),
-                            )
-                            .color(color)
-                            .width(2.5),
-                        );
-                        p.points(
-                            egui_plot::Points::new(
-                                label,
-                                egui_plot::PlotPoints::from(points.clone()),
-                            )
-                            .color(color)
-                            .radius(4.0),
-                        );
-                    }
-                });
-        })
-        .map_err(|e| anyhow!("drawing the chart failed: {e}"))?;
-    image
-        .save(path)
-        .with_context(|| format!("cannot write the chart {}", path.display()))?;
     Ok(())
 }
 
@@ -259,5 +219,63 @@ fn merge(args: &SweepArgs) -> Result<(), CliError> {
             }
         );
     }
+    Ok(())
+}
+
+/// Arguments of `skidpad plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Sweep tables (from `skidpad sweep --out`) to draw on one chart.
+    #[arg(required = true, num_args = 1.., value_name = "FILE.csv")]
+    tables: Vec<PathBuf>,
+    /// The metric to draw.
+    #[arg(long, value_enum, default_value = "rms_e_pos")]
+    metric: Metric,
+    /// The PNG file to write.
+    #[arg(long, value_name = "FILE.png")]
+    out: PathBuf,
+    /// Draw the value axis on a logarithmic scale.
+    #[arg(long)]
+    log_y: bool,
+}
+
+/// `skidpad plot`: overlays existing sweep tables, which must vary the same first key.
+pub fn plot(args: &PlotArgs) -> Result<(), CliError> {
+    let inputs: Vec<&std::path::Path> = args.tables.iter().map(PathBuf::as_path).collect();
+    output::check(&args.out, "--out", "chart", &["png"], &inputs)?;
+    let mut series = Vec::new();
+    let mut first_key: Option<String> = None;
+    for path in &args.tables {
+        let table = sweep::read_rows(path).map_err(|e| anyhow!(e))?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let (key, lines) = chart::from_table(&table, args.metric, &name).map_err(|e| anyhow!(e))?;
+        match &first_key {
+            Some(k) if *k != key => {
+                return Err(anyhow!(
+                    "{}: it varies {key} first, the first table varies {k}: one chart needs one x axis",
+                    path.display()
+                )
+                .into());
+            }
+            Some(_) => {}
+            None => first_key = Some(key),
+        }
+        series.extend(lines);
+    }
+    let key = first_key.unwrap_or_default();
+    let chart = Chart {
+        title: format!("{} against {key}", args.metric.name()),
+        x_label: chart::key_label(&key),
+        metric: args.metric,
+        series,
+        log_y: args.log_y,
+    };
+    for line in chart::render(&chart, &args.out)? {
+        eprintln!("{line}");
+    }
+    emit!("wrote {}", args.out.display());
     Ok(())
 }

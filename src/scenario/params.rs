@@ -418,6 +418,7 @@ pub static PARAMS: &[Param] = &[
     // Timing.
     row("dt", &["dt"], "s", "fixed integration and control step", Number(1e-3), Range::closed(1e-5, 0.05)),
     row("duration", &["duration"], "s", "simulated time", Number(20.0), Range::positive(86_400.0)),
+    row("metric_from", &["metrics from"], "s", "RMS and max position errors count from this time on: a start away from the reference is not tracking error", Number(0.0), TIME),
     // The diff-drive robot, SPEC A.1.
     row("robot.mc", &["m_c"], "kg", "(A3) platform mass without wheels", Number(30.0), MASS).robots(DD),
     row("robot.mw", &["m_w"], "kg", "(A3) mass of one wheel with rotor", Number(1.0), Range::closed(0.0, 1000.0)).robots(DD),

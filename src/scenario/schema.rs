@@ -26,6 +26,8 @@ pub struct Scenario {
     pub dt: f64,
     /// Simulated time [s].
     pub duration: f64,
+    /// The RMS and max position errors of summaries and sweeps count from this time on [s].
+    pub metric_from: f64,
     /// The robot and its parameters.
     pub robot: RobotConfig,
     /// Which plant model integrates the robot.

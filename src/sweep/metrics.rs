@@ -15,10 +15,12 @@ pub struct SweepRow {
     pub index: usize,
     /// The varied values, in axis order.
     pub values: Vec<f64>,
-    /// RMS position error over the run [m].
+    /// RMS position error over t ≥ `metric_from` [m].
     pub rms_e_pos: f64,
-    /// Largest position error [m].
+    /// Largest position error over t ≥ `metric_from` [m].
     pub max_e_pos: f64,
+    /// Position error at the end [m].
+    pub final_e_pos: f64,
     /// Percentage of steps with a torque at its limit (torque plants only).
     pub saturation: Option<f64>,
     /// Largest |v_x ω| [m/s²].
@@ -33,12 +35,15 @@ pub struct SweepRow {
 /// chart and `--metric`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Metric {
-    /// RMS position error over the run [m].
+    /// RMS position error over t ≥ `metric_from` [m].
     #[value(name = "rms_e_pos")]
     RmsEPos,
-    /// Largest position error [m].
+    /// Largest position error over t ≥ `metric_from` [m].
     #[value(name = "max_e_pos")]
     MaxEPos,
+    /// Position error at the end [m].
+    #[value(name = "final_e_pos")]
+    FinalEPos,
     /// Percentage of steps with a torque at its limit.
     #[value(name = "saturation_pct")]
     Saturation,
@@ -52,9 +57,10 @@ pub enum Metric {
 
 impl Metric {
     /// Every metric, in the table's column order.
-    pub const ALL: [Metric; 5] = [
+    pub const ALL: [Metric; 6] = [
         Self::RmsEPos,
         Self::MaxEPos,
+        Self::FinalEPos,
         Self::Saturation,
         Self::MaxVOmega,
         Self::IcrInBand,
@@ -65,6 +71,7 @@ impl Metric {
         match self {
             Self::RmsEPos => "rms_e_pos",
             Self::MaxEPos => "max_e_pos",
+            Self::FinalEPos => "final_e_pos",
             Self::Saturation => "saturation_pct",
             Self::MaxVOmega => "max_v_omega",
             Self::IcrInBand => "icr_in_band",
@@ -74,7 +81,7 @@ impl Metric {
     /// The unit, for axis labels.
     pub fn unit(self) -> &'static str {
         match self {
-            Self::RmsEPos | Self::MaxEPos => "[m]",
+            Self::RmsEPos | Self::MaxEPos | Self::FinalEPos => "[m]",
             Self::Saturation => "[%]",
             Self::MaxVOmega => "[m/s²]",
             Self::IcrInBand => "[fraction of turning time]",
@@ -86,6 +93,7 @@ impl Metric {
         match self {
             Self::RmsEPos => Some(r.rms_e_pos),
             Self::MaxEPos => Some(r.max_e_pos),
+            Self::FinalEPos => Some(r.final_e_pos),
             Self::Saturation => r.saturation,
             Self::MaxVOmega => Some(r.max_v_omega),
             Self::IcrInBand => r.icr_in_band,
@@ -138,6 +146,7 @@ impl Accumulator {
             values,
             rms_e_pos: self.summary.rms_position_error(),
             max_e_pos: self.summary.max_position_error(),
+            final_e_pos: self.summary.final_position_error(),
             saturation: self.summary.saturation_percent(),
             max_v_omega: self.summary.max_velocity_product(),
             icr_in_band: self
