@@ -4,10 +4,10 @@
 
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT as _, Queryable};
 use skidpad::scenario::{self, BUILTIN, Kinds, params::Value};
 use skidpad::sim::Session;
-use skidpad::ui::{UiState, control_rows, draw};
+use skidpad::ui::{UiState, control_rows, draw, servo_runs};
 
 /// Sliders of the table for a scenario: one per element of each generated row.
 fn table_sliders(s: &scenario::Scenario) -> usize {
@@ -16,6 +16,7 @@ fn table_sliders(s: &scenario::Scenario) -> usize {
     ["controller", "servo", "terrain", "robot", "sensors"]
         .iter()
         .filter(|section| **section != "sensors" || sensors)
+        .filter(|section| **section != "servo" || servo_runs(s))
         .flat_map(|section| control_rows(s, section))
         .filter(|p| !matches!(p.default_for(kinds), Value::Flag(_)))
         .map(|p| p.labels.len())
@@ -39,4 +40,71 @@ fn every_parameter_slider_comes_from_the_table() {
         let sliders = harness.query_all_by_role(Role::Slider).count();
         assert_eq!(sliders, expected, "{name}: sliders drawn");
     }
+}
+
+/// The overlay of `scenario` (with `overrides`) drawn once at `size` points; returns the harness
+/// and the scene's width in points.
+fn drawn(name: &str, overrides: &[&str], size: [f32; 2]) -> (Harness<'static>, f32) {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let s = scenario::load(name, &overrides).unwrap();
+    let mut session = Session::new(s.clone());
+    let mut state = UiState::new(&s);
+    let width = std::rc::Rc::new(std::cell::Cell::new(0.0));
+    let seen = width.clone();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(size[0], size[1]))
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            let view = draw(ui, &mut state, &mut session);
+            seen.set(view.width as f32 / ui.ctx().pixels_per_point());
+        });
+    harness.run();
+    (harness, width.get())
+}
+
+#[test]
+fn in_a_small_window_the_panels_give_way_to_the_scene() {
+    let (_, wide) = drawn("ellipse_ice", &[], [1280.0, 720.0]);
+    assert!(wide > 400.0, "1280 × 720: the scene is {wide} points wide");
+    let (_, small) = drawn("ellipse_ice", &[], [700.0, 450.0]);
+    assert!(small > 600.0, "700 × 450: the scene is {small} points wide");
+}
+
+#[test]
+fn a_value_beyond_its_slider_range_shows_as_it_is() {
+    // terrain.k_f's slider runs 1–1000 s/m; the table allows up to 10 000.
+    let (harness, _) = drawn("ellipse_ice", &["terrain.k_f=5000"], [1280.0, 4000.0]);
+    let values: Vec<f64> = harness
+        .query_all_by_role(Role::Slider)
+        .filter_map(|n| n.accesskit_node().numeric_value())
+        .collect();
+    assert!(values.contains(&5000.0), "{values:?}");
+}
+
+#[test]
+fn the_servo_sliders_show_only_where_a_servo_runs() {
+    let has = |name: &str| {
+        let (harness, _) = drawn(name, &[], [1280.0, 4000.0]);
+        harness.query_all_by_label_contains("a_max").count() > 0
+    };
+    assert!(
+        has("ssmr_rapier_gamma8"),
+        "the oscillator drives through the servo"
+    );
+    assert!(!has("ellipse_ice"), "the GESO drives the torques itself");
+}
+
+#[test]
+fn a_patch_painted_while_paused_shows_at_once() {
+    let s = scenario::load("ellipse_ice", &[]).unwrap();
+    let mut session = Session::new(s.clone());
+    let mut patches = s.terrain.patches.clone();
+    patches.push(scenario::PatchConfig::Circle {
+        mu: 0.05,
+        center: [0.0, 0.0],
+        radius: 1.0,
+    });
+    session.edit(skidpad::ui::patches_edit(&patches));
+    // No step has run: the simulation has not taken the edit yet, but the scene shows it.
+    assert_eq!(session.view().patches, patches);
 }

@@ -402,7 +402,11 @@ impl Session {
 
     /// What the scene shows now.
     pub fn view(&self) -> SceneView {
-        self.track.view(&self.sim)
+        let mut view = self.track.view(&self.sim);
+        // An edit waits for the next step to reach the simulation, but a patch painted while
+        // paused should show at once: the scene draws the session's patches.
+        view.patches = self.scenario.terrain.patches.clone();
+        view
     }
 
     /// Runs a second robot beside this one with `overrides` (such as

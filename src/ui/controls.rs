@@ -32,7 +32,9 @@ fn slider(
                 .text(label)
                 .suffix(suffix)
                 .logarithmic(log)
-                .clamping(egui::SliderClamping::Always),
+                // A value set outside the slider's range (in a file or by --set) shows as it is;
+                // validation, not the slider, keeps it inside the table's range.
+                .clamping(egui::SliderClamping::Never),
         )
         .on_hover_text(tip);
     (response.changed() && v.is_finite() && v != value).then_some(v)
@@ -48,6 +50,15 @@ pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
         .filter(|p| p.applies(kinds) == Applies::Used)
         .filter(|p| p.slider.is_some() || matches!(p.default_for(kinds), Value::Flag(_)))
         .collect()
+}
+
+/// The velocity servo (SPEC E) runs only where a velocity command meets a plant with a servo.
+pub fn servo_runs(s: &Scenario) -> bool {
+    let velocity_command = match s.controller.kind.info().output {
+        Some(signal) => signal == crate::scenario::Signal::Velocity,
+        None => s.controller.signal == Some(crate::scenario::OpenLoopSignal::Velocity),
+    };
+    velocity_command && Kinds::of(s).plant_uses().servo
 }
 
 /// The sliders and switches of one section, generated from the parameter table; each change
@@ -286,7 +297,7 @@ fn controller_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) 
         });
     let mut edits = Vec::new();
     table_controls(ui, &s, values, "controller", &mut edits);
-    if !control_rows(&s, "servo").is_empty() {
+    if servo_runs(&s) && !control_rows(&s, "servo").is_empty() {
         ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
         table_controls(ui, &s, values, "servo", &mut edits);
     }

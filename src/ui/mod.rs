@@ -10,7 +10,7 @@ mod top_bar;
 
 pub use camera::SceneCamera;
 pub use controls::{
-    control_rows, export_csv, export_mcap, patches_edit, save_scenario, save_session,
+    control_rows, export_csv, export_mcap, patches_edit, save_scenario, save_session, servo_runs,
 };
 pub use plots::PlotKind;
 
@@ -59,12 +59,14 @@ pub struct UiState {
     pub paint: PaintTool,
     /// μ of a newly painted patch.
     pub paint_mu: f64,
-    /// World point where the current paint drag started.
-    paint_start: Option<DVec2>,
+    /// World point, and screen point, where the current paint drag started.
+    paint_start: Option<(DVec2, egui::Pos2)>,
     /// Where "Save" writes.
     pub save_path: String,
     /// Result of the last save, export or screenshot.
     pub message: Option<String>,
+    /// When the message was first shown (egui time) [s]: it fades after a few seconds.
+    message_since: Option<f64>,
     /// Set when the user asked for a screenshot (F12 or the button).
     pub screenshot_request: bool,
     /// Set when the user asked to quit (Ctrl+Q).
@@ -114,6 +116,7 @@ impl UiState {
             paint_start: None,
             save_path: format!("{}_edited.toml", scenario.name),
             message: None,
+            message_since: None,
             screenshot_request: false,
             quit_request: false,
             load_request: None,
@@ -125,51 +128,51 @@ impl UiState {
     }
 }
 
-/// The plots that show what a scenario is about: the disturbance estimate (or with the kinematic
-/// level of SPEC I its estimates) and torques for the diff-drive robot, the ICR and |v_x ω| for the skid-steering one (and slips on rapier).
+/// The plots that show what a scenario is about, where it names none: velocities, slips and
+/// torques for an open loop; the disturbance estimate (or with the kinematic level of SPEC I its
+/// estimates) and torques for the diff-drive robot's tracking; the ICR and |v_x ω| for the
+/// skid-steering one (and slips on rapier).
 pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
-    match (&s.robot, s.plant.kind) {
-        (RobotConfig::DiffDrive(_), _) if s.controller.kinematic_level => {
-            vec![
-                PlotKind::TrackingError,
-                PlotKind::Kinematic,
-                PlotKind::Torque,
-            ]
+    use crate::scenario::ControllerKind;
+    use PlotKind::{Disturbance, Gamma, Icr, Kinematic, Slip, Torque, TrackingError, Velocity};
+    match (&s.robot, s.plant.kind, s.controller.kind) {
+        // An open loop tracks nothing: what the wheels and the robot do is the point.
+        (_, PlantKind::Rapier, ControllerKind::OpenLoop) => vec![Velocity, Slip, Torque],
+        (RobotConfig::DiffDrive(_), _, ControllerKind::Geso) if s.controller.kinematic_level => {
+            vec![TrackingError, Kinematic, Torque]
         }
-        (RobotConfig::DiffDrive(_), _) => {
-            vec![
-                PlotKind::TrackingError,
-                PlotKind::Disturbance,
-                PlotKind::Torque,
-            ]
+        (RobotConfig::DiffDrive(_), _, ControllerKind::Kanayama) => {
+            vec![TrackingError, Velocity, Torque]
         }
-        (RobotConfig::SkidSteer(_), PlantKind::Ideal) => {
-            vec![PlotKind::TrackingError, PlotKind::Icr, PlotKind::Gamma]
-        }
-        (RobotConfig::SkidSteer(_), PlantKind::Rapier) => {
-            vec![
-                PlotKind::TrackingError,
-                PlotKind::Icr,
-                PlotKind::Gamma,
-                PlotKind::Slip,
-            ]
-        }
+        (RobotConfig::DiffDrive(_), _, _) => vec![TrackingError, Disturbance, Torque],
+        (RobotConfig::SkidSteer(_), PlantKind::Ideal, _) => vec![TrackingError, Icr, Gamma],
+        (RobotConfig::SkidSteer(_), PlantKind::Rapier, _) => vec![TrackingError, Icr, Gamma, Slip],
     }
 }
+
+/// Window widths below which the controls and the plots panel collapse [points].
+const PANELS_MIN_WIDTH: [f32; 2] = [760.0, 1000.0];
 
 /// Builds the overlay for one frame and returns the scene's viewport in physical pixels.
 pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Viewport {
     let ctx = ui.ctx().clone();
     shortcuts(&ctx, state, session);
     egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session));
-    if state.panels {
+    // In a small window the panels give way first, so that the scene stays visible: the plots
+    // below 1000 points of width, the controls below 760.
+    let width = ctx.content_rect().width();
+    if state.panels && width >= PANELS_MIN_WIDTH[0] {
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(300.0)
+            .max_size(width * 0.3)
             .show(ui, |ui| controls::show(ui, state, session));
+    }
+    if state.panels && width >= PANELS_MIN_WIDTH[1] {
         egui::Panel::right("plots")
             .resizable(true)
             .default_size(460.0)
+            .max_size(width * 0.4)
             .show(ui, |ui| plots_panel(ui, state, session));
     }
     let rect = egui::CentralPanel::no_frame()
@@ -177,15 +180,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
             let rect = ui.max_rect();
             scene_input(ui, rect, state, session);
             hud::show(ui, rect, session, &state.camera.camera);
-            if let Some(message) = &state.message {
-                ui.painter().text(
-                    rect.left_top() + egui::vec2(12.0, 10.0),
-                    egui::Align2::LEFT_TOP,
-                    message,
-                    egui::FontId::proportional(14.0),
-                    palette::INK,
-                );
-            }
+            status_message(ui, rect, state);
             rect
         })
         .inner;
@@ -205,6 +200,36 @@ pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState) -> Viewport {
         })
         .inner;
     viewport_of(rect, ctx.pixels_per_point())
+}
+
+/// A status message stays this long, then fades over one more second [s].
+const MESSAGE_SECONDS: f64 = 4.0;
+
+/// Draws the status message over the scene, fading it out after [`MESSAGE_SECONDS`].
+fn status_message(ui: &egui::Ui, rect: Rect, state: &mut UiState) {
+    let Some(message) = &state.message else {
+        state.message_since = None;
+        return;
+    };
+    let now = ui.input(|i| i.time);
+    let since = *state.message_since.get_or_insert(now);
+    let age = now - since;
+    if age > MESSAGE_SECONDS + 1.0 {
+        state.message = None;
+        state.message_since = None;
+        return;
+    }
+    let alpha = (MESSAGE_SECONDS + 1.0 - age).clamp(0.0, 1.0) as f32;
+    ui.painter().text(
+        rect.left_top() + egui::vec2(12.0, 10.0),
+        egui::Align2::LEFT_TOP,
+        message,
+        egui::FontId::proportional(14.0),
+        palette::INK.gamma_multiply(alpha),
+    );
+    // Wake the idle window to fade it.
+    ui.ctx()
+        .request_repaint_after(std::time::Duration::from_millis(100));
 }
 
 /// An egui rectangle [points] as a viewport in physical pixels.
@@ -344,6 +369,13 @@ fn scene_input(ui: &mut egui::Ui, rect: Rect, state: &mut UiState, session: &mut
             state.camera.camera.zoom_about(factor, to_px(cursor), &view);
         }
     }
+    // The paint tool is off where the plant takes no patches.
+    if !crate::scenario::Kinds::of(&session.scenario)
+        .plant_uses()
+        .patches
+    {
+        state.paint = PaintTool::None;
+    }
     match state.paint {
         PaintTool::None => {
             if response.dragged() {
@@ -355,11 +387,12 @@ fn scene_input(ui: &mut egui::Ui, rect: Rect, state: &mut UiState, session: &mut
                 state.camera.follow = false;
             }
         }
-        tool => paint(&response, tool, state, session, &view, to_px),
+        tool => paint(ui, &response, tool, state, session, &view, to_px),
     }
 }
 
 fn paint(
+    ui: &egui::Ui,
     response: &egui::Response,
     tool: PaintTool,
     state: &mut UiState,
@@ -371,10 +404,27 @@ fn paint(
     if response.drag_started()
         && let Some(p) = response.interact_pointer_pos()
     {
-        state.paint_start = Some(world(p));
+        state.paint_start = Some((world(p), p));
+    }
+    // The patch's outline follows the pointer while dragging.
+    if response.dragged()
+        && let (Some((_, anchor)), Some(p)) = (state.paint_start, response.interact_pointer_pos())
+    {
+        let stroke = egui::Stroke::new(2.0, palette::INK);
+        let painter = ui.painter();
+        match tool {
+            PaintTool::Rect => painter.rect_stroke(
+                Rect::from_two_pos(anchor, p),
+                0.0,
+                stroke,
+                egui::StrokeKind::Middle,
+            ),
+            _ => painter.circle_stroke(anchor, anchor.distance(p), stroke),
+        };
     }
     if response.drag_stopped()
-        && let (Some(start), Some(p)) = (state.paint_start.take(), response.interact_pointer_pos())
+        && let (Some((start, _)), Some(p)) =
+            (state.paint_start.take(), response.interact_pointer_pos())
     {
         let end = world(p);
         let mu = state.paint_mu;
