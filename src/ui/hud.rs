@@ -166,6 +166,6 @@ pub fn help(ctx: &egui::Context, open: &mut bool) {
             });
             ui.separator();
             ui.label("Sliders act at the next step. Edits of the robot or the start need a reset.");
-            ui.label("Colours: ground by μ (ice pale blue → asphalt grey), wheels by slip.");
+            ui.label("Colours: ground by μ (ice pale blue to asphalt grey), wheels by slip.");
         });
 }

@@ -45,7 +45,14 @@ pub fn show(ui: &mut Ui, session: &mut Session) {
         if response.drag_stopped() || (response.changed() && !response.dragged()) {
             session.seek(t);
         }
-        ui.monospace(format!("RTF {:6.2}×", session.measured_rtf));
+        // The real-time factor is measured while playing; a paused or headless frame has none.
+        let rtf = if session.measured_rtf > 0.0 {
+            format!("RTF {:6.2}×", session.measured_rtf)
+        } else {
+            "RTF    –  ".to_string()
+        };
+        ui.monospace(rtf)
+            .on_hover_text("real-time factor: simulated seconds per wall-clock second");
         ui.separator();
         let (text, color) = match &session.status {
             Status::Running => ("running".to_string(), palette::GREEN),
