@@ -259,3 +259,31 @@ fn braking_from_v0_stops_after_v0_squared_over_2_mu_g_to_a_tenth_of_a_percent() 
         );
     }
 }
+
+#[test]
+fn with_a_placed_caster_locked_wheels_brake_at_the_wheels_share_of_mu_g() {
+    // (H4): a caster 0.45 m behind P0 carries 0.625 m g and no braking force, so locked wheels
+    // decelerate the robot at (1 − 0.625) μ g and it stops after v0² / (2 · 0.375 μ g).
+    let rows = run(
+        "brake_test",
+        &[
+            "robot.caster_x=0.45",
+            "robot.rolling_resistance=0",
+            "terrain.mu=1",
+            "initial.v=2",
+            "duration=2",
+        ],
+    );
+    let expected = 2.0 * 2.0 / (2.0 * 0.375 * G);
+    let distance = travel(&rows);
+    assert!(
+        (distance / expected - 1.0).abs() < 0.02,
+        "{distance} m against {expected} m"
+    );
+    // Without the caster the wheels carry the whole weight.
+    let plain = travel(&run(
+        "brake_test",
+        &["terrain.mu=1", "initial.v=2", "duration=2"],
+    ));
+    assert!((plain / (expected * 0.375) - 1.0).abs() < 0.02, "{plain} m");
+}
