@@ -108,3 +108,24 @@ fn a_patch_painted_while_paused_shows_at_once() {
     // No step has run: the simulation has not taken the edit yet, but the scene shows it.
     assert_eq!(session.view().patches, patches);
 }
+
+#[test]
+fn a_status_message_fades_after_a_few_seconds() {
+    let s = scenario::load("seed000_s1", &[]).unwrap();
+    let mut session = Session::new(s.clone());
+    let state = std::rc::Rc::new(std::cell::RefCell::new(UiState::new(&s)));
+    state.borrow_mut().message = Some("saved seed000_s1_edited.toml".into());
+    let shared = state.clone();
+    // Each step is a quarter of a second of egui time.
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .with_step_dt(0.25)
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            draw(ui, &mut shared.borrow_mut(), &mut session);
+        });
+    harness.run_steps(8);
+    assert!(state.borrow().message.is_some(), "still shown after 2 s");
+    harness.run_steps(16);
+    assert!(state.borrow().message.is_none(), "gone after 6 s");
+}
