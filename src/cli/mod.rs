@@ -70,6 +70,13 @@ impl ScenarioArgs {
         }
     }
 
+    /// `--metric-from T` as the override `metric_from=T` (none without the flag).
+    pub fn metric_window(from: Option<f64>) -> Vec<String> {
+        from.map(|t| format!("metric_from={t}"))
+            .into_iter()
+            .collect()
+    }
+
     /// Loads and validates the scenario, with `--duration` and then `extra` overrides applied
     /// after `--set`.
     pub fn load(&self, extra: &[String]) -> Result<Scenario, CliError> {

@@ -83,11 +83,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             output::check(path, flag, what, ext, &[])?;
         }
     }
-    let window: Vec<String> = args
-        .metric_from
-        .map(|t| format!("metric_from={t}"))
-        .into_iter()
-        .collect();
+    let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = args.scenario.load(&window)?;
     size::RunSize::of(&scenario, args.every).check(args.csv.is_some(), args.force)?;
     let variant = if args.compare.is_empty() {

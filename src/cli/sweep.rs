@@ -72,11 +72,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         return merge(args);
     }
     let name = args.scenario.clone().unwrap_or_default();
-    let window: Vec<String> = args
-        .metric_from
-        .map(|t| format!("metric_from={t}"))
-        .into_iter()
-        .collect();
+    let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = ScenarioArgs {
         duration: args.duration,
         ..ScenarioArgs::named(name.clone(), args.set.clone())

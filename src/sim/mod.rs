@@ -66,6 +66,8 @@ impl fmt::Display for Divergence {
 pub struct Sim {
     scenario: Scenario,
     plant: Box<dyn Plant>,
+    /// The plant's true state at the next sample, taken once per step.
+    state: TrueState,
     sensors: Sensors,
     controller: Box<dyn Controller>,
     /// Plant steps per control sample.
@@ -157,6 +159,7 @@ impl Sim {
             path: std::sync::Arc::new(sample_path(scenario, &reference)),
             scenario: scenario.clone(),
             plant,
+            state: initial,
             sensors,
             controller,
             steps_per_sample: (period / scenario.dt).round().max(1.0) as u64,
@@ -207,7 +210,7 @@ impl Sim {
     pub fn view(&self, icr: Option<[f64; 2]>) -> SceneView {
         let t = self.time();
         let robot = RobotView {
-            pose: self.plant.state(t).pose,
+            pose: self.state.pose,
             outline: Outline::of(&self.scenario.robot),
             wheels: self.plant.wheels(),
             wheel_size: wheel_size(&self.scenario.robot),
@@ -264,7 +267,7 @@ impl Sim {
                 });
             }
         }
-        let state = self.plant.state(t);
+        let state = self.state;
         let r = self.reference.sample(t);
         if self.step_index.is_multiple_of(self.steps_per_sample) {
             // The first measurement was taken when the controller was built.
@@ -299,8 +302,9 @@ impl Sim {
         }
         let row = make_row(t, &state, &self.measured, &r.pose, &self.acting, &truth);
         self.plant.step(t, dt, &command);
-        self.sensors.advance(&self.plant.state(t + dt), dt);
         self.step_index += 1;
+        self.state = self.plant.state(self.time());
+        self.sensors.advance(&self.state, dt);
         Ok(row)
     }
 

@@ -168,14 +168,6 @@ fn icr_range(s: &Scenario) -> f64 {
     }
 }
 
-/// The torque limit of the robot [N m].
-fn torque_limit(s: &Scenario) -> f64 {
-    match &s.robot {
-        RobotConfig::DiffDrive(r) => r.tau_max,
-        RobotConfig::SkidSteer(r) => r.tau_max,
-    }
-}
-
 /// Limits are drawn once the data come within this share of them.
 const NEAR_LIMIT: f64 = 0.5;
 
@@ -194,7 +186,7 @@ fn guides(kind: PlotKind, s: &Scenario, extent: f64, plot: &mut egui_plot::PlotU
         }
         (PlotKind::Torque, _) => {
             // Scaled to the data: the limits only where the torques come near them.
-            let tau = torque_limit(s);
+            let tau = s.robot.drive_train().tau_stall;
             if extent >= NEAR_LIMIT * tau {
                 plot.hline(limit("+τ_max", tau));
                 plot.hline(limit("−τ_max", -tau));

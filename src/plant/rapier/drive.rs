@@ -59,9 +59,9 @@ impl Motors {
         tau.clamp(-limit, limit)
     }
 
-    /// What `command` gives during the next step at `spins`: (H1), then (H2), then a guard that
-    /// keeps one explicit step from carrying a spin past its free speed under its own torque.
-    fn next(&self, command: [f64; SPINS], spins: [f64; SPINS]) -> Drive {
+    /// What `command` would give during the next step at `spins`: (H1), then (H2), then a guard
+    /// that keeps one explicit step from carrying a spin past its free speed under its own torque.
+    pub fn preview(&self, command: [f64; SPINS], spins: [f64; SPINS]) -> Drive {
         let mut drive = Drive {
             applied: [0.0; SPINS],
             lag_state: self.torque,
@@ -84,14 +84,9 @@ impl Motors {
         drive
     }
 
-    /// What `command` would give over the next step at `spins`.
-    pub fn preview(&self, command: [f64; SPINS], spins: [f64; SPINS]) -> Drive {
-        self.next(command, spins)
-    }
-
     /// Applies `command` for one step at `spins` and returns the torques the wheels receive.
     pub fn apply(&mut self, command: [f64; SPINS], spins: [f64; SPINS]) -> [f64; SPINS] {
-        let drive = self.next(command, spins);
+        let drive = self.preview(command, spins);
         self.torque = drive.lag_state;
         drive.applied
     }

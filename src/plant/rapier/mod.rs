@@ -66,6 +66,46 @@ impl Slope {
     }
 }
 
+/// The contacts of one step (the wheels, and a placed caster) with their world points and μ.
+#[derive(Debug, Clone, Copy)]
+struct Contacts {
+    list: [Contact; MAX_CONTACTS],
+    points: [(DVec2, f64); MAX_CONTACTS],
+    len: usize,
+}
+
+impl Default for Contacts {
+    fn default() -> Self {
+        let none = Contact {
+            offset: DVec2::ZERO,
+            forward: DVec2::X,
+            radius: 0.0,
+            spin: 0,
+            capacity: 0.0,
+            k: 1.0,
+        };
+        Self {
+            list: [none; MAX_CONTACTS],
+            points: [(DVec2::ZERO, 0.0); MAX_CONTACTS],
+            len: 0,
+        }
+    }
+}
+
+impl Contacts {
+    /// Adds a contact at world `point` with friction coefficient `mu`; a layout has at most
+    /// [`MAX_CONTACTS`] (four wheels, or two and a caster).
+    fn push(&mut self, contact: Contact, point: DVec2, mu: f64) {
+        self.list[self.len] = contact;
+        self.points[self.len] = (point, mu);
+        self.len += 1;
+    }
+
+    fn contacts(&self) -> &[Contact] {
+        &self.list[..self.len]
+    }
+}
+
 /// A robot on the rapier plant.
 pub struct RapierPlant {
     world: PhysicsWorld,
@@ -232,7 +272,8 @@ impl RapierPlant {
 
     /// The wheel contacts (and a placed caster) at the start of a step at time `t`, with their
     /// world points: capacity μ_i N_i cos α (D2), (H5) and the law's stiffness of (H3b).
-    fn contacts(&self, t: f64) -> (Vec<Contact>, Vec<(DVec2, f64)>) {
+    /// On the stack: this runs every step.
+    fn contacts(&self, t: f64) -> Contacts {
         let layout = &self.layout;
         let (origin, rotation) = self.pose();
         let body = &self.world.bodies[self.body];
@@ -243,36 +284,41 @@ impl RapierPlant {
             self.k_f + (self.k_rest - self.k_f) * (-speed / REST_SPEED).exp()
         };
         let load = self.slope.load_factor;
-        let mut contacts = Vec::with_capacity(MAX_CONTACTS);
-        let mut points = Vec::with_capacity(MAX_CONTACTS);
+        let mut out = Contacts::default();
         for w in &layout.wheels {
             let point = origin + rotation.rotate(w.position);
             let mu = self.terrain.mu_at(point.to_array(), t) * w.mu_factor;
-            contacts.push(Contact {
-                offset: point - com,
-                forward: rotation,
-                radius: layout.radius,
-                spin: w.spin,
-                capacity: mu * w.normal * load,
-                k: stiffness(point),
-            });
-            points.push((point, mu));
+            out.push(
+                Contact {
+                    offset: point - com,
+                    forward: rotation,
+                    radius: layout.radius,
+                    spin: w.spin,
+                    capacity: mu * w.normal * load,
+                    k: stiffness(point),
+                },
+                point,
+                mu,
+            );
         }
         // (H4): the caster swivels, so its rolling resistance C_rr N_c opposes its point's motion
         // in any direction: a contact of that capacity with no spin.
         if let Some((at, normal)) = layout.caster {
             let point = origin + rotation.rotate(at);
-            contacts.push(Contact {
-                offset: point - com,
-                forward: rotation,
-                radius: 0.0,
-                spin: 0,
-                capacity: layout.drive.rolling_resistance * normal * load,
-                k: stiffness(point),
-            });
-            points.push((point, 0.0));
+            out.push(
+                Contact {
+                    offset: point - com,
+                    forward: rotation,
+                    radius: 0.0,
+                    spin: 0,
+                    capacity: layout.drive.rolling_resistance * normal * load,
+                    k: stiffness(point),
+                },
+                point,
+                0.0,
+            );
         }
-        (contacts, points)
+        out
     }
 
     /// Applies half of each (linear, angular about the centre of mass) impulse to the chassis;
@@ -349,7 +395,8 @@ impl Plant for RapierPlant {
         let (velocity, omega) = self.body_velocity();
         self.previous = Some((DVec2::new(velocity.x, omega), DVec2::from(tau)));
         let fixed = self.fixed_spins(t);
-        let (contacts, points) = self.contacts(t);
+        let found = self.contacts(t);
+        let contacts = found.contacts();
         let layout = &self.layout;
         // (D9): u* = u_n + dt M⁻¹ [m g sin α ψ̂ (H5), 0, τ_j − β w_j]
         let spin_star: [f64; SPINS] = match fixed {
@@ -374,7 +421,7 @@ impl Plant for RapierPlant {
             free: [fixed.is_none(); SPINS],
             rolling: self.rolling(),
             dt,
-            contacts: &contacts,
+            contacts,
         };
         // Warm start from the last step's velocities (D10).
         let guess = [
@@ -393,14 +440,15 @@ impl Plant for RapierPlant {
         // each acts before rapier integrates the pose and half after, so that the pose moves with
         // the mean velocity over the step (exact for a constant deceleration: a brake stops after
         // v0²/(2μg), not v0·dt/2 short of it), while the velocity is the backward-Euler u⁺.
-        let mut impulses = Vec::with_capacity(contacts.len() + 1);
-        impulses.push((layout.mass * dt * self.slope.pull, 0.0));
+        // [linear, angular about the centre of mass]: gravity's pull (H5), then each contact's.
+        let mut impulses = [(DVec2::ZERO, 0.0); MAX_CONTACTS + 1];
+        impulses[0] = (layout.mass * dt * self.slope.pull, 0.0);
         let mut spins = spin_star;
         self.forces.clear();
         for (i, c) in contacts.iter().enumerate() {
             let impulse = solution.impulses[i];
-            let (point, mu) = points[i];
-            impulses.push((impulse, c.offset.perp_dot(impulse)));
+            let (point, mu) = found.points[i];
+            impulses[i + 1] = (impulse, c.offset.perp_dot(impulse));
             if fixed.is_none() {
                 spins[c.spin] -= c.radius * c.forward.dot(impulse) / layout.spin_inertia[c.spin];
             }
@@ -423,11 +471,12 @@ impl Plant for RapierPlant {
             *spin += impulse / inertia;
         }
         self.spins = spins;
-        self.apply_halves(&impulses);
+        let impulses = &impulses[..=contacts.len()];
+        self.apply_halves(impulses);
         let before = self.world.bodies[self.body].rotation().angle();
         self.world.step();
         let after = self.world.bodies[self.body].rotation().angle();
-        self.apply_halves(&impulses);
+        self.apply_halves(impulses);
         let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
             - std::f64::consts::PI;
         self.heading += turn;
