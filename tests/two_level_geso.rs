@@ -84,6 +84,25 @@ fn the_ice_costs_the_geso_and_hardly_the_baseline() {
         dry > 0.5 * iced,
         "baseline: {dry} m dry against {iced} m on ice"
     );
+    // Most of the baseline's error is the rolling resistance: 5.1 mm with it, 1.7 mm without.
+    let baseline = late_rms(&run("ellipse_ice", &[BASELINE]));
+    let rolling_free = late_rms(&run(
+        "ellipse_ice",
+        &[BASELINE, "robot.rolling_resistance=0"],
+    ));
+    assert!(
+        rolling_free < 0.5 * baseline,
+        "{rolling_free} m without C_rr, {baseline} m with"
+    );
+    // The GESO estimates the rolling resistance: without it its error is the same (1.7 mm).
+    let seed = late_rms(&run("ellipse_ice", &SEED));
+    let mut no_rolling = SEED.to_vec();
+    no_rolling.push("robot.rolling_resistance=0");
+    let seed_rolling_free = late_rms(&run("ellipse_ice", &no_rolling));
+    assert!(
+        (seed / seed_rolling_free - 1.0).abs() < 0.2,
+        "seed GESO: {seed} m with C_rr, {seed_rolling_free} m without"
+    );
 }
 
 #[test]
@@ -115,6 +134,11 @@ fn traction_claims(name: &str) {
         "{name}: seed GESO {} m",
         late_rms(&wound_up)
     );
+    // The ice is the cause: on the same path without it the seed GESO tracks (1.3, 2.5 mm).
+    let mut dry = SEED.to_vec();
+    dry.push("terrain.patches=[]");
+    let dry = late_rms(&run(name, &dry));
+    assert!(dry < 0.01, "{name} without the ice: seed GESO {dry} m");
     assert!(
         fastest(&wound_up) >= 0.9 * 120.0,
         "{name}: wheels at {}",
@@ -129,8 +153,9 @@ fn traction_claims(name: &str) {
     );
     let last = ruled.last().unwrap().e_pos;
     assert!(last <= 5e-3, "{name}: final error {last} m");
+    // Far from the free speed: 37 and 65 rad/s measured.
     assert!(
-        fastest(&ruled) <= 120.0,
+        fastest(&ruled) <= 70.0,
         "{name}: wheels at {}",
         fastest(&ruled)
     );
