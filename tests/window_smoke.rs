@@ -217,13 +217,13 @@ fn a_finished_window_idles_and_ctrl_q_quits() {
     conn.flush().unwrap();
     std::thread::sleep(Duration::from_millis(300));
     let (ctrl, q) = (keycode(&conn, 0xFFE3), keycode(&conn, 0x71));
-    // XTEST FakeInput: 2 key press, 3 key release.
+    // XTEST FakeInput: 2 key press, 3 key release. All four go at once, so Ctrl is up again
+    // before the app draws the frame that sees the Q: the chord must be read from the key event.
     for (kind, code) in [(2, ctrl), (2, q), (3, q), (3, ctrl)] {
         conn.xtest_fake_input(kind, code, 0, screen.root, 0, 0, 0)
             .unwrap();
-        conn.flush().unwrap();
-        std::thread::sleep(Duration::from_millis(30));
     }
+    conn.flush().unwrap();
     let quitting = Instant::now();
     let status = loop {
         if let Some(status) = app.0.try_wait().unwrap() {

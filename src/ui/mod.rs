@@ -272,10 +272,12 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
         if i.key_pressed(Key::F12) {
             state.screenshot_request = true;
         }
-        if i.modifiers.command && i.key_pressed(Key::Q) {
-            state.quit_request = true;
-        }
     });
+    // The modifiers of the key event itself, not those at frame time: on a slow frame Ctrl may
+    // already be up again when the frame that sees the Q press is built.
+    if ctx.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, Key::Q)) {
+        state.quit_request = true;
+    }
 }
 
 fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
