@@ -125,7 +125,7 @@ impl<W: Write + Seek> McapWriter<W> {
     /// in this row sends nothing.
     pub fn write(&mut self, row: &Row) -> Result<(), McapError> {
         match self.thinning.offer(row) {
-            Some(row) => self.write_messages(&row),
+            Some(row) => self.write_messages(row),
             None => Ok(()),
         }
     }

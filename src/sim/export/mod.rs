@@ -1,6 +1,7 @@
 //! Telemetry out: the rows of a run as CSV or MCAP, with a choice of columns (`--columns`) and
 //! of rows (`--every N`, the first and last rows always kept).
 
+mod batches;
 mod csv;
 mod mcap;
 pub mod number;
@@ -83,12 +84,12 @@ impl Thinning {
     }
 
     /// The row to write now, if any.
-    fn offer(&mut self, row: &Row) -> Option<Row> {
+    fn offer<'a>(&mut self, row: &'a Row) -> Option<&'a Row> {
         let keep = self.seen.is_multiple_of(self.every);
         self.seen += 1;
         if keep {
             self.held = None;
-            Some(*row)
+            Some(row)
         } else {
             self.held = Some(*row);
             None
@@ -110,12 +111,12 @@ mod tests {
         let mut thin = Thinning::new(3);
         let kept: Vec<u64> = (0..8u64)
             .filter_map(|k| {
-                thin.offer(&Row {
+                let row = Row {
                     t: k as f64,
                     ..Row::default()
-                })
+                };
+                thin.offer(&row).map(|r| r.t as u64)
             })
-            .map(|r| r.t as u64)
             .collect();
         assert_eq!(kept, [0, 3, 6]);
         assert_eq!(thin.last().map(|r| r.t), Some(7.0));

@@ -20,11 +20,15 @@ pub fn push(out: &mut Vec<u8>, v: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
-    // An exponent, if any, is `e` and at most four characters after it (`e-308`).
-    if !text.iter().rev().take(5).any(|&c| c == b'e') {
+    // `zmij` writes `d.ddd` for decimal exponents −5 to 15 and `d.ddde±x` outside: within
+    // [1e-5, 1e15) there is surely no exponent (the shortest digits round up to 1e15 at most);
+    // elsewhere an exponent, if any, is `e` and at most four characters after it (`e-308`).
+    let magnitude = v.abs();
+    let plain = (1e-5..1e15).contains(&magnitude) || !text.iter().rev().take(5).any(|&c| c == b'e');
+    if plain {
         // Plain `d.ddd` (decimal exponents −5 to 15): Rust writes the same, without a `.0`.
         let body = text.strip_suffix(b".0").unwrap_or(text);
-        if body.len() >= 16 && exact_digits(v).is_some_and(|d| d == significant(body) + 1) {
+        if may_tie(v) && exact_digits(v).is_some_and(|d| d == significant(body) + 1) {
             let _ = std::io::Write::write_fmt(out, format_args!("{v}"));
         } else {
             out.extend_from_slice(body);
@@ -61,9 +65,10 @@ pub fn push(out: &mut Vec<u8>, v: f64) {
     }
     // A double can sit exactly halfway between two shortest decimals: `zmij` then rounds to
     // even and Rust's `{}` up. That needs an exact value of one digit more than the shortest (a rare
-    // short binary fraction), and both neighbours within half an ulp, which takes 16 digits or
-    // more (10^n > 2^52); those few go through Rust's own formatter.
-    if digits.len() >= 16 && exact_digits(v) == Some(digits.len() + 1) {
+    // short binary fraction, [`may_tie`]), and both neighbours within half an ulp, which takes
+    // 16 digits or more (10^n > 2^52); those few go through Rust's own formatter, which is
+    // right whether or not they tie.
+    if may_tie(v) && exact_digits(v) == Some(digits.len() + 1) {
         let _ = std::io::Write::write_fmt(out, format_args!("{v}"));
         return;
     }
@@ -84,6 +89,15 @@ pub fn push(out: &mut Vec<u8>, v: f64) {
         out.push(b'.');
         out.extend_from_slice(frac);
     }
+}
+
+/// Whether `v` could sit halfway between two shortest decimals: only a short binary fraction
+/// can (at most 27 bits after the point, see [`exact_digits`]), and most telemetry values have
+/// 52. One exact multiplication by 2^27 tells, where [`exact_digits`] would take a branch on
+/// the length of the digits that the processor cannot predict.
+fn may_tie(v: f64) -> bool {
+    let scaled = v * 134_217_728.0;
+    scaled == scaled.trunc()
 }
 
 /// The significant digits of a plain decimal such as `-0.00120` (3) or `1500` (2).
