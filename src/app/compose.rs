@@ -97,9 +97,10 @@ impl Composer {
         // Fit first, so that the legends' scale bar measures the camera that paints.
         self.ui.camera.fit(session, &full);
         let ui_state = &self.ui;
+        let slope = session.view().slope;
         let mut viewport = full;
         let output = self.ctx.run_ui(input, |ui| {
-            viewport = ui::draw_scene_only(ui, ui_state);
+            viewport = ui::draw_scene_only(ui, ui_state, slope);
         });
         self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;

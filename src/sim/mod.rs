@@ -20,7 +20,7 @@ pub use run_log::RunLog;
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
 pub use summary::Summary;
 pub use telemetry::{COLUMNS, Column, ICR_MIN_YAW_RATE, Row};
-pub use view::{ReferenceView, RobotView, SceneView, wheel_size};
+pub use view::{ReferenceView, RobotView, SceneView, SlopeView, wheel_size};
 
 use std::collections::VecDeque;
 use std::fmt;
@@ -224,6 +224,7 @@ impl Sim {
             base_mu: Terrain::new(&self.scenario.terrain).base_mu(t),
             patches: self.scenario.terrain.patches.clone(),
             obstacles: self.scenario.obstacles.clone(),
+            slope: SlopeView::of(&self.scenario.terrain),
         }
     }
 

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::record::{RecordedEdit, SessionRecord};
 use super::run_log::RunLog;
-use super::{EditEffect, History, SceneView, Sim, Summary};
+use super::{EditEffect, History, SceneView, Sim, SlopeView, Summary};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
@@ -406,6 +406,7 @@ impl Session {
         // An edit waits for the next step to reach the simulation, but a patch painted while
         // paused should show at once: the scene draws the session's patches.
         view.patches = self.scenario.terrain.patches.clone();
+        view.slope = SlopeView::of(&self.scenario.terrain);
         view
     }
 
@@ -629,6 +630,20 @@ mod tests {
         session.run_until(1.0);
         assert_eq!(session.sim().edits().len(), 2);
         assert_eq!(session.history().last().unwrap().torque, Some([1.0, 1.0]));
+    }
+
+    /// The downhill arrow follows a slope edit at once, paused, as a painted patch does, and
+    /// level ground has none.
+    #[test]
+    fn a_slope_edit_shows_in_the_view_while_paused() {
+        let mut session = Session::new(scenario::load("hillside", &[]).unwrap());
+        let slope = session.view().slope.expect("hillside is tilted");
+        assert!((slope.angle.sin() - 0.25).abs() < 1e-12, "sin α = 0.25");
+        session.edit("terrain.slope_direction=1.0".into());
+        assert_eq!(session.view().slope.map(|s| s.downhill), Some(1.0));
+        session.edit("terrain.slope_angle=0".into());
+        assert_eq!(session.view().slope, None);
+        assert_eq!(open_loop().view().slope, None);
     }
 
     #[test]

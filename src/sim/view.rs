@@ -2,7 +2,7 @@
 
 use crate::plant::WheelState;
 use crate::robot::Outline;
-use crate::scenario::{ObstacleConfig, PatchConfig, RobotConfig};
+use crate::scenario::{ObstacleConfig, PatchConfig, RobotConfig, TerrainConfig};
 
 /// The reference as drawn: a path, or the target pose of a regulation task.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,6 +56,27 @@ pub struct SceneView {
     pub patches: Vec<PatchConfig>,
     /// Walls and obstacles.
     pub obstacles: Vec<ObstacleConfig>,
+    /// The ground's tilt, where it has one.
+    pub slope: Option<SlopeView>,
+}
+
+/// The tilt of the ground (H5), drawn as a downhill arrow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlopeView {
+    /// Slope angle α [rad].
+    pub angle: f64,
+    /// Downhill direction ψ in the world frame [rad].
+    pub downhill: f64,
+}
+
+impl SlopeView {
+    /// The tilt of `terrain`, or `None` on level ground.
+    pub fn of(terrain: &TerrainConfig) -> Option<Self> {
+        (terrain.slope_angle > 0.0).then_some(Self {
+            angle: terrain.slope_angle,
+            downhill: terrain.slope_direction,
+        })
+    }
 }
 
 /// Wheel length and width for drawing: 2 r long, 0.6 r wide (at least 1 cm).

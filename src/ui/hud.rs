@@ -4,17 +4,18 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui, pos2, vec2};
 
 use crate::render::scene::grid_spacing;
 use crate::render::{Camera, palette};
-use crate::sim::Session;
+use crate::sim::{SceneView, Session, SlopeView};
 
 /// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
 pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
-    legends(ui, rect, camera);
-    state_box(ui, rect, session);
+    let view = session.view();
+    legends(ui, rect, camera, view.slope);
+    state_box(ui, rect, session, &view);
 }
 
-/// The metre scale bar and the μ and slip legends inside `rect`: what even a scene-only frame
-/// keeps, so that it can be read.
-pub fn legends(ui: &Ui, rect: Rect, camera: &Camera) {
+/// The metre scale bar, the μ and slip legends and the downhill arrow of a slope inside `rect`:
+/// what even a scene-only frame keeps, so that it can be read.
+pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, slope: Option<SlopeView>) {
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point() as f64;
     let font = FontId::proportional(13.0);
@@ -80,10 +81,40 @@ pub fn legends(ui: &Ui, rect: Rect, camera: &Camera) {
         font.clone(),
         palette::INK,
     );
+    if let Some(slope) = slope {
+        slope_arrow(&painter, slip.right_bottom() + vec2(0.0, 44.0), slope, font);
+    }
+}
+
+/// An arrow pointing downhill on screen (the world's y is up), in a circle whose right edge is
+/// at `at`, with the slope's angle and grade to its left.
+fn slope_arrow(painter: &egui::Painter, at: Pos2, slope: SlopeView, font: FontId) {
+    let centre = at - vec2(14.0, 0.0);
+    let (s, c) = slope.downhill.sin_cos();
+    let dir = vec2(c as f32, -s as f32);
+    let stroke = Stroke::new(2.5, palette::INK);
+    painter.circle_stroke(centre, 13.0, Stroke::new(1.0, palette::INK));
+    let (tail, tip) = (centre - dir * 11.0, centre + dir * 11.0);
+    painter.line_segment([tail, tip], stroke);
+    let side = vec2(-dir.y, dir.x);
+    for wing in [side, -side] {
+        painter.line_segment([tip, tip - dir * 6.0 + wing * 4.5], stroke);
+    }
+    painter.text(
+        centre - vec2(20.0, 0.0),
+        Align2::RIGHT_CENTER,
+        format!(
+            "downhill, α = {:.1}° ({:.0} %)",
+            slope.angle.to_degrees(),
+            100.0 * slope.angle.tan()
+        ),
+        font,
+        palette::INK,
+    );
 }
 
 /// The robot's state, bottom right of `rect`.
-fn state_box(ui: &Ui, rect: Rect, session: &Session) {
+fn state_box(ui: &Ui, rect: Rect, session: &Session, view: &SceneView) {
     let painter = ui.painter_at(rect);
     if let Some(row) = session.history().last() {
         let mut lines = vec![
@@ -92,7 +123,6 @@ fn state_box(ui: &Ui, rect: Rect, session: &Session) {
             format!("v_lat {:+5.3} m/s", row.v_lat),
             format!("e_pos {:6.3} m", row.e_pos),
         ];
-        let view = session.view();
         for (i, w) in view.robot.wheels.iter().enumerate() {
             // μ under the wheel (D2), from the telemetry: only plants with friction report it.
             let mu = row

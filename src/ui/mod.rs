@@ -21,7 +21,7 @@ use crate::render::Viewport;
 use crate::render::palette;
 use crate::render::scene::Layers;
 use crate::scenario::{PatchConfig, PlantKind, RobotConfig, Scenario};
-use crate::sim::{Session, Summary};
+use crate::sim::{Session, SlopeView, Summary};
 
 /// Which patch shape a drag in the scene paints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -190,12 +190,12 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
 
 /// The overlay of a scene-only frame: the scene fills the frame, with only its scale bar and
 /// legends; returns the scene's viewport.
-pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState) -> Viewport {
+pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState, slope: Option<SlopeView>) -> Viewport {
     let ctx = ui.ctx().clone();
     let rect = egui::CentralPanel::no_frame()
         .show(ui, |ui| {
             let rect = ui.max_rect();
-            hud::legends(ui, rect, &state.camera.camera);
+            hud::legends(ui, rect, &state.camera.camera, slope);
             rect
         })
         .inner;
