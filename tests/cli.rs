@@ -172,7 +172,7 @@ fn the_same_scenario_gives_byte_identical_csv() {
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     }
     let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
-    assert!(a.len() > 1_000_000, "20 001 rows of 30 columns");
+    assert!(a.len() > 1_000_000, "20 001 rows of 48 columns");
     assert!(a == b, "two runs differ");
     let text = String::from_utf8(a).unwrap();
     let mut lines = text.lines();

@@ -16,11 +16,12 @@ use std::thread::JoinHandle;
 
 use crate::sim::Row;
 
-/// Rows per batch: a hand-over costs a few µs, a full batch of seed-000 rows about 250 µs to
-/// format.
+/// Rows per batch: a hand-over costs a few µs, a full batch of seed-000 rows about 100 µs to
+/// format. Batches of 256 left the caller formatting more of them itself (measured on 2 cores).
 const BATCH_ROWS: usize = 128;
 
-/// Worker threads at most: beyond three the hand-overs and the writing cost more than they save.
+/// Worker threads at most. The caller's thread still writes every byte, so more cannot help
+/// much; only two cores were at hand to measure on.
 const MAX_WORKERS: usize = 3;
 
 /// What turns a batch of rows into text. The same rows must give the same bytes on any thread.
