@@ -136,6 +136,9 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output has gone (`skidpad run … --csv - | head`): it has what
+        // it wanted, so this is no error, as for other Unix tools.
+        Err(CliError::BadInput(e)) if reader_gone(&e) => ExitCode::SUCCESS,
         Err(CliError::BadInput(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
@@ -149,4 +152,13 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// Whether `e` is a write to a pipe whose reader has closed it.
+fn reader_gone(e: &anyhow::Error) -> bool {
+    e.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

@@ -180,6 +180,39 @@ fn the_same_scenario_gives_byte_identical_csv() {
     assert_eq!(lines.count(), 20_001, "rows at t = 0, 0.001, …, 20 s");
 }
 
+/// `skidpad run … --csv - | head -1`: the reader leaves after the header, and the run ends
+/// with status 0 and no error, as Unix tools do; a full disk is still an error.
+#[test]
+fn a_reader_that_leaves_early_is_no_error_and_a_full_disk_is() {
+    use std::io::{BufRead, BufReader, Read};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["run", S1, "--csv", "-"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut header = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut header)
+        .unwrap();
+    assert!(header.starts_with("t,x,y,"), "{header}");
+    let mut errors = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut errors)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}: {errors}");
+    assert!(!errors.contains("error"), "{errors}");
+    if std::path::Path::new("/dev/full").exists() {
+        let out = skidpad(&["run", S1, "--csv", "/dev/full"]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(stderr(&out).contains("No space left"), "{}", stderr(&out));
+    }
+}
+
 #[test]
 fn run_prints_the_summary() {
     let out = skidpad(&["run", "seed001_gamma8", "--duration", "2"]);
