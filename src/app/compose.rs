@@ -94,8 +94,8 @@ impl Composer {
                 height: f64::from(r.height()),
             },
         );
-        // Fit first, so that the legends' scale bar measures the camera that paints.
-        self.ui.camera.fit(session, &full);
+        // Place the camera first, so that the legends' scale bar measures the camera that paints.
+        self.ui.camera.open(session, &full);
         let ui_state = &self.ui;
         let slope = session.view().slope;
         let mut viewport = full;
@@ -150,11 +150,15 @@ impl Composer {
                     self.ui.plots = fresh.plots;
                     self.ui.layers = fresh.layers;
                     session.load(s);
-                    self.ui.fit_request = true;
+                    self.ui.open_request = true;
                     self.ui.message = None;
                 }
                 Err(e) => self.ui.message = Some(e.to_string()),
             }
+        }
+        if self.ui.open_request && viewport.width > 1.0 {
+            self.ui.open_request = false;
+            self.ui.camera.open(session, viewport);
         }
         if self.ui.fit_request && viewport.width > 1.0 {
             self.ui.fit_request = false;

@@ -531,6 +531,7 @@ pub static PARAMS: &[Param] = &[
     row("initial.pose", &["x_0", "y_0", "θ_0"], "m, m, rad", "initial pose of the reference point", List(&[0.0, 0.0, 0.0]), COORD),
     row("initial.v", &["v_0"], "m/s", "initial forward speed", Number(0.0), Range::closed(-100.0, 100.0)),
     row("initial.omega", &["ω_0"], "rad/s", "initial yaw rate", Number(0.0), Range::closed(-100.0, 100.0)),
+    row("view.follow_span", &["follow span"], "m", "follow the robot from the start, with this much of the world across the scene", Value::Derived("unset: show the whole scenario"), Range::closed(0.1, 10_000.0)),
 ];
 
 /// The row of `key` for `kinds`; an element key (`controller.k[1]`) finds its vector's row.

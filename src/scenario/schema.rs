@@ -531,12 +531,16 @@ pub struct ViewConfig {
     /// Scene layers that are on, by name (see [`VIEW_LAYERS`]); the others are off.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layers: Option<Vec<String>>,
+    /// Follow the robot from the start, with this much of the world across the scene [m];
+    /// unset, the camera shows the whole scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follow_span: Option<f64>,
 }
 
 impl ViewConfig {
     /// True if it names nothing.
     pub fn is_default(&self) -> bool {
-        self.plots.is_none() && self.layers.is_none()
+        self.plots.is_none() && self.layers.is_none() && self.follow_span.is_none()
     }
 }
 

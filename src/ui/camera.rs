@@ -3,6 +3,7 @@
 
 use glam::DVec2;
 
+use crate::render::camera::SCALE_RANGE;
 use crate::render::{Camera, Viewport};
 use crate::scenario::{ObstacleConfig, PatchConfig};
 use crate::sim::{ReferenceView, Session};
@@ -65,6 +66,19 @@ impl SceneCamera {
         }
     }
 
+    /// The camera a scenario opens with: following the robot with `view.follow_span` metres
+    /// across the scene where the scenario sets it, else showing the whole scenario.
+    pub fn open(&mut self, session: &Session, view: &Viewport) {
+        self.fit(session, view);
+        let span = session.sim().scenario().view.follow_span;
+        self.follow = span.is_some();
+        if let Some(span) = span {
+            let pose = session.view().robot.pose;
+            self.camera.center = DVec2::new(pose[0], pose[1]);
+            self.camera.scale = (view.width / span).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
+        }
+    }
+
     /// Keeps the robot centred while `follow` is on.
     pub fn follow(&mut self, session: &Session) {
         if self.follow
@@ -74,5 +88,42 @@ impl SceneCamera {
         {
             self.camera.center = DVec2::new(row.pose[0], row.pose[1]);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario;
+
+    const VIEW: Viewport = Viewport {
+        x: 0.0,
+        y: 0.0,
+        width: 800.0,
+        height: 600.0,
+    };
+
+    /// `view.follow_span = 8` opens 8 m wide on the robot, following it; "fit" still shows
+    /// the whole 30 m line, and a scenario without the key opens on everything.
+    #[test]
+    fn a_follow_span_opens_on_the_robot_and_fit_shows_the_whole_scenario() {
+        let session = Session::new(scenario::load("hillside", &[]).unwrap());
+        let mut camera = SceneCamera::default();
+        camera.open(&session, &VIEW);
+        assert!(camera.follow);
+        assert_eq!(camera.camera.scale, 100.0, "800 px across 8 m");
+        let [x, y, _] = session.view().robot.pose;
+        assert_eq!(camera.camera.center, DVec2::new(x, y), "on the robot");
+        assert!(x.hypot(y) < 0.01, "near the start");
+        camera.fit(&session, &VIEW);
+        assert!(
+            camera.camera.scale < 800.0 / 30.0,
+            "{}",
+            camera.camera.scale
+        );
+        let level = Session::new(scenario::load("seed000_s1", &[]).unwrap());
+        let mut camera = SceneCamera::default();
+        camera.open(&level, &VIEW);
+        assert!(!camera.follow);
     }
 }

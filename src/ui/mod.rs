@@ -73,8 +73,10 @@ pub struct UiState {
     pub quit_request: bool,
     /// Set when the user picked another built-in scenario.
     pub load_request: Option<String>,
-    /// Set when the camera should fit the scenario.
+    /// Set when the camera should show the whole scenario (the "fit" button).
     pub fit_request: bool,
+    /// Set when a scenario has just opened: the camera takes its opening view.
+    pub open_request: bool,
     /// UI scale for projectors.
     pub ui_scale: f32,
     /// The camera over the scene.
@@ -120,7 +122,8 @@ impl UiState {
             screenshot_request: false,
             quit_request: false,
             load_request: None,
-            fit_request: true,
+            fit_request: false,
+            open_request: true,
             ui_scale: 1.0,
             camera: SceneCamera::default(),
             compare: "controller.kind=computed_torque".to_string(),
