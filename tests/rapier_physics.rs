@@ -261,8 +261,8 @@ fn stability_sweep_under_bang_bang_torques() {
                         "{robot} μ = {mu} k_f = {k_f}: |Δp| = {change} > Σ μN dt = {}",
                         budget * dt
                     );
-                    for (name, value, bound) in plant.state_bounds() {
-                        assert!(value.is_finite() && value.abs() < bound, "{name} = {value}");
+                    if let Some((name, value, _)) = plant.beyond_bounds() {
+                        panic!("{name} = {value}");
                     }
                 }
                 let m = plant.state(3.0);

@@ -8,6 +8,7 @@ use glam::DVec2;
 use super::rk4::rk4;
 use super::{
     POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SkidSlipInjection, WheelState, YAW_RATE_BOUND,
+    first_beyond,
 };
 use crate::robot::DiffDriveModel;
 use crate::robot::{Command, TrueState};
@@ -87,22 +88,9 @@ impl IdealDiffDrive {
     fn body_velocity(&self, t: f64) -> DVec2 {
         DVec2::new(self.state[3], self.state[4]) - self.slip_velocity(t).0
     }
-}
 
-impl Plant for IdealDiffDrive {
-    fn state(&self, t: f64) -> TrueState {
-        let z = self.body_velocity(t);
-        let z_w = DVec2::new(self.state[3], self.state[4]);
-        TrueState {
-            pose: [self.state[0], self.state[1], self.state[2]],
-            v: z.x,
-            v_lat: self.skid(t),
-            omega: z.y,
-            spins: self.true_model.wheel_rates(z_w),
-        }
-    }
-
-    fn truth(&self, t: f64, command: &Command) -> PlantTruth {
+    /// The truth at time `t` while `command` is applied.
+    pub fn truth(&self, t: f64, command: &Command) -> PlantTruth {
         let tau = self.torque(command);
         let z_w = DVec2::new(self.state[3], self.state[4]);
         let z = self.body_velocity(t);
@@ -127,8 +115,23 @@ impl Plant for IdealDiffDrive {
             mu: [None; 4],
         }
     }
+}
 
-    fn step(&mut self, t: f64, dt: f64, command: &Command) {
+impl Plant for IdealDiffDrive {
+    fn state(&self, t: f64) -> TrueState {
+        let z = self.body_velocity(t);
+        let z_w = DVec2::new(self.state[3], self.state[4]);
+        TrueState {
+            pose: [self.state[0], self.state[1], self.state[2]],
+            v: z.x,
+            v_lat: self.skid(t),
+            omega: z.y,
+            spins: self.true_model.wheel_rates(z_w),
+        }
+    }
+
+    fn step(&mut self, t: f64, dt: f64, command: &Command) -> PlantTruth {
+        let truth = self.truth(t, command);
         let tau = self.torque(command);
         self.state = rk4(self.state, t, dt, |t, s| {
             let z_w = DVec2::new(s[3], s[4]);
@@ -145,17 +148,18 @@ impl Plant for IdealDiffDrive {
                 acc.y,
             ]
         });
+        truth
     }
 
-    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)> {
+    fn beyond_bounds(&self) -> Option<(&'static str, f64, f64)> {
         let [x, y, phi, v, w] = self.state;
-        vec![
+        first_beyond([
             ("x", x, POSITION_BOUND),
             ("y", y, POSITION_BOUND),
             ("theta", phi, POSITION_BOUND),
             ("v", v, SPEED_BOUND),
             ("omega", w, YAW_RATE_BOUND),
-        ]
+        ])
     }
 
     fn set_terrain(&mut self, _terrain: &TerrainConfig) {}

@@ -4,7 +4,9 @@
 //! as in the seed); only the lateral velocity v_y is dynamic.
 
 use super::rk4::rk4;
-use super::{POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND};
+use super::{
+    POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND, first_beyond,
+};
 use crate::robot::SkidSteerModel;
 use crate::robot::{Command, TrueState};
 use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
@@ -43,11 +45,8 @@ impl Plant for IdealSkidSteer {
         }
     }
 
-    fn truth(&self, _t: f64, _command: &Command) -> PlantTruth {
-        PlantTruth::default()
-    }
-
-    fn step(&mut self, t: f64, dt: f64, command: &Command) {
+    /// The seed's ODE has no wheels, drive train or friction to report.
+    fn step(&mut self, t: f64, dt: f64, command: &Command) -> PlantTruth {
         self.velocity = match command {
             Command::Velocity(v) => *v,
             Command::Torque(_) => {
@@ -70,18 +69,19 @@ impl Plant for IdealSkidSteer {
                 -v_x * omega - model.lateral_force(v_y, omega) / model.m, // (B4)
             ]
         });
+        PlantTruth::default()
     }
 
-    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)> {
+    fn beyond_bounds(&self) -> Option<(&'static str, f64, f64)> {
         let [x, y, theta, v_y] = self.state;
-        vec![
+        first_beyond([
             ("x", x, POSITION_BOUND),
             ("y", y, POSITION_BOUND),
             ("theta", theta, POSITION_BOUND),
             ("v_lat", v_y, SPEED_BOUND),
             ("v", self.velocity[0], SPEED_BOUND),
             ("omega", self.velocity[1], YAW_RATE_BOUND),
-        ]
+        ])
     }
 
     fn set_terrain(&mut self, terrain: &TerrainConfig) {

@@ -72,16 +72,26 @@ pub struct PlantTruth {
     pub mu: [Option<f64>; 4],
 }
 
+/// The first of `values`, each (name, value, bound), that is not finite or beyond its bound.
+fn first_beyond<const N: usize>(
+    values: [(&'static str, f64, f64); N],
+) -> Option<(&'static str, f64, f64)> {
+    values
+        .into_iter()
+        .find(|&(_, value, bound)| !value.is_finite() || value.abs() > bound)
+}
+
 /// A simulated robot that a controller drives.
 pub trait Plant {
     /// The true motion at time `t`.
     fn state(&self, t: f64) -> TrueState;
-    /// The truth at time `t` while `command` is applied.
-    fn truth(&self, t: f64, command: &Command) -> PlantTruth;
-    /// Integrates from `t` to `t + dt` with `command` held.
-    fn step(&mut self, t: f64, dt: f64, command: &Command);
-    /// Named state values with their sane bounds, for divergence detection.
-    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)>;
+    /// Integrates from `t` to `t + dt` with `command` held, and returns the truth at `t` before
+    /// the step (what the row of time `t` reports): one call, so that a plant works out its
+    /// contacts and drive train once a step.
+    fn step(&mut self, t: f64, dt: f64, command: &Command) -> PlantTruth;
+    /// The first state value that is not finite or beyond its sane bound, as (name, value,
+    /// bound), for divergence detection.
+    fn beyond_bounds(&self) -> Option<(&'static str, f64, f64)>;
     /// Takes new ground friction between steps (live tuning); plants without friction ignore it.
     fn set_terrain(&mut self, terrain: &TerrainConfig);
     /// What the scene draws of the robot: wheel contacts with their slip and friction force.

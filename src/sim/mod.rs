@@ -258,15 +258,13 @@ impl Sim {
     pub fn step(&mut self) -> Result<Row, Divergence> {
         let t = self.time();
         let dt = self.scenario.dt;
-        for (quantity, value, bound) in self.plant.state_bounds() {
-            if !value.is_finite() || value.abs() > bound {
-                return Err(Divergence {
-                    t,
-                    quantity,
-                    value,
-                    bound,
-                });
-            }
+        if let Some((quantity, value, bound)) = self.plant.beyond_bounds() {
+            return Err(Divergence {
+                t,
+                quantity,
+                value,
+                bound,
+            });
         }
         let state = self.state;
         let r = self.reference.sample(t);
@@ -295,14 +293,13 @@ impl Sim {
             self.pending.pop_front();
         }
         let command = self.acting.command;
-        let truth = self.plant.truth(t, &command);
+        let truth = self.plant.step(t, dt, &command);
         if let Some(tau) = truth.applied_torque {
             let sum = self.applied_sum.get_or_insert([0.0; 2]);
             sum[0] += tau[0];
             sum[1] += tau[1];
         }
         let row = make_row(t, &state, &self.measured, &r.pose, &self.acting, &truth);
-        self.plant.step(t, dt, &command);
         self.step_index += 1;
         self.state = self.plant.state(self.time());
         self.sensors.advance(&self.state, dt);

@@ -59,9 +59,9 @@ impl Motors {
         tau.clamp(-limit, limit)
     }
 
-    /// What `command` would give during the next step at `spins`: (H1), then (H2), then a guard
-    /// that keeps one explicit step from carrying a spin past its free speed under its own torque.
-    pub fn preview(&self, command: [f64; SPINS], spins: [f64; SPINS]) -> Drive {
+    /// Applies `command` for one step at `spins`: (H1), then (H2), then a guard that keeps one
+    /// explicit step from carrying a spin past its free speed under its own torque.
+    pub fn apply(&mut self, command: [f64; SPINS], spins: [f64; SPINS]) -> Drive {
         let mut drive = Drive {
             applied: [0.0; SPINS],
             lag_state: self.torque,
@@ -81,14 +81,8 @@ impl Motors {
             let at_limit = command[j].abs() >= self.tau_stall * (1.0 - 1e-12);
             drive.limited |= at_limit || limited != command[j] || drive.applied[j] != *state;
         }
-        drive
-    }
-
-    /// Applies `command` for one step at `spins` and returns the torques the wheels receive.
-    pub fn apply(&mut self, command: [f64; SPINS], spins: [f64; SPINS]) -> [f64; SPINS] {
-        let drive = self.preview(command, spins);
         self.torque = drive.lag_state;
-        drive.applied
+        drive
     }
 
     /// True if a spin of `w` runs at the motor's free speed.

@@ -8,6 +8,7 @@ mod drive;
 mod friction;
 mod layout;
 
+use drive::Drive;
 pub use drive::Motors;
 pub use friction::{Contact, FrictionSolution, FrictionStep, MAX_CONTACTS, ROLLING_SPIN, SPINS};
 pub use layout::{Layout, Wheel};
@@ -20,6 +21,7 @@ use rapier2d_f64::prelude::{
 use super::terrain::Terrain;
 use super::{
     POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, SolverReport, WheelState, YAW_RATE_BOUND,
+    first_beyond,
 };
 use crate::robot::DiffDriveModel;
 use crate::robot::{Command, TrueState};
@@ -341,6 +343,45 @@ impl RapierPlant {
         }
         rolling
     }
+
+    /// Wheel slip rates ζ_i = w_i − v_body(p_i)_x / r now (D7).
+    fn slips(&self) -> [Option<f64>; 4] {
+        let (velocity, omega) = self.body_velocity();
+        let mut slips = [None; 4];
+        for (slot, w) in slips.iter_mut().zip(&self.layout.wheels) {
+            let rolling = (velocity.x - omega * w.position.y) / self.layout.radius;
+            *slot = Some(self.spins[w.spin] - rolling);
+        }
+        slips
+    }
+
+    /// The truth at the start of a step, from the step's own `drive` and contacts.
+    fn truth(&self, drive: &Drive, contacts: &Contacts) -> PlantTruth {
+        let (velocity, omega) = self.body_velocity();
+        let z = DVec2::new(velocity.x, omega);
+        // (D8): f = ż − (B τ_applied + g(z)), ż by backward difference over the last step.
+        let lumped = match (&self.nominal, self.previous) {
+            (Some(model), Some((z_prev, tau_prev))) => {
+                let z_dot = (z - z_prev) / self.dt;
+                Some((z_dot - (model.input * tau_prev + model.coupling(z_prev))).to_array())
+            }
+            _ => None,
+        };
+        let mut wheel_rates = [None; 4];
+        let mut mu = [None; 4];
+        for (i, w) in self.layout.wheels.iter().enumerate() {
+            wheel_rates[i] = Some(self.spins[w.spin]);
+            mu[i] = Some(contacts.points[i].1);
+        }
+        PlantTruth {
+            applied_torque: Some(drive.applied),
+            torque_limited: Some(drive.limited),
+            lumped_disturbance: lumped,
+            slips: self.slips(),
+            wheel_rates,
+            mu,
+        }
+    }
 }
 
 impl Plant for RapierPlant {
@@ -356,46 +397,15 @@ impl Plant for RapierPlant {
         }
     }
 
-    fn truth(&self, t: f64, command: &Command) -> PlantTruth {
-        let (velocity, omega) = self.body_velocity();
-        let z = DVec2::new(velocity.x, omega);
-        // (D8): f = ż − (B τ_applied + g(z)), ż by backward difference over the last step.
-        let lumped = match (&self.nominal, self.previous) {
-            (Some(model), Some((z_prev, tau_prev))) => {
-                let z_dot = (z - z_prev) / self.dt;
-                Some((z_dot - (model.input * tau_prev + model.coupling(z_prev))).to_array())
-            }
-            _ => None,
-        };
-        // (D7): ζ_i = w_i − v_body(p_i)_x / r
-        let (origin, rotation) = self.pose();
-        let mut slips = [None; 4];
-        let mut wheel_rates = [None; 4];
-        let mut mu = [None; 4];
-        for (i, w) in self.layout.wheels.iter().enumerate() {
-            let rolling = (velocity.x - omega * w.position.y) / self.layout.radius;
-            slips[i] = Some(self.spins[w.spin] - rolling);
-            wheel_rates[i] = Some(self.spins[w.spin]);
-            let point = origin + rotation.rotate(w.position);
-            mu[i] = Some(self.terrain.mu_at(point.to_array(), t) * w.mu_factor);
-        }
-        let drive = self.motors.preview(Self::commanded(command), self.spins);
-        PlantTruth {
-            applied_torque: Some(drive.applied),
-            torque_limited: Some(drive.limited),
-            lumped_disturbance: lumped,
-            slips,
-            wheel_rates,
-            mu,
-        }
-    }
-
-    fn step(&mut self, t: f64, dt: f64, command: &Command) {
-        let tau = self.motors.apply(Self::commanded(command), self.spins);
+    fn step(&mut self, t: f64, dt: f64, command: &Command) -> PlantTruth {
+        let drive = self.motors.apply(Self::commanded(command), self.spins);
+        let tau = drive.applied;
+        let found = self.contacts(t);
+        // The truth at t, before this step changes what it reads.
+        let truth = self.truth(&drive, &found);
         let (velocity, omega) = self.body_velocity();
         self.previous = Some((DVec2::new(velocity.x, omega), DVec2::from(tau)));
         let fixed = self.fixed_spins(t);
-        let found = self.contacts(t);
         let contacts = found.contacts();
         let layout = &self.layout;
         // (D9): u* = u_n + dt M⁻¹ [m g sin α ψ̂ (H5), 0, τ_j − β w_j]
@@ -480,11 +490,12 @@ impl Plant for RapierPlant {
         let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
             - std::f64::consts::PI;
         self.heading += turn;
+        truth
     }
 
-    fn state_bounds(&self) -> Vec<(&'static str, f64, f64)> {
+    fn beyond_bounds(&self) -> Option<(&'static str, f64, f64)> {
         let s = self.state(0.0);
-        vec![
+        first_beyond([
             ("x", s.pose[0], POSITION_BOUND),
             ("y", s.pose[1], POSITION_BOUND),
             ("theta", s.pose[2], POSITION_BOUND),
@@ -493,7 +504,7 @@ impl Plant for RapierPlant {
             ("omega", s.omega, YAW_RATE_BOUND),
             ("wheel_rate_right", self.spins[0], SPIN_BOUND),
             ("wheel_rate_left", self.spins[1], SPIN_BOUND),
-        ]
+        ])
     }
 
     fn set_terrain(&mut self, terrain: &TerrainConfig) {
@@ -504,7 +515,7 @@ impl Plant for RapierPlant {
     }
 
     fn wheels(&self) -> Vec<WheelState> {
-        let truth = self.truth(0.0, &Command::Torque([0.0, 0.0]));
+        let slips = self.slips();
         self.layout
             .wheels
             .iter()
@@ -513,7 +524,7 @@ impl Plant for RapierPlant {
                 let force = self.forces.get(i);
                 WheelState {
                     position: w.position.to_array(),
-                    slip: truth.slips[i].unwrap_or(0.0),
+                    slip: slips[i].unwrap_or(0.0),
                     force: force.map(|f| f.force.to_array()),
                     capacity: force.map(|f| f.capacity),
                     at_free_speed: self.motors.at_free_speed(self.spins[w.spin]),
