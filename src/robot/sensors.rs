@@ -175,7 +175,7 @@ impl Sensors {
                 theta * self.normal(),
             ];
             self.pose = std::array::from_fn(|i| then[i] + noise[i]);
-            for (v, omega) in self.odometry.clone() {
+            for &(v, omega) in &self.odometry {
                 self.pose = dead_reckon(self.pose, v, omega, self.period);
             }
         } else {
