@@ -17,8 +17,12 @@ use std::thread::JoinHandle;
 use crate::sim::Row;
 
 /// Rows per batch: a hand-over costs a few µs, a full batch of seed-000 rows about 100 µs to
-/// format. Batches of 256 left the caller formatting more of them itself (measured on 2 cores).
+/// format. Tried on 2 cores (`cargo bench --bench writers`): 256 rows with two queued a worker
+/// were slower, 64 rows with eight no faster.
 const BATCH_ROWS: usize = 128;
+
+/// Batches that may wait for each worker before the caller formats one itself.
+const QUEUED_PER_WORKER: usize = 4;
 
 /// Worker threads at most. The caller's thread still writes every byte, so more cannot help
 /// much; only two cores were at hand to measure on.
@@ -197,7 +201,7 @@ impl<F: Format> Batches<F> {
 fn spawn<F: Format>(format: &Arc<F>) -> Option<Workers> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let count = cores.saturating_sub(1).clamp(1, MAX_WORKERS);
-    let (jobs, queue) = mpsc::sync_channel::<Job>(4 * count);
+    let (jobs, queue) = mpsc::sync_channel::<Job>(QUEUED_PER_WORKER * count);
     let queue = Arc::new(Mutex::new(queue));
     let (done_tx, done) = mpsc::channel();
     let mut threads = Vec::with_capacity(count);
