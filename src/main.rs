@@ -136,20 +136,17 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        // The reader of standard output has gone (`skidpad run … --csv - | head`): it has what
-        // it wanted, so this is no error, as for other Unix tools.
+        // The reader of standard output has gone (`skidpad lessons | head`): it has what it
+        // wanted, so this is no error, as for other Unix tools.
         Err(CliError::BadInput(e)) if reader_gone(&e) => ExitCode::SUCCESS,
-        Err(CliError::BadInput(e)) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
-        }
-        Err(CliError::Diverged(d)) => {
-            eprintln!("error: the simulation {d}");
-            ExitCode::from(1)
-        }
-        Err(CliError::DivergedAt(why)) => {
-            eprintln!("error: the simulation {why}");
-            ExitCode::from(1)
+        Err(failure) => {
+            match &failure {
+                CliError::BadInput(e) => eprintln!("error: {e:#}"),
+                CliError::Diverged(d) => eprintln!("error: the simulation {d}"),
+                CliError::DivergedAt(why) => eprintln!("error: the simulation {why}"),
+                CliError::Interrupted { message, .. } => eprintln!("skidpad: {message}"),
+            }
+            ExitCode::from(failure.exit_code())
         }
     }
 }

@@ -287,3 +287,30 @@ fn with_a_placed_caster_locked_wheels_brake_at_the_wheels_share_of_mu_g() {
     ));
     assert!((plain / (expected * 0.375) - 1.0).abs() < 0.02, "{plain} m");
 }
+
+#[test]
+fn a_long_step_from_rest_does_not_carry_a_wheel_past_its_free_speed() {
+    // Full stall torque from rest on ice at dt = 20 ms: one explicit step of 250 N m would spin
+    // a wheel to about 950 rad/s. The guard lets it reach the free speed, 120 rad/s, and no
+    // further, from rest and while reversing as well as while speeding up.
+    let long_step = [
+        "wheels.mode=torque",
+        "initial.v=0",
+        "controller.value=[250, -250]",
+        "terrain.mu=0.02",
+        "dt=0.02",
+        "duration=0.4",
+    ];
+    let rows = run("brake_test", &long_step);
+    let fastest = fastest_wheel(&rows);
+    assert!(fastest <= 120.0 * (1.0 + 1e-9), "{fastest} rad/s");
+    assert!(
+        fastest > 100.0,
+        "the motors do drive them near it: {fastest} rad/s"
+    );
+    // At dt = 1 ms the same command reaches the same ceiling, step by step.
+    let mut short_step = long_step.to_vec();
+    short_step[4] = "dt=0.001";
+    let fine = fastest_wheel(&run("brake_test", &short_step));
+    assert!(fine <= 120.0 * (1.0 + 1e-9) && fine > 100.0, "{fine} rad/s");
+}

@@ -97,10 +97,10 @@ impl Composer {
         // Place the camera first, so that the legends' scale bar measures the camera that paints.
         self.ui.camera.open(session, &full);
         let ui_state = &self.ui;
-        let slope = session.view().slope;
+        let view = session.view();
         let mut viewport = full;
         let output = self.ctx.run_ui(input, |ui| {
-            viewport = ui::draw_scene_only(ui, ui_state, slope);
+            viewport = ui::draw_scene_only(ui, ui_state, &view);
         });
         self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;
@@ -122,6 +122,7 @@ impl Composer {
             view: &view,
             trail: session.trail(),
             color: palette::ORANGE,
+            ghost: false,
         }];
         let variant_view = session.variant().map(|v| v.view());
         if let (Some(v), Some(view)) = (session.variant(), variant_view.as_ref()) {
@@ -129,6 +130,7 @@ impl Composer {
                 view,
                 trail: v.trail(),
                 color: palette::VARIANT,
+                ghost: true,
             });
         }
         scene::paint(

@@ -60,8 +60,34 @@ pub fn key_label(key: &str) -> String {
     }
 }
 
-/// The lines of a sweep just run: one per combination of the keys after the first.
-pub fn from_rows(grid: &Grid, rows: &[SweepRow], metric: Metric, prefix: &str) -> Vec<ChartSeries> {
+/// The message for a metric that no row of a table has a value of (`icr_in_band` of a
+/// diff-drive sweep), with those that have one.
+fn no_value(table: &str, metric: Metric, with: &[&str]) -> String {
+    format!(
+        "{table}: --metric {} has no value in any row (it does not apply to this scenario); \
+         metrics with values: {}",
+        metric.name(),
+        with.join(", ")
+    )
+}
+
+/// The lines of a sweep just run: one per combination of the keys after the first; an error if
+/// `metric` has a value in none of them.
+pub fn from_rows(
+    grid: &Grid,
+    rows: &[SweepRow],
+    metric: Metric,
+    prefix: &str,
+) -> Result<Vec<ChartSeries>, String> {
+    let has_value = |m: Metric| rows.iter().any(|r| m.of(r).is_some_and(f64::is_finite));
+    if !rows.is_empty() && !has_value(metric) {
+        let with: Vec<&str> = Metric::ALL
+            .iter()
+            .filter(|m| has_value(**m))
+            .map(|m| m.name())
+            .collect();
+        return Err(no_value("the sweep", metric, &with));
+    }
     let inner = (grid.len() / grid.axes[0].values.len()).max(1);
     let other_keys: Vec<&str> = grid.axes[1..].iter().map(|a| a.key.as_str()).collect();
     // The first `inner` combinations run through every value of the other keys.
@@ -83,7 +109,7 @@ pub fn from_rows(grid: &Grid, rows: &[SweepRow], metric: Metric, prefix: &str) -
     for s in &mut series {
         s.points.sort_by(|a, b| a.x.total_cmp(&b.x));
     }
-    series
+    Ok(series)
 }
 
 /// "geso.csv: controller.omega_o=100, terrain.k_f=10", or the prefix alone for a 1-D sweep.
@@ -122,6 +148,23 @@ pub fn from_table(
     };
     let y_column = column(metric.name())
         .ok_or_else(|| format!("{prefix}: no column {} in the table", metric.name()))?;
+    let has_value = |name: &str| {
+        column(name).is_some_and(|i| {
+            table.records.iter().any(|r| {
+                r.get(i)
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .is_some_and(f64::is_finite)
+            })
+        })
+    };
+    if !has_value(metric.name()) {
+        let with: Vec<&str> = Metric::ALL
+            .iter()
+            .map(|m| m.name())
+            .filter(|name| has_value(name))
+            .collect();
+        return Err(no_value(prefix, metric, &with));
+    }
     let diverged_column = column("diverged");
     let mut series: Vec<ChartSeries> = Vec::new();
     for record in &table.records {

@@ -96,6 +96,7 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
             .map(|p| {
                 serde_json::json!({
                     "key": p.key,
+                    "for": p.scope(),
                     "default": default_text(p, kinds),
                     "min": p.range.lo,
                     "min_excluded": p.range.lo_open,
@@ -111,6 +112,8 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
         return Ok(());
     }
     let width = rows.iter().map(|p| p.key.len()).max().unwrap_or(3);
+    let scopes: Vec<String> = rows.iter().map(|p| p.scope()).collect();
+    let scope_width = scopes.iter().map(|s| s.len()).max().unwrap_or(3).max(3);
     let defaults: Vec<String> = rows.iter().map(|p| default_text(p, kinds)).collect();
     let default_width = defaults
         .iter()
@@ -120,20 +123,22 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
     let ranges: Vec<String> = rows.iter().map(|p| p.range.describe(p.unit)).collect();
     let range_width = ranges.iter().map(|r| r.chars().count()).max().unwrap_or(5);
     emit!(
-        "{:<width$}  {:<default_width$}  {:<range_width$}  {:<5}  meaning",
+        "{:<width$}  {:<scope_width$}  {:<default_width$}  {:<range_width$}  {:<5}  meaning",
         "key",
+        "for",
         "default",
         "range",
         "edit"
     );
-    for ((p, default), range) in rows.iter().zip(&defaults).zip(&ranges) {
+    for (((p, default), range), scope) in rows.iter().zip(&defaults).zip(&ranges).zip(&scopes) {
         let pad = |text: &str, to: usize| {
             let n = text.chars().count();
             format!("{text}{}", " ".repeat(to.saturating_sub(n)))
         };
         emit!(
-            "{:<width$}  {}  {}  {:<5}  {}",
+            "{:<width$}  {:<scope_width$}  {}  {}  {:<5}  {}",
             p.key,
+            scope,
             pad(default, default_width),
             pad(range, range_width),
             if p.live { "live" } else { "reset" },

@@ -10,6 +10,7 @@ macro_rules! emit {
 }
 
 mod chart;
+mod interrupt;
 mod keys;
 mod output;
 mod progress;
@@ -39,6 +40,24 @@ pub enum CliError {
     Diverged(Divergence),
     /// The simulation diverged, as the session reported it (exit code 1).
     DivergedAt(String),
+    /// SIGINT or SIGTERM stopped the work; its files are closed whole (exit code 130 or 143).
+    Interrupted {
+        /// The signal.
+        signal: interrupt::Signal,
+        /// Where the work stopped and what its files hold.
+        message: String,
+    },
+}
+
+impl CliError {
+    /// The process's exit code for this failure.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::BadInput(_) => 2,
+            Self::Diverged(_) | Self::DivergedAt(_) => 1,
+            Self::Interrupted { signal, .. } => signal.exit_code(),
+        }
+    }
 }
 
 impl<E: Into<anyhow::Error>> From<E> for CliError {
@@ -70,6 +89,12 @@ impl ScenarioArgs {
         }
     }
 
+    /// The files this scenario reads, which no output may overwrite: the scenario file, if it
+    /// names one rather than a built-in.
+    pub fn inputs(&self) -> Vec<&std::path::Path> {
+        scenario_file(&self.scenario).into_iter().collect()
+    }
+
     /// `--metric-from T` as the override `metric_from=T` (none without the flag).
     pub fn metric_window(from: Option<f64>) -> Vec<String> {
         from.map(|t| format!("metric_from={t}"))
@@ -97,6 +122,12 @@ impl ScenarioArgs {
         }
         Ok(scenario)
     }
+}
+
+/// The file that `scenario` (as given on the command line) reads, if it is a file.
+pub fn scenario_file(scenario: &str) -> Option<&std::path::Path> {
+    let path = std::path::Path::new(scenario);
+    path.is_file().then_some(path)
 }
 
 /// Arguments of `skidpad open`.

@@ -2,7 +2,7 @@
 //! fail in a millisecond, not after an hour, and no input is ever truncated by its own output.
 
 use std::fs::OpenOptions;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 
@@ -11,7 +11,7 @@ use super::CliError;
 /// Checks that `path`, given with `flag`, can take the `what` (such as "CSV file"): not a folder, in a folder that
 /// exists and can be written, with one of `extensions` (any if empty), and not one of `inputs`.
 /// Nothing is truncated: an existing file is opened for appending, a new one made and removed.
-pub fn check(
+fn check(
     path: &Path,
     flag: &str,
     what: &str,
@@ -39,11 +39,7 @@ pub fn check(
             ));
         }
     }
-    let same = |input: &&&Path| match (path.canonicalize(), input.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if let Some(input) = inputs.iter().find(same) {
+    if let Some(input) = inputs.iter().find(|input| same_file(path, input)) {
         return fail(format!(
             "it is also an input ({}); writing it would destroy it",
             input.display()
@@ -67,4 +63,69 @@ pub fn check(
             .and_then(|()| std::fs::remove_file(path))
     };
     probe.or_else(|e| fail(e.to_string()))
+}
+
+/// One output a verb is asked to write.
+pub struct File<'a> {
+    /// Where it goes.
+    pub path: &'a Path,
+    /// The flag that named it, such as `--csv`.
+    pub flag: &'a str,
+    /// What it is, such as "CSV file".
+    pub what: &'a str,
+    /// The file name endings allowed (any if empty).
+    pub extensions: &'a [&'a str],
+}
+
+impl<'a> File<'a> {
+    /// The output `path` of `flag`, if the flag was given; see [`check_all`].
+    pub fn new(
+        path: &'a Option<PathBuf>,
+        flag: &'a str,
+        what: &'a str,
+        extensions: &'a [&'a str],
+    ) -> Option<Self> {
+        path.as_deref().map(|path| Self {
+            path,
+            flag,
+            what,
+            extensions,
+        })
+    }
+}
+
+/// Checks every output with [`check`] against every input, and that no two outputs are the same
+/// file, before any work is done.
+pub fn check_all(outputs: &[Option<File<'_>>], inputs: &[&Path]) -> Result<(), CliError> {
+    let outputs: Vec<&File<'_>> = outputs.iter().flatten().collect();
+    for (i, out) in outputs.iter().enumerate() {
+        check(out.path, out.flag, out.what, out.extensions, inputs)?;
+        if let Some(other) = outputs[..i].iter().find(|o| same_file(o.path, out.path)) {
+            return Err(CliError::BadInput(anyhow!(
+                "{}: cannot write the {} {}: the {} ({}) goes there too",
+                out.flag,
+                out.what,
+                out.path.display(),
+                other.what,
+                other.flag
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Whether two paths name the same file: by canonical path where both exist, by their text with
+/// the folder made absolute where one does not exist yet.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let resolve = |p: &Path| {
+        p.canonicalize().unwrap_or_else(|_| {
+            let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+            let folder = parent
+                .unwrap_or(Path::new("."))
+                .canonicalize()
+                .unwrap_or_else(|_| parent.unwrap_or(Path::new(".")).to_path_buf());
+            folder.join(p.file_name().unwrap_or_default())
+        })
+    };
+    resolve(a) == resolve(b)
 }

@@ -10,7 +10,7 @@ use clap::Args;
 use skidpad::sim::CsvWriter;
 use skidpad::sim::{Session, SessionRecord};
 
-use super::{CliError, output};
+use super::{CliError, interrupt, output};
 
 /// Arguments of `skidpad replay`.
 #[derive(Debug, Args)]
@@ -24,23 +24,43 @@ pub struct ReplayArgs {
 
 /// Replays the session and writes its CSV.
 pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
-    if let Some(path) = &args.csv {
-        output::check(path, "--csv", "CSV file", &[], &[args.session.as_path()])?;
-    }
+    output::check_all(
+        &[output::File::new(&args.csv, "--csv", "CSV file", &[])],
+        &[args.session.as_path()],
+    )?;
     let origin = args.session.display().to_string();
     let text = std::fs::read_to_string(&args.session)
         .with_context(|| format!("cannot read the session file {origin}"))?;
     let record = SessionRecord::from_toml(&origin, &text)?;
     let session =
         Session::replay_record(&record).map_err(|e| anyhow::anyhow!("session {origin}: {e}"))?;
+    let mut stopped = None;
     if let Some(path) = &args.csv {
+        interrupt::install()?;
         let file = File::create(path)
             .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
         let mut w = CsvWriter::new(BufWriter::new(file)).context("cannot write the CSV header")?;
+        let mut written = 0u64;
         for row in session.history().rows() {
+            if let Some(signal) = interrupt::pending() {
+                stopped = Some((signal, row.t, written));
+                break;
+            }
             w.write(&row).context("writing the CSV file failed")?;
+            written += 1;
         }
         w.flush().context("cannot flush the CSV file")?;
+    }
+    if let (Some((signal, t, written)), Some(path)) = (stopped, &args.csv) {
+        return Err(CliError::Interrupted {
+            signal,
+            message: format!(
+                "stopped by {} while writing t = {t:.3} s; {} closed whole, with its first \
+                 {written} rows",
+                signal.name(),
+                path.display()
+            ),
+        });
     }
     emit!(
         "{}: replayed {} edits to t = {:.3} s ({} rows)",

@@ -13,6 +13,7 @@ use skidpad::plant::SolverReport;
 use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 
+use super::interrupt::{self, Signal};
 use super::progress::Progress;
 use super::{CliError, ScenarioArgs, output, size};
 
@@ -53,16 +54,23 @@ pub struct RunArgs {
 /// Standard output, for `--csv -`.
 const STDOUT: &str = "-";
 
-/// One finished (or diverged) run.
+/// One finished, diverged or interrupted run.
 struct Outcome {
     summary: Summary,
     wall: f64,
     diverged: Option<Divergence>,
+    /// The signal that stopped the run before its end.
+    interrupted: Option<Signal>,
     solver: SolverReport,
+    /// Rows written to each telemetry file (`--every` keeps fewer than it simulated).
+    rows_written: u64,
+    /// `--csv -` whose reader closed standard output before the end.
+    reader_gone: bool,
 }
 
 /// Runs the scenario (and its variant), prints the summary; on divergence the CSV keeps every
-/// row up to it and the exit code is 1.
+/// row up to it and the exit code is 1; on SIGINT or SIGTERM the files are closed whole and the
+/// exit code is 130 or 143.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let selection = Selection::parse(args.columns.as_deref(), args.every)
         .map_err(|e| CliError::BadInput(anyhow::anyhow!(e)))?;
@@ -73,16 +81,36 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
              goes to FILE.variant.csv"
         )));
     }
-    for (path, flag, what, ext) in [
-        (&args.csv, "--csv", "CSV file", &[][..]),
-        (&args.mcap, "--mcap", "MCAP file", &["mcap"][..]),
-    ] {
-        if let Some(path) = path
-            && path != Path::new(STDOUT)
-        {
-            output::check(path, flag, what, ext, &[])?;
-        }
+    let outputs = Outputs {
+        csv: args.csv.clone(),
+        mcap: args.mcap.clone(),
+        selection,
+    };
+    let variant_outputs = Outputs {
+        csv: outputs.csv.as_deref().map(variant_path),
+        mcap: outputs.mcap.as_deref().map(variant_path),
+        selection: outputs.selection.clone(),
+    };
+    let mut files = vec![
+        output::File::new(&outputs.csv, "--csv", "CSV file", &[]),
+        output::File::new(&outputs.mcap, "--mcap", "MCAP file", &["mcap"]),
+    ];
+    if !args.compare.is_empty() {
+        files.push(output::File::new(
+            &variant_outputs.csv,
+            "--csv",
+            "variant's CSV file",
+            &[],
+        ));
+        files.push(output::File::new(
+            &variant_outputs.mcap,
+            "--mcap",
+            "variant's MCAP file",
+            &["mcap"],
+        ));
     }
+    files.retain(|f| f.as_ref().is_none_or(|f| f.path != Path::new(STDOUT)));
+    output::check_all(&files, &args.scenario.inputs())?;
     let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = args.scenario.load(&window)?;
     size::RunSize::of(&scenario, args.every).check(args.csv.is_some(), args.force)?;
@@ -92,27 +120,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         let overrides: Vec<String> = window.iter().chain(&args.compare).cloned().collect();
         Some(args.scenario.load(&overrides)?)
     };
-    let outputs = Outputs {
-        csv: args.csv.clone(),
-        mcap: args.mcap.clone(),
-        selection,
-    };
+    interrupt::install()?;
     let base = simulate(&scenario, &outputs)?;
-    let Some(variant) = variant else {
-        let mut report = if args.json {
+    let Some(variant) = variant.filter(|_| base.interrupted.is_none()) else {
+        let report = if args.json {
             vec![summary_json(&scenario.name, &base, &outputs).to_string()]
         } else {
-            summary_lines(&scenario.name, &base)
+            summary_lines(&scenario.name, &base, &outputs)
         };
-        if !args.json {
-            for path in outputs.csv.iter().chain(&outputs.mcap) {
-                report.push(format!(
-                    "  telemetry              {} ({} rows)",
-                    path.display(),
-                    base.summary.rows()
-                ));
-            }
-        }
         for line in report {
             if csv_to_stdout {
                 eprintln!("{line}");
@@ -120,23 +135,38 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
                 emit!("{line}");
             }
         }
+        if let Some(signal) = base.interrupted {
+            return Err(stopped(signal, &base, &outputs, scenario.duration));
+        }
         return base.diverged.map_or(Ok(()), |d| Err(CliError::Diverged(d)));
     };
-    let variant_outputs = Outputs {
-        csv: outputs.csv.as_deref().map(variant_path),
-        mcap: outputs.mcap.as_deref().map(variant_path),
-        selection: outputs.selection.clone(),
-    };
     let other = simulate(&variant, &variant_outputs)?;
-    print_comparison(&scenario.name, &args.compare, &base, &other);
-    let pairs = [
-        (&outputs.csv, &variant_outputs.csv),
-        (&outputs.mcap, &variant_outputs.mcap),
-    ];
-    for (a, b) in pairs {
-        if let (Some(a), Some(b)) = (a, b) {
-            emit!("telemetry: {} and {}", a.display(), b.display());
+    if args.json {
+        let both = serde_json::json!({
+            "compare": args.compare,
+            "base": summary_json(&scenario.name, &base, &outputs),
+            "variant": summary_json(&variant.name, &other, &variant_outputs),
+        });
+        emit!("{both}");
+    } else {
+        print_comparison(&scenario.name, &args.compare, &base, &other);
+        let pairs = [
+            (&outputs.csv, &variant_outputs.csv),
+            (&outputs.mcap, &variant_outputs.mcap),
+        ];
+        for (a, b) in pairs {
+            if let (Some(a), Some(b)) = (a, b) {
+                emit!(
+                    "telemetry: {} and {} ({} rows each)",
+                    a.display(),
+                    b.display(),
+                    base.rows_written
+                );
+            }
         }
+    }
+    if let Some(signal) = other.interrupted {
+        return Err(stopped(signal, &other, &variant_outputs, variant.duration));
     }
     match (base.diverged, other.diverged) {
         (Some(d), _) => Err(CliError::Diverged(d)),
@@ -172,6 +202,8 @@ struct Outputs {
 struct Writers {
     csv: Option<CsvWriter<BufWriter<Box<dyn Write>>>>,
     mcap: Option<McapWriter<BufWriter<File>>>,
+    /// The CSV went to standard output and its reader closed it (`--csv - | head`).
+    reader_gone: bool,
 }
 
 impl Writers {
@@ -203,12 +235,23 @@ impl Writers {
             ),
             None => None,
         };
-        Ok(Self { csv, mcap })
+        Ok(Self {
+            csv,
+            mcap,
+            reader_gone: false,
+        })
     }
 
     fn write(&mut self, row: &Row) -> anyhow::Result<()> {
-        if let Some(w) = self.csv.as_mut() {
-            w.write(row).context("writing the CSV file failed")?;
+        if let Some(w) = self.csv.as_mut()
+            && let Err(e) = w.write(row)
+        {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                return Err(e).context("writing the CSV file failed");
+            }
+            // The reader has what it wanted; the run goes on for its summary.
+            self.csv = None;
+            self.reader_gone = true;
         }
         if let Some(w) = self.mcap.as_mut() {
             w.write(row).context("writing the MCAP file failed")?;
@@ -218,7 +261,10 @@ impl Writers {
 
     fn finish(&mut self) -> anyhow::Result<()> {
         if let Some(w) = self.csv.as_mut() {
-            w.flush().context("cannot flush the CSV file")?;
+            match w.flush() {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => self.reader_gone = true,
+                flushed => flushed.context("cannot flush the CSV file")?,
+            }
         }
         if let Some(w) = self.mcap.as_mut() {
             w.finish().context("cannot finish the MCAP file")?;
@@ -227,20 +273,34 @@ impl Writers {
     }
 }
 
+/// Runs the scenario to its end, to a divergence or to a SIGINT/SIGTERM, whichever comes first,
+/// and closes the telemetry files whole in every case.
 fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError> {
     let mut writers = Writers::create(outputs, scenario)?;
     let mut sim = Sim::new(scenario);
     let mut summary = Summary::for_scenario(scenario);
     let mut progress = Progress::new(sim.total_steps() + 1);
     let mut write_error = None;
+    let mut interrupted = None;
     let started = Instant::now();
-    let outcome = sim.run(|row| {
-        summary.add(row);
+    let outcome = loop {
+        if sim.is_finished() {
+            break Ok(());
+        }
+        if let Some(signal) = interrupt::pending() {
+            interrupted = Some(signal);
+            break Ok(());
+        }
+        let row = match sim.step() {
+            Ok(row) => row,
+            Err(d) => break Err(d),
+        };
+        summary.add(&row);
         if write_error.is_none() {
-            write_error = writers.write(row).err();
+            write_error = writers.write(&row).err();
         }
         progress.update(summary.rows(), row.t);
-    });
+    };
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
     if let Some(e) = write_error {
@@ -248,15 +308,46 @@ fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError>
     }
     writers.finish()?;
     Ok(Outcome {
+        rows_written: outputs.selection.rows_kept(summary.rows()),
+        reader_gone: writers.reader_gone,
         summary,
         wall,
         diverged: outcome.err(),
+        interrupted,
         solver: sim.solver_report(),
     })
 }
 
+/// The error of a run that a signal stopped: where it stopped, and what its files hold.
+fn stopped(signal: Signal, o: &Outcome, outputs: &Outputs, duration: f64) -> CliError {
+    let files: Vec<String> = outputs
+        .csv
+        .iter()
+        .chain(&outputs.mcap)
+        .filter(|p| *p != Path::new(STDOUT))
+        .map(|p| p.display().to_string())
+        .collect();
+    let kept = if files.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; {} closed whole, with the {} rows up to it",
+            files.join(" and "),
+            o.rows_written
+        )
+    };
+    CliError::Interrupted {
+        signal,
+        message: format!(
+            "stopped by {} at t = {:.3} s of {duration} s simulated{kept}",
+            signal.name(),
+            o.summary.last_time()
+        ),
+    }
+}
+
 /// The summary of one run, line by line.
-fn summary_lines(name: &str, o: &Outcome) -> Vec<String> {
+fn summary_lines(name: &str, o: &Outcome, outputs: &Outputs) -> Vec<String> {
     let s = &o.summary;
     let simulated = s.last_time();
     let factor = if o.wall > 0.0 {
@@ -300,6 +391,17 @@ fn summary_lines(name: &str, o: &Outcome) -> Vec<String> {
             o.solver.unconverged
         ));
     }
+    for path in outputs.csv.iter().chain(&outputs.mcap) {
+        let written = if o.reader_gone && path == Path::new(STDOUT) {
+            "its reader closed standard output before the end".to_string()
+        } else {
+            format!("{} rows", o.rows_written)
+        };
+        lines.push(format!(
+            "  telemetry              {} ({written})",
+            path.display()
+        ));
+    }
     lines
 }
 
@@ -311,6 +413,7 @@ fn summary_json(name: &str, o: &Outcome, outputs: &Outputs) -> serde_json::Value
         "simulated_s": s.last_time(),
         "wall_s": o.wall,
         "rows": s.rows(),
+        "rows_written": (outputs.csv.is_some() || outputs.mcap.is_some()).then_some(o.rows_written),
         "metric_from_s": s.window_from(),
         "final_e_pos_m": s.final_position_error(),
         "rms_e_pos_m": s.rms_position_error(),
@@ -321,6 +424,7 @@ fn summary_json(name: &str, o: &Outcome, outputs: &Outputs) -> serde_json::Value
             .then(|| o.solver.iterations as f64 / o.solver.steps as f64),
         "unconverged_steps": o.solver.unconverged,
         "diverged": o.diverged.as_ref().map(ToString::to_string),
+        "interrupted": o.interrupted.map(Signal::name),
         "csv": outputs.csv.as_ref().map(|p| p.display().to_string()),
         "mcap": outputs.mcap.as_ref().map(|p| p.display().to_string()),
     })

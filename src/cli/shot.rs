@@ -26,7 +26,7 @@ pub struct ShotArgs {
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: [u32; 2],
     /// Only the scene, with its scale bar and legends, without the panels and plots.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "plots")]
     no_ui: bool,
     /// The plots to show, comma-separated (error, x_icr, disturbance, torque, gamma, slip,
     /// velocity, kinematic), instead of the scenario's view.
@@ -65,7 +65,11 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 /// Runs to `--at`, renders and writes the PNG. A divergence before then still writes the frame
 /// at the divergence, then exits 1.
 pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
-    output::check(&args.out, "--out", "PNG file", &["png"], &[])?;
+    let out = Some(args.out.clone());
+    output::check_all(
+        &[output::File::new(&out, "--out", "PNG file", &["png"])],
+        &args.scenario.inputs(),
+    )?;
     let started = Instant::now();
     let view: Vec<String> = [("plots", &args.plots), ("layers", &args.layers)]
         .into_iter()

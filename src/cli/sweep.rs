@@ -13,13 +13,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use skidpad::sweep::{self, Grid, Metric, Provenance, Shard, TableWriter, Vary};
 
 use super::chart::{self, Chart};
-use super::{CliError, ScenarioArgs, output};
+use super::{CliError, ScenarioArgs, interrupt, output};
 
 /// Arguments of `skidpad sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// The scenario (omit with --merge).
-    #[arg(required_unless_present = "merge")]
+    /// The scenario (omit with --merge, whose tables name theirs).
+    #[arg(required_unless_present = "merge", conflicts_with = "merge")]
     scenario: Option<String>,
     /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -61,26 +61,33 @@ pub struct SweepArgs {
 
 /// Runs or merges.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
-    let inputs: Vec<&std::path::Path> = args.merge.iter().map(PathBuf::as_path).collect();
-    if let Some(path) = &args.out {
-        output::check(path, "--out", "sweep table", &[], &inputs)?;
-    }
-    if let Some(path) = &args.plot {
-        output::check(path, "--plot", "chart", &["png"], &inputs)?;
-    }
+    let name = args.scenario.clone().unwrap_or_default();
+    let scenario_args = ScenarioArgs {
+        duration: args.duration,
+        ..ScenarioArgs::named(name.clone(), args.set.clone())
+    };
+    let inputs: Vec<&std::path::Path> = args
+        .merge
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(scenario_args.inputs())
+        .collect();
+    output::check_all(
+        &[
+            output::File::new(&args.out, "--out", "sweep table", &[]),
+            output::File::new(&args.plot, "--plot", "chart", &["png"]),
+        ],
+        &inputs,
+    )?;
     if !args.merge.is_empty() {
         return merge(args);
     }
-    let name = args.scenario.clone().unwrap_or_default();
-    let window = ScenarioArgs::metric_window(args.metric_from);
-    let scenario = ScenarioArgs {
-        duration: args.duration,
-        ..ScenarioArgs::named(name.clone(), args.set.clone())
-    }
-    .load(&window)?;
     if args.vary.is_empty() {
         return Err(anyhow!("give at least one --vary key=start:stop:count").into());
     }
+    refuse_fixed_and_varied(args)?;
+    let window = ScenarioArgs::metric_window(args.metric_from);
+    let scenario = scenario_args.load(&window)?;
     let grid = Grid::new(args.vary.clone()).map_err(|e| anyhow!(e))?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let provenance = Provenance::new(&scenario, &grid, shard);
@@ -88,9 +95,9 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         (Some(path), true) if path.exists() => resumed(path, &provenance)?,
         _ => BTreeSet::new(),
     };
-    let total = (0..grid.len())
-        .filter(|i| shard.contains(*i) && !done.contains(i))
-        .count();
+    // Every combination is validated before the table is opened: a bad value leaves no file.
+    let jobs = sweep::plan(&scenario, &grid, shard, &done)?;
+    let total = jobs.len();
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -99,7 +106,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .expect("the template is valid"),
     );
     let started = Instant::now();
-    // Rows go to the table as they finish: a sweep killed by its time limit keeps them.
+    interrupt::install()?;
+    // Rows go to the table as they finish: a sweep stopped by a signal keeps them.
     let out: Box<dyn std::io::Write> = match &args.out {
         Some(path) => Box::new(BufWriter::new(
             OpenOptions::new()
@@ -116,16 +124,35 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .context("writing the sweep table failed")?;
     let mut rows = Vec::new();
     let mut write_error = None;
-    sweep::run_streaming(&scenario, &grid, shard, &done, &mut |row| {
+    let stop = || interrupt::pending().is_some();
+    sweep::run_jobs(jobs, &stop, &mut |row| {
         bar.inc(1);
         if write_error.is_none() {
             write_error = table.row(&row).err();
         }
         rows.push(row);
-    })?;
+    });
     bar.finish_and_clear();
     if let Some(e) = write_error {
         return Err(anyhow!("writing the sweep table failed: {e}").into());
+    }
+    if let Some(signal) = interrupt::pending() {
+        let resume = match &args.out {
+            Some(path) => format!(
+                "; {} holds them, and --resume runs the {} left",
+                path.display(),
+                total - rows.len()
+            ),
+            None => String::new(),
+        };
+        return Err(CliError::Interrupted {
+            signal,
+            message: format!(
+                "stopped by {} after {} of {total} runs{resume}",
+                signal.name(),
+                rows.len()
+            ),
+        });
     }
     let wall = started.elapsed().as_secs_f64();
     if let Some(path) = &args.plot {
@@ -134,7 +161,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             title: format!("{name}: {} against {key}", args.metric.name()),
             x_label: chart::key_label(key),
             metric: args.metric,
-            series: chart::from_rows(&grid, &rows, args.metric, ""),
+            series: chart::from_rows(&grid, &rows, args.metric, "").map_err(|e| anyhow!(e))?,
             log_y: args.log_y,
         };
         for line in chart::render(&chart, path)? {
@@ -153,6 +180,37 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         grid.len(),
         rows.len() as f64 / wall.max(1e-9)
     );
+    Ok(())
+}
+
+/// A key both fixed with `--set` (or `--duration`, `--metric-from`) and varied with `--vary`
+/// would lose its fixed value without a word: refuse it.
+fn refuse_fixed_and_varied(args: &SweepArgs) -> Result<(), CliError> {
+    let fixed: Vec<(String, &str)> = args
+        .set
+        .iter()
+        .filter_map(|s| {
+            s.split_once('=')
+                .map(|(k, _)| (k.trim().to_string(), "--set"))
+        })
+        .chain(
+            args.duration
+                .map(|_| ("duration".to_string(), "--duration")),
+        )
+        .chain(
+            args.metric_from
+                .map(|_| ("metric_from".to_string(), "--metric-from")),
+        )
+        .collect();
+    for vary in &args.vary {
+        if let Some((key, flag)) = fixed.iter().find(|(k, _)| *k == vary.key) {
+            return Err(anyhow!(
+                "--vary {}: {key} is also fixed by {flag}; give it one of the two",
+                vary.spec
+            )
+            .into());
+        }
+    }
     Ok(())
 }
 
@@ -238,7 +296,11 @@ pub struct PlotArgs {
 /// `skidpad plot`: overlays existing sweep tables, which must vary the same first key.
 pub fn plot(args: &PlotArgs) -> Result<(), CliError> {
     let inputs: Vec<&std::path::Path> = args.tables.iter().map(PathBuf::as_path).collect();
-    output::check(&args.out, "--out", "chart", &["png"], &inputs)?;
+    let out = Some(args.out.clone());
+    output::check_all(
+        &[output::File::new(&out, "--out", "chart", &["png"])],
+        &inputs,
+    )?;
     let mut series = Vec::new();
     let mut first_key: Option<String> = None;
     for path in &args.tables {

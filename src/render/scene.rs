@@ -38,7 +38,13 @@ pub struct RobotLayer<'a> {
     pub trail: &'a [[f64; 2]],
     /// Trail and accent colour.
     pub color: egui::Color32,
+    /// Drawn see-through, so that a robot under it (the base run under a compared variant)
+    /// stays visible.
+    pub ghost: bool,
 }
+
+/// The opacity of a ghost robot's chassis and wheels.
+const GHOST: f32 = 0.35;
 
 /// The grid spacing [m] that puts grid lines about 80 px apart: 1, 2 or 5 × 10^k.
 pub fn grid_spacing(scale: f64) -> f64 {
@@ -238,7 +244,8 @@ fn paint_robot(
         .iter()
         .map(|&c| to_screen(robot.to_world(c)))
         .collect();
-    mesh.convex(&chassis, palette::INK.gamma_multiply(0.85));
+    let fill = if layer.ghost { GHOST } else { 1.0 };
+    mesh.convex(&chassis, palette::INK.gamma_multiply(0.85 * fill));
     mesh.polyline(&chassis, 2.0, layer.color, true);
     // Heading: a triangle ahead of the reference point.
     let ahead = robot.outline.half[1];
@@ -255,7 +262,10 @@ fn paint_robot(
             .iter()
             .map(|[u, v]| to_screen(robot.to_world([x + u * length, y + v * width])))
             .collect();
-        mesh.convex(&corners, palette::slip_color(wheel.slip));
+        mesh.convex(
+            &corners,
+            palette::slip_color(wheel.slip).gamma_multiply(fill),
+        );
         if wheel.at_free_speed {
             // The motor has no torque left (H1): a red rim.
             mesh.polyline(&corners, 3.0, palette::VERMILLION, true);

@@ -36,6 +36,17 @@ pub enum ReferenceKind {
 }
 
 impl ReferenceKind {
+    /// The `reference.kind` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ellipse => "ellipse",
+            Self::Circle => "circle",
+            Self::Line => "line",
+            Self::Figure8 => "figure8",
+            Self::Point => "point",
+        }
+    }
+
     /// True for a fixed target (regulation) rather than a moving reference (tracking).
     pub fn is_regulation(self) -> bool {
         self == Self::Point

@@ -24,6 +24,9 @@ pub use schema::*;
 
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.
 pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+    if let Some(name) = source.strip_prefix(BUILTIN_PREFIX) {
+        return load_builtin(source, name, overrides);
+    }
     let path = Path::new(source);
     if path.is_dir() {
         return Err(ScenarioError::single(
@@ -32,19 +35,36 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioErro
             "is a folder, not a scenario file: give a .toml file or a built-in name",
         ));
     }
-    let (origin, text, stem) = if path.is_file() {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::single(source, "", format!("cannot read the file: {e}")))?;
-        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-        (source.to_string(), text, stem.unwrap_or_default())
-    } else if let Some(text) = builtin_source(source) {
-        let name = source.trim_end_matches(".toml");
-        (
-            format!("built-in {name}"),
-            text.to_string(),
-            name.to_string(),
-        )
-    } else {
+    if !path.is_file() {
+        return load_builtin(source, source, overrides);
+    }
+    // A file of a built-in's name (`ellipse_ice` in the working folder) is read, and says so.
+    let origin = match builtin_source(source) {
+        Some(_) => {
+            let name = source.trim_end_matches(".toml");
+            log::warn!(
+                "read the file {source}, not the built-in scenario {name}; name the built-in \
+                 {BUILTIN_PREFIX}{name}"
+            );
+            format!("the file {source} (not the built-in: that is {BUILTIN_PREFIX}{name})")
+        }
+        None => source.to_string(),
+    };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ScenarioError::single(&origin, "", format!("cannot read the file: {e}")))?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    parse_named(&origin, &text, stem, overrides)
+}
+
+/// `builtin:NAME` names a built-in scenario even where a file of that name exists.
+pub const BUILTIN_PREFIX: &str = "builtin:";
+
+/// The built-in scenario `name`, as `source` named it.
+fn load_builtin(source: &str, name: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+    let Some(text) = builtin_source(name) else {
         let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
         return Err(ScenarioError::single(
             source,
@@ -55,13 +75,29 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioErro
             ),
         ));
     };
+    let name = name.trim_end_matches(".toml");
+    parse_named(
+        &format!("built-in {name}"),
+        text,
+        name.to_string(),
+        overrides,
+    )
+}
+
+/// Parses scenario text whose `name` defaults to `stem`.
+fn parse_named(
+    origin: &str,
+    text: &str,
+    stem: String,
+    overrides: &[String],
+) -> Result<Scenario, ScenarioError> {
     let mut table: toml::Table = text
         .parse()
-        .map_err(|e: toml::de::Error| syntax_error(&origin, &e))?;
+        .map_err(|e: toml::de::Error| syntax_error(origin, &e))?;
     table
         .entry("name")
         .or_insert_with(|| toml::Value::String(stem));
-    parse_table(&origin, table, overrides)
+    parse_table(origin, table, overrides)
 }
 
 fn syntax_error(origin: &str, e: &toml::de::Error) -> ScenarioError {

@@ -318,6 +318,22 @@ impl Param {
         section_robot && section_reference
     }
 
+    /// The robot or reference this row is for, such as `robot.kind = skid_steer`; empty where
+    /// the row is the same for every one (a key may have one row per robot, with its own default
+    /// and meaning).
+    pub fn scope(&self) -> String {
+        let robots: Vec<&str> = self.robots.iter().map(|r| robot_name(*r)).collect();
+        let references: Vec<&str> = self.references.iter().map(|r| r.name()).collect();
+        let mut parts = Vec::new();
+        if self.section() == "robot" && !robots.is_empty() {
+            parts.push(format!("robot.kind = {}", robots.join(" or ")));
+        }
+        if self.section() == "reference" && !references.is_empty() {
+            parts.push(format!("reference.kind = {}", references.join(" or ")));
+        }
+        parts.join(", ")
+    }
+
     /// Whether it matters for `kinds`.
     pub fn applies(&self, kinds: Kinds) -> Applies {
         if !self.robots.is_empty() && !self.robots.contains(&kinds.robot) {
@@ -695,6 +711,12 @@ fn as_number(v: &toml::Value) -> Option<f64> {
         toml::Value::Integer(x) => Some(*x as f64),
         _ => None,
     }
+}
+
+/// Whether the scenario's kinds read `key`: a check on its value (a stability limit, say) is
+/// for those kinds alone.
+pub fn reads(key: &str, kinds: Kinds) -> bool {
+    find(key, kinds).is_some_and(|p| matches!(p.applies(kinds), Applies::Used))
 }
 
 /// What the explicitly written keys of `source` (the file plus `--set`) do for `kinds`: the

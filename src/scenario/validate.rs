@@ -5,7 +5,7 @@
 
 use super::error::Problem;
 use super::kinds::{Kinds, Signal};
-use super::params::{COORD, MU, Range as Allowed};
+use super::params::{self, COORD, MU, Range as Allowed};
 use super::schema::{
     ControllerConfig, ObstacleConfig, OpenLoopSignal, PatchConfig, RobotConfig, Scenario,
     SensorKind, TerrainConfig, VIEW_LAYERS, VIEW_PLOTS, WheelMode,
@@ -61,7 +61,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
     }
     check_terrain(&mut c, &s.terrain);
     check_obstacles(&mut c, &s.obstacles);
-    check_controller(&mut c, &s.controller, s.dt);
+    check_controller(&mut c, &s.controller, s.dt, Kinds::of(s));
     check_timing(&mut c, s);
     check_view(&mut c, s);
     check_robot(&mut c, s);
@@ -157,12 +157,12 @@ fn check_obstacles(c: &mut Checker, obstacles: &[ObstacleConfig]) {
     }
 }
 
-fn check_controller(c: &mut Checker, k: &ControllerConfig, dt: f64) {
-    if k.omega_o * dt > 1.0 {
+fn check_controller(c: &mut Checker, k: &ControllerConfig, dt: f64, kinds: Kinds) {
+    if params::reads("controller.omega_o", kinds) && k.omega_o * dt > 1.0 {
         c.fail(
             "controller.omega_o",
             format!(
-                "ω_o·dt = {} exceeds 1, the observer's stability limit (SPEC G.1): lower \
+                "ω_o·dt = {} exceeds 1, the observer's stability limit (docs/model.md G.1): lower \
                  controller.omega_o or dt",
                 k.omega_o * dt
             ),

@@ -58,6 +58,8 @@ pub struct SceneView {
     pub obstacles: Vec<ObstacleConfig>,
     /// The ground's tilt, where it has one.
     pub slope: Option<SlopeView>,
+    /// The plant has ground friction, so that μ (and its legend) means something.
+    pub friction: bool,
 }
 
 /// The tilt of the ground (H5), drawn as a downhill arrow.

@@ -26,40 +26,62 @@ pub fn run(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepRow>, ScenarioError> {
     let mut rows = Vec::new();
-    run_streaming(base, grid, shard, &BTreeSet::new(), &mut |row| {
+    let jobs = plan(base, grid, shard, &BTreeSet::new())?;
+    run_jobs(jobs, &|| false, &mut |row| {
         progress();
         rows.push(row);
-    })?;
+    });
     Ok(rows)
 }
 
-/// Runs the combinations of `shard` that are not `done`, in parallel, and hands each row to
-/// `on_row` in index order as soon as every earlier one has finished, so that a table written
-/// from it is deterministic and a killed sweep keeps what it finished.
-pub fn run_streaming(
+/// One combination of a sweep, ready to run.
+pub struct Job {
+    index: usize,
+    values: Vec<f64>,
+    scenario: Scenario,
+}
+
+/// The combinations of `shard` that are not `done`, each a validated scenario: a bad value
+/// anywhere in the grid is found here, before any run or output.
+pub fn plan(
     base: &Scenario,
     grid: &Grid,
     shard: Shard,
     done: &BTreeSet<usize>,
-    on_row: &mut dyn FnMut(SweepRow),
-) -> Result<(), ScenarioError> {
-    let jobs: Vec<(usize, Vec<f64>, Scenario)> = grid
-        .combinations()
+) -> Result<Vec<Job>, ScenarioError> {
+    grid.combinations()
         .filter(|(index, _)| shard.contains(*index) && !done.contains(index))
         .map(|(index, values)| {
             let overrides = grid.overrides(&values);
-            base.with_overrides(&overrides).map(|s| (index, values, s))
+            base.with_overrides(&overrides).map(|scenario| Job {
+                index,
+                values,
+                scenario,
+            })
         })
-        .collect::<Result<_, _>>()?;
-    let order: Vec<usize> = jobs.iter().map(|(index, _, _)| *index).collect();
+        .collect()
+}
+
+/// Runs `jobs` in parallel and hands each row to `on_row` in index order as soon as every
+/// earlier one has finished, so that a table written from it is deterministic and a killed sweep
+/// keeps what it finished. Once `stop` returns true no job starts, the runs in flight are
+/// abandoned, and the rows that finished are handed on in index order (with gaps where a run was
+/// abandoned, which `--resume` fills).
+pub fn run_jobs(
+    jobs: Vec<Job>,
+    stop: &(dyn Fn() -> bool + Sync),
+    on_row: &mut dyn FnMut(SweepRow),
+) {
+    let order: Vec<usize> = jobs.iter().map(|job| job.index).collect();
     let (tx, rx) = mpsc::channel();
     std::thread::scope(|scope| {
         scope.spawn(move || {
-            jobs.into_par_iter()
-                .for_each_with(tx, |tx, (index, values, scenario)| {
+            jobs.into_par_iter().for_each_with(tx, |tx, job| {
+                if let Some(row) = run_one(job, stop) {
                     // The receiver lives until every row is in.
-                    let _ = tx.send(run_one(index, values, &scenario));
-                });
+                    let _ = tx.send(row);
+                }
+            });
         });
         let mut finished = BTreeMap::new();
         let mut next = 0;
@@ -70,13 +92,24 @@ pub fn run_streaming(
                 next += 1;
             }
         }
+        finished.into_values().for_each(on_row);
     });
-    Ok(())
 }
 
 /// One run of a sweep.
-fn run_one(index: usize, values: Vec<f64>, scenario: &Scenario) -> SweepRow {
-    let mut metrics = metrics::Accumulator::new(scenario);
-    let outcome = Sim::new(scenario).run(|row| metrics.add(row));
-    metrics.finish(index, values, outcome.err())
+/// One run of a sweep; `None` if `stop` ended it first.
+fn run_one(job: Job, stop: &(dyn Fn() -> bool + Sync)) -> Option<SweepRow> {
+    let mut metrics = metrics::Accumulator::new(&job.scenario);
+    let mut sim = Sim::new(&job.scenario);
+    let mut outcome = Ok(());
+    while !sim.is_finished() && outcome.is_ok() {
+        if sim.step_index().is_multiple_of(STOP_POLL) && stop() {
+            return None;
+        }
+        outcome = sim.step().map(|row| metrics.add(&row));
+    }
+    Some(metrics.finish(job.index, job.values, outcome.err()))
 }
+
+/// A run asks whether to stop once every this many steps.
+const STOP_POLL: u64 = 256;

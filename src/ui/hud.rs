@@ -4,18 +4,20 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui, pos2, vec2};
 
 use crate::render::scene::grid_spacing;
 use crate::render::{Camera, palette};
+use crate::scenario::ControllerKind;
 use crate::sim::{SceneView, Session, SlopeView};
 
 /// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
 pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
     let view = session.view();
-    legends(ui, rect, camera, view.slope);
+    legends(ui, rect, camera, &view);
     state_box(ui, rect, session, &view);
 }
 
-/// The metre scale bar, the μ and slip legends and the downhill arrow of a slope inside `rect`:
-/// what even a scene-only frame keeps, so that it can be read.
-pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, slope: Option<SlopeView>) {
+/// The metre scale bar, the μ legend (where the plant has ground friction), the slip legend and
+/// the downhill arrow of a slope inside `rect`: what even a scene-only frame keeps, so that it
+/// can be read.
+pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, view: &SceneView) {
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point() as f64;
     let font = FontId::proportional(13.0);
@@ -45,23 +47,25 @@ pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, slope: Option<SlopeView>) {
         pos2(rect.right() - 190.0, rect.top() + 14.0),
         vec2(150.0, 12.0),
     );
-    gradient(&painter, bar, |t| {
-        palette::mu_color(t * palette::MU_RANGE.1)
-    });
-    painter.text(
-        bar.left_bottom() + vec2(0.0, 3.0),
-        Align2::LEFT_TOP,
-        "μ 0 ice",
-        font.clone(),
-        palette::INK,
-    );
-    painter.text(
-        bar.right_bottom() + vec2(0.0, 3.0),
-        Align2::RIGHT_TOP,
-        "1.5 asphalt",
-        font.clone(),
-        palette::INK,
-    );
+    if view.friction {
+        gradient(&painter, bar, |t| {
+            palette::mu_color(t * palette::MU_RANGE.1)
+        });
+        painter.text(
+            bar.left_bottom() + vec2(0.0, 3.0),
+            Align2::LEFT_TOP,
+            "μ 0 ice",
+            font.clone(),
+            palette::INK,
+        );
+        painter.text(
+            bar.right_bottom() + vec2(0.0, 3.0),
+            Align2::RIGHT_TOP,
+            "1.5 asphalt",
+            font.clone(),
+            palette::INK,
+        );
+    }
     // Slip legend.
     let slip = bar.translate(vec2(0.0, 40.0));
     gradient(&painter, slip, |t| {
@@ -81,7 +85,7 @@ pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, slope: Option<SlopeView>) {
         font.clone(),
         palette::INK,
     );
-    if let Some(slope) = slope {
+    if let Some(slope) = view.slope {
         slope_arrow(&painter, slip.right_bottom() + vec2(0.0, 44.0), slope, font);
     }
 }
@@ -118,11 +122,14 @@ fn state_box(ui: &Ui, rect: Rect, session: &Session, view: &SceneView) {
     let painter = ui.painter_at(rect);
     if let Some(row) = session.history().last() {
         let mut lines = vec![
-            format!("v   {:+7.3} m/s", row.v),
-            format!("ω   {:+7.3} rad/s", row.omega),
-            format!("v_lat {:+5.3} m/s", row.v_lat),
-            format!("e_pos {:6.3} m", row.e_pos),
+            format!("v     {} m/s", signed(row.v, 3)),
+            format!("ω     {} rad/s", signed(row.omega, 3)),
+            format!("v_lat {} m/s", signed(row.v_lat, 3)),
         ];
+        // An open loop follows no reference: its distance from one means nothing.
+        if session.sim().scenario().controller.kind != ControllerKind::OpenLoop {
+            lines.push(format!("e_pos {}", length(row.e_pos)));
+        }
         for (i, w) in view.robot.wheels.iter().enumerate() {
             // μ under the wheel (D2), from the telemetry: only plants with friction report it.
             let mu = row
@@ -131,7 +138,11 @@ fn state_box(ui: &Ui, rect: Rect, session: &Session, view: &SceneView) {
                 .copied()
                 .flatten()
                 .map_or(String::new(), |mu| format!("μ {mu:.2}  "));
-            lines.push(format!("wheel {}: {mu}ζ {:+.2} rad/s", i + 1, w.slip));
+            lines.push(format!(
+                "wheel {}: {mu}ζ {} rad/s",
+                i + 1,
+                signed(w.slip, 2)
+            ));
         }
         let text = lines.join("\n");
         let galley = painter.layout_no_wrap(text, FontId::monospace(12.0), palette::INK);
@@ -198,4 +209,41 @@ pub fn help(ctx: &egui::Context, open: &mut bool) {
             ui.label("Sliders act at the next step. Edits of the robot or the start need a reset.");
             ui.label("Colours: ground by μ (ice pale blue to asphalt grey), wheels by slip.");
         });
+}
+
+/// `value` with its sign and `decimals` decimals, in 7 characters; a value that rounds to zero
+/// shows as +0, never −0.
+fn signed(value: f64, decimals: usize) -> String {
+    let scale = 10f64.powi(decimals as i32);
+    let value = if (value * scale).round() == 0.0 {
+        0.0
+    } else {
+        value
+    };
+    format!("{value:+7.decimals$}")
+}
+
+/// A length in a unit that fits its size: mm below 0.1 m (a 0.3 mm tracking error reads
+/// 0.30 mm, not 0.000 m), m above.
+fn length(metres: f64) -> String {
+    if metres.abs() < 0.1 {
+        format!("{:6.2} mm", metres * 1e3)
+    } else {
+        format!("{metres:6.3} m")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{length, signed};
+
+    #[test]
+    fn small_values_read_in_their_own_unit_and_never_as_minus_zero() {
+        assert_eq!(length(3.0e-4).trim(), "0.30 mm");
+        assert_eq!(length(0.0567).trim(), "56.70 mm");
+        assert_eq!(length(2.548).trim(), "2.548 m");
+        assert_eq!(signed(-0.0004, 3).trim(), "+0.000");
+        assert_eq!(signed(-0.0006, 3).trim(), "-0.001");
+        assert_eq!(signed(1.8, 3).trim(), "+1.800");
+    }
 }

@@ -21,7 +21,7 @@ use crate::render::Viewport;
 use crate::render::palette;
 use crate::render::scene::Layers;
 use crate::scenario::{PatchConfig, PlantKind, RobotConfig, Scenario};
-use crate::sim::{Session, SlopeView, Summary};
+use crate::sim::{SceneView, Session, Summary};
 
 /// Which patch shape a drag in the scene paints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -126,7 +126,7 @@ impl UiState {
             open_request: true,
             ui_scale: 1.0,
             camera: SceneCamera::default(),
-            compare: "controller.kind=computed_torque".to_string(),
+            compare: default_compare(scenario),
         }
     }
 }
@@ -141,6 +141,10 @@ pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
     match (&s.robot, s.plant.kind, s.controller.kind) {
         // An open loop tracks nothing: what the wheels and the robot do is the point.
         (_, PlantKind::Rapier, ControllerKind::OpenLoop) => vec![Velocity, Slip, Torque],
+        // The baseline estimates nothing: on rapier what the wheels do is the story.
+        (RobotConfig::DiffDrive(_), PlantKind::Rapier, ControllerKind::ComputedTorque) => {
+            vec![TrackingError, Slip, Torque]
+        }
         (RobotConfig::DiffDrive(_), _, ControllerKind::Geso) if s.controller.kinematic_level => {
             vec![TrackingError, Kinematic, Torque]
         }
@@ -151,6 +155,25 @@ pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
         (RobotConfig::SkidSteer(_), PlantKind::Ideal, _) => vec![TrackingError, Icr, Gamma],
         (RobotConfig::SkidSteer(_), PlantKind::Rapier, _) => vec![TrackingError, Icr, Gamma, Slip],
     }
+}
+
+/// The variant Compare offers first: another controller that fits the robot and plant (the
+/// computed-torque baseline where the scenario runs something else, the GESO where it runs the
+/// baseline), or, where none does, icy ground on a plant with friction and a coarser step on one
+/// without.
+pub fn default_compare(s: &Scenario) -> String {
+    use crate::scenario::{ControllerKind, controllers_for};
+    let fits = controllers_for(s.robot.kind(), s.plant.kind);
+    [ControllerKind::ComputedTorque, ControllerKind::Geso]
+        .into_iter()
+        .find(|k| *k != s.controller.kind && fits.contains(k))
+        .map_or_else(
+            || match s.plant.kind {
+                PlantKind::Rapier => "terrain.mu=0.15".to_string(),
+                PlantKind::Ideal => format!("dt={}", 5.0 * s.dt),
+            },
+            |k| format!("controller.kind={}", k.name()),
+        )
 }
 
 /// Window widths below which the controls and the plots panel collapse [points].
@@ -193,12 +216,12 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
 
 /// The overlay of a scene-only frame: the scene fills the frame, with only its scale bar and
 /// legends; returns the scene's viewport.
-pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState, slope: Option<SlopeView>) -> Viewport {
+pub fn draw_scene_only(ui: &mut egui::Ui, state: &UiState, view: &SceneView) -> Viewport {
     let ctx = ui.ctx().clone();
     let rect = egui::CentralPanel::no_frame()
         .show(ui, |ui| {
             let rect = ui.max_rect();
-            hud::legends(ui, rect, &state.camera.camera, slope);
+            hud::legends(ui, rect, &state.camera.camera, view);
             rect
         })
         .inner;

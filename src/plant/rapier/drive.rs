@@ -71,13 +71,11 @@ impl Motors {
             let limited = self.envelope(command[j], spins[j]);
             let state = &mut drive.lag_state[j];
             *state += self.lag_gain * (limited - *state);
+            // The spin may reach the free speed in the torque's direction, from any start: at
+            // rest, and when reversing (w opposes the torque), there is more room, not none.
             let w = spins[j];
-            drive.applied[j] = if *state * w > 0.0 {
-                let headroom = (self.free_speed - w.abs()).max(0.0) * self.step_inertia[j];
-                state.clamp(-headroom, headroom)
-            } else {
-                *state
-            };
+            let headroom = (self.free_speed - state.signum() * w).max(0.0) * self.step_inertia[j];
+            drive.applied[j] = state.clamp(-headroom, headroom);
             let at_limit = command[j].abs() >= self.tau_stall * (1.0 - 1e-12);
             drive.limited |= at_limit || limited != command[j] || drive.applied[j] != *state;
         }

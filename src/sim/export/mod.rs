@@ -63,6 +63,14 @@ impl Selection {
         };
         Ok(Self { columns, every })
     }
+
+    /// How many of a run's `rows` rows the selection writes: every N-th, and the last.
+    pub fn rows_kept(&self, rows: u64) -> u64 {
+        let every = self.every.max(1);
+        let nth = rows.div_ceil(every);
+        let last_held = rows > 0 && !(rows - 1).is_multiple_of(every);
+        nth + u64::from(last_held)
+    }
 }
 
 /// Passes every N-th row and holds back the latest other one, so that the last row of a run is
@@ -137,5 +145,30 @@ mod tests {
         let e = Selection::parse(Some("t,e_poss"), 1).unwrap_err();
         assert!(e.contains("e_poss") && e.contains("gamma_used"), "{e}");
         assert!(Selection::parse(None, 0).is_err());
+    }
+
+    #[test]
+    fn rows_kept_counts_what_thinning_writes() {
+        for every in 1..6u64 {
+            for rows in 0..20u64 {
+                let mut thin = Thinning::new(every);
+                let passed = (0..rows)
+                    .filter(|&k| {
+                        let row = Row {
+                            t: k as f64,
+                            ..Row::default()
+                        };
+                        thin.offer(&row).is_some()
+                    })
+                    .count() as u64;
+                let kept = passed + u64::from(thin.last().is_some());
+                let selection = Selection::parse(None, every).unwrap();
+                assert_eq!(
+                    selection.rows_kept(rows),
+                    kept,
+                    "every {every}, {rows} rows"
+                );
+            }
+        }
     }
 }

@@ -1,0 +1,412 @@
+//! Nothing is lost: no output may overwrite an input, SIGINT and SIGTERM close every file whole,
+//! and every output a script reads is what it says (JSON where asked, row counts as written,
+//! a metric without values refused).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn skidpad(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn temp(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A scenario file of a short ideal-plant run, fresh for each test.
+fn scenario_file(name: &str) -> PathBuf {
+    let path = temp(name);
+    std::fs::write(&path, "duration = 0.5\n").unwrap();
+    path
+}
+
+#[test]
+fn no_verb_writes_over_its_own_input() {
+    let scenario = scenario_file("own_input.toml");
+    let s = scenario.to_str().unwrap();
+    let before = std::fs::read(&scenario).unwrap();
+    let table = temp("own_input_table.csv");
+    let made = skidpad(&[
+        "sweep",
+        s,
+        "--vary",
+        "controller.omega_o=10:20:2",
+        "--out",
+        table.to_str().unwrap(),
+    ]);
+    assert!(made.status.success(), "{}", text(&made.stderr));
+    let t = table.to_str().unwrap();
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["run", s, "--csv", s],
+        vec!["run", s, "--mcap", s],
+        vec!["run", s, "--csv", s, "--compare", "dt=0.002"],
+        vec![
+            "sweep",
+            s,
+            "--vary",
+            "controller.omega_o=10:20:2",
+            "--out",
+            s,
+        ],
+        vec![
+            "sweep",
+            s,
+            "--vary",
+            "controller.omega_o=10:20:2",
+            "--plot",
+            s,
+        ],
+        vec!["sweep", "--merge", t, "--out", t],
+        vec!["shot", s, "--at", "0.1", "--out", s],
+        vec!["plot", t, "--out", t],
+    ];
+    for args in cases {
+        let out = skidpad(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("it is also an input") || err.contains("must end in"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(
+            std::fs::read(&scenario).unwrap(),
+            before,
+            "{args:?} changed the input"
+        );
+    }
+    // The variant's file is an output too: FILE.variant.csv may not be the scenario either.
+    let base = temp("own_input.csv");
+    let variant_of = temp("own_input.variant.csv");
+    std::fs::write(&variant_of, "duration = 0.5\n").unwrap();
+    let out = skidpad(&[
+        "run",
+        variant_of.to_str().unwrap(),
+        "--csv",
+        base.to_str().unwrap(),
+        "--compare",
+        "dt=0.002",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert_eq!(
+        std::fs::read_to_string(&variant_of).unwrap(),
+        "duration = 0.5\n"
+    );
+    // Two outputs in one file are refused as well.
+    let both = temp("both.mcap");
+    let out = skidpad(&[
+        "run",
+        s,
+        "--csv",
+        both.to_str().unwrap(),
+        "--mcap",
+        both.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("goes there too"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+/// Starts a long run writing CSV and MCAP, waits until the CSV holds rows, sends `signal`.
+fn interrupted_run(signal: &str, stem: &str) -> (Output, PathBuf, PathBuf) {
+    let csv = temp(&format!("{stem}.csv"));
+    let mcap = temp(&format!("{stem}.mcap"));
+    let _ = std::fs::remove_file(&csv);
+    let child = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args([
+            "run",
+            "ellipse_ice",
+            "--duration",
+            "2000",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--mcap",
+            mcap.to_str().unwrap(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while std::fs::metadata(&csv).map_or(0, |m| m.len()) < 200_000 {
+        assert!(Instant::now() < deadline, "the run wrote no rows");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let sent = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    (out, csv, mcap)
+}
+
+/// Every CSV row has every field, and the file ends on a whole line; returns the rows.
+fn whole_rows(csv: &Path) -> Vec<csv::StringRecord> {
+    let bytes = std::fs::read(csv).unwrap();
+    assert_eq!(bytes.last(), Some(&b'\n'), "the CSV ends on a whole line");
+    let mut reader = csv::Reader::from_reader(&bytes[..]);
+    let fields = reader.headers().unwrap().len();
+    let rows: Vec<csv::StringRecord> = reader
+        .records()
+        .map(|r| r.expect("every row has every field"))
+        .collect();
+    assert!(rows.iter().all(|r| r.len() == fields));
+    rows
+}
+
+#[test]
+fn sigint_and_sigterm_close_the_csv_and_the_mcap_whole() {
+    for (signal, name, code) in [("-INT", "SIGINT", 130), ("-TERM", "SIGTERM", 143)] {
+        let (out, csv, mcap) = interrupted_run(signal, &format!("signal_{name}"));
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{name}: {err}");
+        assert!(
+            err.contains(&format!("stopped by {name} at t = ")),
+            "{name}: {err}"
+        );
+        let rows = whole_rows(&csv);
+        assert!(
+            rows.len() >= 500,
+            "{name}: {} rows in 200 kB or more",
+            rows.len()
+        );
+        let last_t: f64 = rows.last().unwrap()[0].parse().unwrap();
+        assert!(
+            err.contains(&format!("{last_t:.3} s")),
+            "{name}: {err} (last row at {last_t})"
+        );
+        // The MCAP has its summary and footer, and one /pose message per CSV row.
+        let bytes = std::fs::read(&mcap).unwrap();
+        let summary = mcap::Summary::read(&bytes)
+            .expect("the MCAP reads")
+            .expect("the MCAP has a summary");
+        assert!(!summary.channels.is_empty());
+        let poses = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.expect("every message reads"))
+            .filter(|m| m.channel.topic == "/pose")
+            .count();
+        assert_eq!(poses, rows.len(), "{name}");
+    }
+}
+
+#[test]
+fn a_compared_run_prints_json_when_asked() {
+    let out = skidpad(&[
+        "run",
+        "seed000_s1",
+        "--duration",
+        "0.5",
+        "--compare",
+        "controller.kind=computed_torque",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(value["compare"][0], "controller.kind=computed_torque");
+    assert!(value["base"]["rms_e_pos_m"].is_number());
+    assert!(value["variant"]["rms_e_pos_m"].is_number());
+    assert_ne!(
+        value["base"]["rms_e_pos_m"],
+        value["variant"]["rms_e_pos_m"]
+    );
+}
+
+#[test]
+fn the_summary_counts_the_rows_it_wrote() {
+    let csv = temp("every.csv");
+    let out = skidpad(&[
+        "run",
+        "seed000_s1",
+        "--duration",
+        "1",
+        "--every",
+        "400",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let lines = std::fs::read_to_string(&csv).unwrap().lines().count() as u64 - 1;
+    assert_eq!(lines, 4, "rows 0, 400, 800 and the last, 1000");
+    assert!(
+        text(&out.stdout).contains(&format!("({lines} rows)")),
+        "{}",
+        text(&out.stdout)
+    );
+    let json = skidpad(&[
+        "run",
+        "seed000_s1",
+        "--duration",
+        "1",
+        "--every",
+        "400",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(value["rows_written"], lines);
+    assert_eq!(value["rows"], 1001);
+}
+
+#[test]
+fn a_reader_that_closes_standard_output_still_gets_the_summary_on_standard_error() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["run", "seed000_s1", "--duration", "5", "--csv", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 64];
+    std::io::Read::read_exact(child.stdout.as_mut().unwrap(), &mut head).unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("RMS position error"), "{err}");
+    assert!(
+        err.contains("5.000 s simulated"),
+        "the run went on to its end: {err}"
+    );
+    assert!(err.contains("its reader closed standard output"), "{err}");
+}
+
+#[test]
+fn a_metric_without_values_is_refused_with_those_that_have_them() {
+    let table = temp("no_icr.csv");
+    let out = skidpad(&[
+        "sweep",
+        "seed000_s1",
+        "--duration",
+        "0.5",
+        "--vary",
+        "controller.omega_o=10:20:2",
+        "--out",
+        table.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let chart = temp("no_icr.png");
+    let _ = std::fs::remove_file(&chart);
+    let out = skidpad(&[
+        "plot",
+        table.to_str().unwrap(),
+        "--metric",
+        "icr_in_band",
+        "--out",
+        chart.to_str().unwrap(),
+    ]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("icr_in_band has no value"), "{err}");
+    assert!(err.contains("metrics with values: rms_e_pos"), "{err}");
+    assert!(!err.contains("icr_in_band,") && !chart.exists(), "{err}");
+    // With the metric that has values, the same table charts.
+    let out = skidpad(&[
+        "plot",
+        table.to_str().unwrap(),
+        "--out",
+        chart.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success() && chart.exists(),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn arguments_that_would_be_ignored_are_refused() {
+    let table = temp("bad_vary.csv");
+    let _ = std::fs::remove_file(&table);
+    // A bad --vary key leaves no file behind.
+    let out = skidpad(&[
+        "sweep",
+        "seed000_s1",
+        "--vary",
+        "controller.omega_oo=10:20:2",
+        "--out",
+        table.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(!table.exists(), "a header-only table was left");
+    let refused: [(&[&str], &str); 4] = [
+        (
+            &[
+                "sweep",
+                "seed000_s1",
+                "--set",
+                "controller.omega_o=50",
+                "--vary",
+                "controller.omega_o=10:20:2",
+            ],
+            "also fixed by --set",
+        ),
+        (
+            &[
+                "sweep",
+                "seed000_s1",
+                "--duration",
+                "1",
+                "--vary",
+                "duration=1:2:2",
+            ],
+            "also fixed by --duration",
+        ),
+        (
+            &["sweep", "seed000_s1", "--merge", "a.csv"],
+            "cannot be used with",
+        ),
+        (
+            &[
+                "shot",
+                "seed000_s1",
+                "--at",
+                "0",
+                "--out",
+                "x.png",
+                "--no-ui",
+                "--plots",
+                "error",
+            ],
+            "cannot be used with",
+        ),
+    ];
+    for (args, phrase) in refused {
+        let out = skidpad(args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(phrase), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn a_file_named_like_a_builtin_says_which_was_read_and_how_to_name_the_other() {
+    let folder = temp("shadow");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("ellipse_ice"), "not = [toml").unwrap();
+    let run = |name: &str| {
+        Command::new(env!("CARGO_BIN_EXE_skidpad"))
+            .args(["check", name])
+            .current_dir(&folder)
+            .output()
+            .unwrap()
+    };
+    let out = run("ellipse_ice");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("the file ellipse_ice"), "{err}");
+    assert!(err.contains("builtin:ellipse_ice"), "{err}");
+    let out = run("builtin:ellipse_ice");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("ellipse_ice: ok"));
+}
