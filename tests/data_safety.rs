@@ -410,3 +410,71 @@ fn a_file_named_like_a_builtin_says_which_was_read_and_how_to_name_the_other() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(text(&out.stdout).contains("ellipse_ice: ok"));
 }
+
+#[test]
+fn a_check_applies_only_where_the_scenario_reads_its_key() {
+    // The oscillator reads no controller.omega_o: a coarse step is no observer problem for it.
+    let out = skidpad(&["check", "seed001_gamma40", "--set", "dt=0.02"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // The GESO reads it, and the same step is refused there, naming the key.
+    let out = skidpad(&["check", "seed000_s1", "--set", "dt=0.02"]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("controller.omega_o") && err.contains("exceeds 1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn keys_says_which_robot_or_reference_each_row_is_for_and_lists_the_kinds() {
+    let all = text(&skidpad(&["keys"]).stdout);
+    let rows_of = |key: &str| -> Vec<&str> {
+        all.lines()
+            .filter(|l| l.split_whitespace().next() == Some(key))
+            .collect()
+    };
+    let b = rows_of("robot.b");
+    assert_eq!(b.len(), 2, "{b:?}");
+    assert!(b[0].contains("robot.kind = diff_drive") && b[1].contains("robot.kind = skid_steer"));
+    let rate = rows_of("reference.rate");
+    assert_eq!(rate.len(), 3, "{rate:?}");
+    assert!(
+        rate.iter().all(|l| l.contains("reference.kind = ")),
+        "{rate:?}"
+    );
+    let sensors = rows_of("sensors.kind");
+    assert_eq!(sensors.len(), 1);
+    assert!(sensors[0].contains("one of ideal, onboard"), "{sensors:?}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&skidpad(&["keys", "--json"]).stdout).unwrap();
+    let fors: Vec<&str> = json
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|row| row["key"] == "robot.b")
+        .map(|row| row["for"].as_str().unwrap())
+        .collect();
+    assert_eq!(fors, ["robot.kind = diff_drive", "robot.kind = skid_steer"]);
+}
+
+#[test]
+fn a_backend_this_build_lacks_is_named_with_the_adapters_there_are() {
+    let out = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["shot", "seed000_s1", "--at", "0", "--out"])
+        .arg(temp("dx12.png"))
+        .env("WGPU_BACKEND", "dx12")
+        .output()
+        .unwrap();
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("does not have") && err.contains("dx12 for Windows"),
+        "{err}"
+    );
+    assert!(err.contains("the adapters here: "), "{err}");
+    assert!(
+        !err.contains("apt-get install"),
+        "the drivers are installed: {err}"
+    );
+}

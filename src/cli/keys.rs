@@ -5,7 +5,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use skidpad::scenario::params::{self, Applies, Default as RowDefault, PARAMS, Param};
-use skidpad::scenario::{Kinds, kind_names};
+use skidpad::scenario::{Kinds, controllers_for, kind_names};
 
 use super::CliError;
 
@@ -86,14 +86,51 @@ fn default_text(p: &Param, kinds: Option<Kinds>) -> String {
     }
 }
 
+/// The choice keys (`robot.kind` …) as (key, default, allowed names, meaning); the defaults
+/// are those of the kinds named, or of a scenario that names none.
+fn choices(kinds: Option<Kinds>) -> Vec<(&'static str, &'static str, String, &'static str)> {
+    let for_kinds = kinds.unwrap_or_else(|| params::kinds_of(&toml::Table::new()));
+    params::CHOICES
+        .iter()
+        .map(|&(key, meaning)| {
+            let section = key.split_once('.').map_or(key, |(s, _)| s);
+            let names: Vec<&str> = match kinds {
+                Some(k) if section == "controller" => controllers_for(k.robot, k.plant)
+                    .into_iter()
+                    .map(|c| c.name())
+                    .collect(),
+                _ => kind_names(section).to_vec(),
+            };
+            let allowed = format!("one of {}", names.join(", "));
+            (
+                key,
+                params::choice_default(key, for_kinds),
+                allowed,
+                meaning,
+            )
+        })
+        .collect()
+}
+
 /// `skidpad keys`.
 pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
     let kinds = args.kinds()?;
     let rows = rows(kinds);
+    let choices = choices(kinds);
     if args.json {
-        let items: Vec<serde_json::Value> = rows
-            .iter()
-            .map(|p| {
+        let choice_items = choices.iter().map(|(key, default, allowed, meaning)| {
+            serde_json::json!({
+                "key": key,
+                "for": "",
+                "default": default,
+                "allowed": allowed,
+                "unit": "",
+                "live": *key == "controller.kind",
+                "meaning": meaning,
+            })
+        });
+        let items: Vec<serde_json::Value> = choice_items
+            .chain(rows.iter().map(|p| {
                 serde_json::json!({
                     "key": p.key,
                     "for": p.scope(),
@@ -106,12 +143,12 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
                     "live": p.live,
                     "meaning": p.meaning,
                 })
-            })
+            }))
             .collect();
         emit!("{}", serde_json::Value::Array(items));
         return Ok(());
     }
-    let width = rows.iter().map(|p| p.key.len()).max().unwrap_or(3);
+    let width = rows.iter().map(|p| p.key.len()).max().unwrap_or(3).max(15);
     let scopes: Vec<String> = rows.iter().map(|p| p.scope()).collect();
     let scope_width = scopes.iter().map(|s| s.len()).max().unwrap_or(3).max(3);
     let defaults: Vec<String> = rows.iter().map(|p| default_text(p, kinds)).collect();
@@ -121,6 +158,10 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
         .max()
         .unwrap_or(7);
     let ranges: Vec<String> = rows.iter().map(|p| p.range.describe(p.unit)).collect();
+    let pad = |text: &str, to: usize| {
+        let n = text.chars().count();
+        format!("{text}{}", " ".repeat(to.saturating_sub(n)))
+    };
     let range_width = ranges.iter().map(|r| r.chars().count()).max().unwrap_or(5);
     emit!(
         "{:<width$}  {:<scope_width$}  {:<default_width$}  {:<range_width$}  {:<5}  meaning",
@@ -130,11 +171,20 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
         "range",
         "edit"
     );
-    for (((p, default), range), scope) in rows.iter().zip(&defaults).zip(&ranges).zip(&scopes) {
-        let pad = |text: &str, to: usize| {
-            let n = text.chars().count();
-            format!("{text}{}", " ".repeat(to.saturating_sub(n)))
+    for (key, default, allowed, meaning) in &choices {
+        let edit = if *key == "controller.kind" {
+            "live"
+        } else {
+            "reset"
         };
+        emit!(
+            "{key:<width$}  {:<scope_width$}  {}  {}  {edit:<5}  {meaning}",
+            "",
+            pad(default, default_width),
+            pad(allowed, range_width),
+        );
+    }
+    for (((p, default), range), scope) in rows.iter().zip(&defaults).zip(&ranges).zip(&scopes) {
         emit!(
             "{:<width$}  {:<scope_width$}  {}  {}  {:<5}  {}",
             p.key,

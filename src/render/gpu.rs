@@ -33,10 +33,44 @@ pub enum GpuError {
     },
 }
 
-/// The backends `WGPU_BACKEND` may name.
-const BACKENDS: [&str; 10] = [
-    "vulkan", "vk", "gl", "gles", "opengl", "metal", "mtl", "dx12", "d3d12", "webgpu",
+/// The backends `WGPU_BACKEND` may name, and whether this build has each (Vulkan and GL: the
+/// others are for Windows, macOS and browsers).
+const BACKENDS: [(&str, bool); 10] = [
+    ("vulkan", true),
+    ("vk", true),
+    ("gl", true),
+    ("gles", true),
+    ("opengl", true),
+    ("metal", false),
+    ("mtl", false),
+    ("dx12", false),
+    ("d3d12", false),
+    ("webgpu", false),
 ];
+
+/// "name (backend)" of every adapter on every backend this build has.
+fn adapters_here() -> Vec<String> {
+    let mut all = wgpu::InstanceDescriptor::new_without_display_handle();
+    all.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL;
+    let instance = wgpu::Instance::new(all);
+    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+        .iter()
+        .map(|a| {
+            let info = a.get_info();
+            format!("{} ({:?})", info.name, info.backend)
+        })
+        .collect()
+}
+
+/// The adapters found, for a message: "the adapters here: …", or that there are none.
+fn adapters_text() -> String {
+    let names = adapters_here();
+    if names.is_empty() {
+        "no adapter was found on vulkan or gl".to_string()
+    } else {
+        format!("the adapters here: {}", names.join(", "))
+    }
+}
 
 /// The adapter that `WGPU_BACKEND` and `WGPU_ADAPTER_NAME` pick (wgpu's default otherwise); a
 /// setting that names nothing is an error that lists what there is, not a panic.
@@ -45,18 +79,31 @@ fn pick_adapter(
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<wgpu::Adapter, GpuError> {
     if let Ok(value) = std::env::var("WGPU_BACKEND") {
-        let unknown: Vec<String> = value
-            .split(',')
-            .map(|b| b.trim().to_string())
-            .filter(|b| !BACKENDS.contains(&b.to_lowercase().as_str()))
-            .collect();
+        let named: Vec<String> = value.split(',').map(|b| b.trim().to_lowercase()).collect();
+        let known = |b: &String| BACKENDS.iter().find(|(name, _)| name == b);
+        let unknown: Vec<&String> = named.iter().filter(|b| known(b).is_none()).collect();
         if !unknown.is_empty() {
+            let unknown: Vec<&str> = unknown.iter().map(|b| b.as_str()).collect();
             return Err(GpuError::BadChoice {
                 variable: "WGPU_BACKEND",
                 value,
                 problem: format!(
-                    "names no backend ({}); allowed: vulkan, gl, metal, dx12, webgpu",
+                    "names no backend ({}); allowed: vulkan, gl",
                     unknown.join(", ")
+                ),
+            });
+        }
+        if !named
+            .iter()
+            .any(|b| known(b).is_some_and(|(_, built)| *built))
+        {
+            return Err(GpuError::BadChoice {
+                variable: "WGPU_BACKEND",
+                value,
+                problem: format!(
+                    "names a backend this build does not have (it has vulkan and gl; metal \
+                     is for macOS, dx12 for Windows, webgpu for browsers); {}",
+                    adapters_text()
                 ),
             });
         }
@@ -65,7 +112,15 @@ fn pick_adapter(
         return pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
             instance, surface,
         ))
-        .map_err(|e| GpuError::NoAdapter(e.to_string()));
+        .map_err(|e| match std::env::var("WGPU_BACKEND") {
+            // The backend exists in this build but has no adapter here: say what there is.
+            Ok(value) => GpuError::BadChoice {
+                variable: "WGPU_BACKEND",
+                value,
+                problem: format!("finds no adapter ({e}); {}", adapters_text()),
+            },
+            Err(_) => GpuError::NoAdapter(e.to_string()),
+        });
     };
     let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
     let names: Vec<String> = adapters

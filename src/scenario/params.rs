@@ -428,6 +428,48 @@ fn default_sensors(plant: PlantKind) -> super::schema::SensorKind {
     }
 }
 
+/// The keys that choose a kind rather than set a number, with what each chooses; the names
+/// allowed are [`super::kind_names`] of the section.
+pub const CHOICES: &[(&str, &str)] = &[
+    (
+        "robot.kind",
+        "the robot: the seed-000 differential drive or the seed-001 four-wheel skid steer (A.1, B.2)",
+    ),
+    (
+        "plant.kind",
+        "the plant: the seed paper's ODE model, or the rapier world with friction at each wheel (D)",
+    ),
+    (
+        "controller.kind",
+        "the controller; with --robot and --plant, the ones that fit them",
+    ),
+    (
+        "reference.kind",
+        "the reference: a path to track, or a fixed target pose (point) to regulate to",
+    ),
+    (
+        "sensors.kind",
+        "what the controller measures: the exact truth (ideal), or encoders, a gyro and a pose fix (onboard, H.4)",
+    ),
+];
+
+/// The default of the choice `key` (see [`CHOICES`]) for `kinds`.
+pub fn choice_default(key: &str, kinds: Kinds) -> &'static str {
+    match key {
+        "robot.kind" => robot_name(kinds.robot),
+        "plant.kind" => kinds.plant.name(),
+        "controller.kind" => {
+            let fits = super::controllers_for(kinds.robot, kinds.plant);
+            match fits.first() {
+                Some(first) if !fits.contains(&kinds.controller) => first.name(),
+                _ => kinds.controller.name(),
+            }
+        }
+        "reference.kind" => kinds.reference.name(),
+        _ => default_sensors(kinds.plant).name(),
+    }
+}
+
 /// Every parameter, grouped by section.
 #[rustfmt::skip]
 pub static PARAMS: &[Param] = &[
