@@ -55,7 +55,7 @@ fn rapier_plant(c: &mut Criterion) {
         &["duration=20"],
         "ellipse_ice_geso_20s",
     );
-    // What the two-level GESO with the traction rule (SPEC I) costs: the seed GESO on the same run.
+    // What the two-level GESO with the traction rule (docs/model.md I) costs: the seed GESO on the same run.
     whole_run(
         c,
         group,
@@ -67,7 +67,7 @@ fn rapier_plant(c: &mut Criterion) {
         ],
         "ellipse_ice_seed_geso_20s",
     );
-    // What each part of SPEC H costs: the same run without it.
+    // What each part of docs/model.md H costs: the same run without it.
     whole_run(
         c,
         group,

@@ -2,7 +2,7 @@
 //!
 //! A [`scenario::Scenario`] (TOML) becomes a deterministic fixed-step [`sim::Sim`]: a
 //! [`plant`] integrates the robot, a [`control`] law drives it, and every step yields one
-//! telemetry [`sim::Row`] (SPEC F). Equation numbers in comments, such as (A39), refer to
+//! telemetry [`sim::Row`] (docs/model.md F). Equation numbers in comments, such as (A39), refer to
 //! `docs/model.md`.
 
 pub mod app;

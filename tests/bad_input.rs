@@ -301,7 +301,7 @@ fn each_bad_input_exits_with_its_code_and_names_the_problem() {
             1,
             "the base run did not",
         ),
-        // The drive train and sensors (SPEC H): each bad value names its key and what is allowed.
+        // The drive train and sensors (docs/model.md H): each bad value names its key and what is allowed.
         (
             vec!["check", "ellipse_ice", "--set", "controller.rate=300"],
             vec![],

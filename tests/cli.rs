@@ -111,7 +111,7 @@ fn a_controller_that_does_not_fit_the_robot_is_rejected() {
     );
 }
 
-/// The ideal diff-drive plant (SPEC A.4) has no ground model: a terrain key there would do
+/// The ideal diff-drive plant (docs/model.md A.4) has no ground model: a terrain key there would do
 /// nothing, so `check` refuses it and names the plant that has one.
 #[test]
 fn a_key_the_plant_ignores_is_refused() {
@@ -205,7 +205,7 @@ fn a_reader_that_leaves_early_is_no_error_and_a_full_disk_is() {
         .unwrap();
     let status = child.wait().unwrap();
     assert!(status.success(), "{status}: {errors}");
-    assert!(!errors.contains("error"), "{errors}");
+    assert!(!errors.contains("error:"), "{errors}");
     if std::path::Path::new("/dev/full").exists() {
         let out = skidpad(&["run", S1, "--csv", "/dev/full"]);
         assert_eq!(out.status.code(), Some(2));
@@ -443,18 +443,23 @@ fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
 }
 
 #[test]
-fn shot_without_an_adapter_names_the_fix() {
+fn a_backend_this_build_lacks_is_named_with_the_adapters_there_are() {
     let out = Command::new(env!("CARGO_BIN_EXE_skidpad"))
         .args(["shot", "seed001_gamma8", "--at", "1", "--out"])
         .arg(temp_path("no_adapter.png"))
-        .env("WGPU_BACKEND", "metal") // not compiled in on Linux: no adapter at all
+        .env("WGPU_BACKEND", "metal") // not compiled in on Linux
         .output()
         .unwrap();
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"),
+        err.contains("does not have") && err.contains("metal is for macOS"),
         "{err}"
+    );
+    assert!(err.contains("the adapters here: "), "{err}");
+    assert!(
+        !err.contains("apt-get install"),
+        "the drivers are installed: {err}"
     );
 }
 

@@ -1,4 +1,4 @@
-//! Closed-loop behaviour beyond SPEC C: the velocity-level Kanayama law and open-loop physics.
+//! Closed-loop behaviour beyond docs/model.md C: the velocity-level Kanayama law and open-loop physics.
 
 mod common;
 

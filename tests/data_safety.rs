@@ -457,24 +457,3 @@ fn keys_says_which_robot_or_reference_each_row_is_for_and_lists_the_kinds() {
         .collect();
     assert_eq!(fors, ["robot.kind = diff_drive", "robot.kind = skid_steer"]);
 }
-
-#[test]
-fn a_backend_this_build_lacks_is_named_with_the_adapters_there_are() {
-    let out = Command::new(env!("CARGO_BIN_EXE_skidpad"))
-        .args(["shot", "seed000_s1", "--at", "0", "--out"])
-        .arg(temp("dx12.png"))
-        .env("WGPU_BACKEND", "dx12")
-        .output()
-        .unwrap();
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("does not have") && err.contains("dx12 for Windows"),
-        "{err}"
-    );
-    assert!(err.contains("the adapters here: "), "{err}");
-    assert!(
-        !err.contains("apt-get install"),
-        "the drivers are installed: {err}"
-    );
-}

@@ -1,4 +1,4 @@
-//! The drive train of the rapier plant (SPEC H.1–H.3, H.5): the motor envelope and its lag,
+//! The drive train of the rapier plant (docs/model.md H.1–H.3, H.5): the motor envelope and its lag,
 //! rolling resistance, no creep below breakaway, slopes, f64 positions, the first step, and braking
 //! to the exact law. Each test also runs without the mechanism it checks, where that can be
 //! switched off, and shows the difference.
@@ -28,7 +28,7 @@ fn travel(rows: &[Row]) -> f64 {
 
 #[test]
 fn no_wheel_spins_past_its_free_speed_on_ice_or_against_a_wall() {
-    // The seed GESO on ice loses traction and winds up (SPEC G.3): its wheels run to the motor's
+    // The seed GESO on ice loses traction and winds up (docs/model.md G.3): its wheels run to the motor's
     // free speed of 120 rad/s and no further; without the envelope they spin far beyond it.
     let seed = [
         "controller.kinematic_level=false",

@@ -1,5 +1,5 @@
 //! Every lesson: the claim its text makes, checked headless, and its golden screenshot. The
-//! lessons of the SPEC I scenarios are checked in `tests/two_level_geso.rs`.
+//! lessons of the docs/model.md I scenarios are checked in `tests/two_level_geso.rs`.
 
 mod common;
 
@@ -149,7 +149,7 @@ fn the_seed_gains_saturate_the_wheels() {
         "saturated {seed} vs {recommended}"
     );
     // The lesson's second claim: sampled once per step with the command held, the seed gains
-    // still track at dt = 5 ms (SPEC A.7 expected them to lose track there).
+    // still track at dt = 5 ms (docs/model.md A.7 expected them to lose track there).
     let coarse = run("seed000_seed_gains", &["dt=0.005"]);
     let e = coarse.last().unwrap().e_pos;
     assert!(e < 0.02, "final error at dt = 5 ms: {e} m");
@@ -201,4 +201,31 @@ fn turning_in_place_pivots_about_the_centroid() {
         pose_error_norm(rows.last().unwrap()) > 10.0,
         "it did turn: θ grows"
     );
+}
+
+#[test]
+fn lessons_that_quote_an_rms_score_it_as_their_tests_do() {
+    // Their RMS figures are over t ≥ 5 s (`tests/two_level_geso.rs`): the scenario says so, so
+    // that the window, `skidpad run` and a sweep give the figure the lesson quotes.
+    for name in [
+        "ellipse_ice",
+        "ellipse_ice_deep",
+        "ellipse_ice_skid",
+        "ellipse_ice_noisy",
+        "ellipse_model_error",
+    ] {
+        let s = scenario::load(name, &[]).unwrap();
+        assert_eq!(s.metric_from, 5.0, "{name}");
+        let rows = run(name, &[]);
+        let mut summary = skidpad::sim::Summary::for_scenario(&s);
+        rows.iter().for_each(|r| summary.add(r));
+        let late = rms(&rows, 5.0, s.duration, |r| r.e_pos);
+        let whole = rms(&rows, 0.0, s.duration, |r| r.e_pos);
+        let scored = summary.rms_position_error();
+        assert!(
+            (scored / late - 1.0).abs() < 1e-9,
+            "{name}: {scored} m against {late} m"
+        );
+        assert!(whole != late, "{name}: the window makes a difference");
+    }
 }

@@ -1,6 +1,6 @@
 //! The controllers on the rapier plant: the seed GESO against the baseline under the S1 model
-//! error, its known failure when traction runs out (SPEC G.3), and seed-001 regulation through the
-//! servo (SPEC E). The two-level GESO of SPEC I has its own file, `tests/two_level_geso.rs`.
+//! error, its known failure when traction runs out (docs/model.md G.3), and seed-001 regulation through the
+//! servo (docs/model.md E). The two-level GESO of docs/model.md I has its own file, `tests/two_level_geso.rs`.
 
 mod common;
 
@@ -80,7 +80,7 @@ fn with_a_model_error_the_seed_geso_beats_the_baseline_and_estimates_it() {
     assert!(e < 0.01, "baseline without the model error: {e} m");
 }
 
-/// The seed's GESO: the dynamic level only (SPEC A.8).
+/// The seed's GESO: the dynamic level only (docs/model.md A.8).
 const SEED_GESO: [&str; 2] = [
     "controller.kinematic_level=false",
     "controller.traction_rule=false",
@@ -142,7 +142,7 @@ fn when_traction_runs_out_the_baseline_recovers_and_the_geso_winds_up() {
             "baseline not back below 1 cm within 6 s of leaving the ice at {exit} s: {recovered:?}"
         );
     }
-    // SPEC G.3: the seed GESO cannot tell a spinning wheel from a disturbance.
+    // docs/model.md G.3: the seed GESO cannot tell a spinning wheel from a disturbance.
     let geso = run("ellipse_ice_skid", &SEED_GESO);
     let lost = rms(&geso, 5.0, 25.0, |r| r.e_pos);
     assert!(lost > 1.0, "the GESO is lost: RMS error {lost} m");

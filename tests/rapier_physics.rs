@@ -1,4 +1,4 @@
-//! Physics truths of the rapier plant (SPEC D): braking, creep, cornering limits, turning in
+//! Physics truths of the rapier plant (docs/model.md D): braking, creep, cornering limits, turning in
 //! place, agreement with the ideal model, walls and stability.
 
 mod common;
@@ -294,4 +294,28 @@ fn prescribed_wheel_rates_roll_the_robot_at_r_times_w() {
     let at = |t: f64| rows.iter().find(|r| r.t >= t).unwrap().v;
     assert!(at(0.1) <= G * 0.1 * 1.001, "v(0.1 s) = {}", at(0.1));
     assert!(last.slips[0].unwrap().abs() < 1e-3, "rolling at the end");
+}
+
+/// x_ICR [m] of the computed-torque circle at t = 4 s, with a step of `dt`.
+fn circle_x_icr(dt: f64) -> f64 {
+    let rows = run("circle_test", &[&format!("dt={dt}"), "duration=4"]);
+    rows.last().unwrap().icr.expect("the robot turns")[0]
+}
+
+#[test]
+fn the_icr_converges_as_the_step_shrinks() {
+    // On the steady circle at v = 0.9 m/s, x_ICR is 1.77 mm. Read in the frame of the step's
+    // end instead of the frame its velocity was solved in, it carried a bias of +v·dt: 3.57,
+    // 2.67 and 2.22 mm at dt = 2, 1 and 0.5 ms. Now the three agree to under a micrometre.
+    let [coarse, fine, finest] = [0.002, 0.001, 0.0005].map(circle_x_icr);
+    let v_dt = 0.9 * 0.002;
+    assert!(
+        (coarse - finest).abs() <= 3e-6,
+        "{coarse} m at 2 ms against {finest} m at 0.5 ms; the old bias was v·dt = {v_dt} m"
+    );
+    assert!(
+        (fine - finest).abs() <= (coarse - finest).abs() + 1e-9,
+        "{fine} {coarse} {finest}"
+    );
+    assert!((finest - 1.77e-3).abs() <= 0.02e-3, "{finest} m");
 }

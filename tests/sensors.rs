@@ -1,4 +1,4 @@
-//! The robot's sensors (SPEC H.4) and the control timing (H11): reproducible noise of the stated
+//! The robot's sensors (docs/model.md H.4) and the control timing (H11): reproducible noise of the stated
 //! size, whole encoder counts, the pose fix's latency, the actuation latency and rate, and a
 //! controller that reads nothing but its measurement.
 
@@ -13,7 +13,7 @@ use skidpad::robot::{Sensors, TrueState};
 use skidpad::scenario::{self, RobotConfig, Scenario, SensorKind, SensorsConfig};
 use skidpad::sim::{CsvWriter, Row, Sim};
 
-/// The noise profile of SPEC H.4.
+/// The noise profile of docs/model.md H.4.
 const NOISY: [&str; 4] = [
     "sensors.encoder_cpr=4096",
     "sensors.gyro_noise=0.005",

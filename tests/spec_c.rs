@@ -1,4 +1,4 @@
-//! SPEC C: the expected behaviour of the ideal plants, on the built-in scenarios.
+//! docs/model.md C: the expected behaviour of the ideal plants, on the built-in scenarios.
 
 mod common;
 
@@ -49,7 +49,7 @@ fn c2_both_controllers_converge_without_model_error() {
 
 /// C.2: the seed gains (1, 100, 10) still converge at dt = 1 ms. Their fast (e2, e3) loop
 /// asks for more than |τ| ≤ 250 N m gives, so they saturate far more often than the recommended
-/// gains (SPEC A.7), and the error needs longer to settle.
+/// gains (docs/model.md A.7), and the error needs longer to settle.
 #[test]
 fn c2_seed_gains_converge_at_one_millisecond() {
     let seed = run("seed000_seed_gains", &[]);

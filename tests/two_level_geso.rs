@@ -1,4 +1,4 @@
-//! The two-level GESO with the traction rule (SPEC I) on the scenarios where the ice decides.
+//! The two-level GESO with the traction rule (docs/model.md I) on the scenarios where the ice decides.
 //! Every claim is checked against the same run without its cause: without the ice, without the
 //! kinematic level, without the rule, without the skid term. RMS of e_pos over t ≥ 5 s unless
 //! stated; "baseline" is computed torque on the same sensors.
@@ -8,7 +8,7 @@ mod common;
 use common::{correlation, peak, rms, run};
 use skidpad::sim::Row;
 
-/// The seed's GESO: the dynamic level only (SPEC A.8).
+/// The seed's GESO: the dynamic level only (docs/model.md A.8).
 const SEED: [&str; 2] = [
     "controller.kinematic_level=false",
     "controller.traction_rule=false",

@@ -5,9 +5,9 @@
 use std::path::Path;
 
 use anyhow::{Context, anyhow};
-use egui_plot::{GridMark, Line, MarkerShape, Plot, PlotPoints, Points};
+use egui_plot::{AxisHints, GridMark, Line, MarkerShape, Plot, PlotPoints, Points};
 
-use skidpad::render::palette;
+use skidpad::render::{palette, ticks};
 use skidpad::scenario::params;
 use skidpad::sweep::{Grid, Metric, SweepRow, Table};
 
@@ -117,7 +117,7 @@ fn combination_label(prefix: &str, keys: &[&str], values: &[f64]) -> String {
     let pairs: Vec<String> = keys
         .iter()
         .zip(values)
-        .map(|(k, v)| format!("{k}={v}"))
+        .map(|(k, v)| format!("{k}={}", short(*v)))
         .collect();
     match (prefix.is_empty(), pairs.is_empty()) {
         (_, true) => prefix.to_string(),
@@ -193,12 +193,38 @@ pub fn from_table(
     Ok((x_key.to_string(), series))
 }
 
-/// A value-axis label of a logarithmic chart: the value 10^mark it stands for, to two
-/// significant digits.
+/// A value as a legend shows it: four significant digits at most (0.08333, not 0.0833333333333).
+fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// The colour and dash of line `i`: the six series colours, then darker ones dashed, so that no
+/// two lines of a chart look alike up to 18.
+fn line_style(i: usize) -> (egui::Color32, egui_plot::LineStyle) {
+    let base = palette::SERIES[i % palette::SERIES.len()];
+    let round = i / palette::SERIES.len();
+    let shade = |c: u8| (f32::from(c) * 0.62f32.powi(round as i32)) as u8;
+    let color = egui::Color32::from_rgb(shade(base.r()), shade(base.g()), shade(base.b()));
+    let style = match round {
+        0 => egui_plot::LineStyle::Solid,
+        1 => egui_plot::LineStyle::dashed_loose(),
+        _ => egui_plot::LineStyle::dotted_loose(),
+    };
+    (color, style)
+}
+
+/// A value-axis label of a logarithmic chart: the value 10^mark it stands for (0.002, 0.5, 20).
 fn power_label(mark: GridMark) -> String {
-    let value = 10f64.powf(mark.value);
-    let digits = (1 - value.log10().floor() as i32).max(0) as usize;
-    format!("{value:.digits$}")
+    short(10f64.powf(mark.value))
 }
 
 /// Draws the chart into a PNG at `path` and returns the runs it could not draw as lines: the
@@ -253,31 +279,55 @@ pub fn render(chart: &Chart, path: &Path) -> Result<Vec<String>, CliError> {
         .render_ui([1200, 700], |ui| {
             ui.heading(&chart.title);
             ui.horizontal_wrapped(|ui| {
-                for (i, (label, _)) in lines.iter().enumerate() {
-                    ui.colored_label(
-                        palette::SERIES[i % palette::SERIES.len()],
-                        format!("— {label}"),
+                ui.spacing_mut().item_spacing.x = 14.0;
+                // An entry never breaks inside itself; the row wraps between entries.
+                let entry = |ui: &mut egui::Ui, color, text: String| {
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(text).color(color))
+                            .wrap_mode(egui::TextWrapMode::Extend),
                     );
+                };
+                for (i, (label, _)) in lines.iter().enumerate() {
+                    let (color, _) = line_style(i);
+                    let mark = if i < palette::SERIES.len() {
+                        "—"
+                    } else {
+                        "- -"
+                    };
+                    entry(ui, color, format!("{mark} {label}"));
                 }
                 if !crosses.is_empty() {
-                    ui.colored_label(palette::VERMILLION, "× diverged");
+                    entry(ui, palette::VERMILLION, "× diverged".to_string());
                 }
             });
             let plot = Plot::new("sweep")
                 .height(ui.available_height() - 24.0 * missing.len().min(6) as f32)
-                .x_axis_label(chart.x_label.as_str())
-                .y_axis_label(y_label.as_str());
+                .custom_x_axes(vec![
+                    AxisHints::new_x()
+                        .label(chart.x_label.as_str())
+                        .label_spacing(ticks::X.hide_below..=ticks::X.hide_below + 8.0),
+                ])
+                .custom_y_axes(vec![
+                    AxisHints::new_y()
+                        .label(y_label.as_str())
+                        .label_spacing(ticks::Y.hide_below..=ticks::Y.hide_below + 4.0),
+                ])
+                .x_grid_spacer(ticks::spacer(ticks::X))
+                .x_axis_formatter(|mark, _| ticks::label(mark));
             let plot = if chart.log_y {
-                plot.y_axis_formatter(|mark, _| power_label(mark))
+                plot.y_grid_spacer(ticks::log_spacer)
+                    .y_axis_formatter(|mark, _| power_label(mark))
             } else {
-                plot
+                plot.y_grid_spacer(ticks::spacer(ticks::Y))
+                    .y_axis_formatter(|mark, _| ticks::label(mark))
             };
             plot.show(ui, |p| {
                 for (i, (label, points)) in lines.iter().enumerate() {
-                    let color = palette::SERIES[i % palette::SERIES.len()];
+                    let (color, style) = line_style(i);
                     p.line(
                         Line::new(label.clone(), PlotPoints::from(points.clone()))
                             .color(color)
+                            .style(style)
                             .width(2.5),
                     );
                     p.points(

@@ -40,14 +40,12 @@ pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
         let file = File::create(path)
             .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
         let mut w = CsvWriter::new(BufWriter::new(file)).context("cannot write the CSV header")?;
-        let mut written = 0u64;
-        for row in session.history().rows() {
+        for (written, row) in session.history().rows().enumerate() {
             if let Some(signal) = interrupt::pending() {
                 stopped = Some((signal, row.t, written));
                 break;
             }
             w.write(&row).context("writing the CSV file failed")?;
-            written += 1;
         }
         w.flush().context("cannot flush the CSV file")?;
     }

@@ -22,7 +22,7 @@ use super::{CliError, ScenarioArgs, output, size};
 pub struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Write the telemetry table (SPEC F) to this CSV file; `-` for standard output (the summary
+    /// Write the telemetry table (docs/model.md F) to this CSV file; `-` for standard output (the summary
     /// then goes to standard error).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,

@@ -1,5 +1,5 @@
 //! GESO-based robust velocity tracking (A31)–(A39), with the kinematic level and the traction rule
-//! of SPEC I: with both off it is the seed's GESO.
+//! of docs/model.md I: with both off it is the seed's GESO.
 
 use glam::{DMat2, DVec2};
 
@@ -10,7 +10,7 @@ use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
 use crate::scenario::{ControllerConfig, Scenario};
 
-/// What SPEC I adds to the seed's GESO, from `[controller]`.
+/// What docs/model.md I adds to the seed's GESO, from `[controller]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Levels {
     /// The kinematic ESO (I1)–(I3) and its bandwidth ω_k [rad/s], or `None`.
@@ -122,7 +122,7 @@ impl Geso {
         self.observer = (2.0 * omega_o, omega_o * omega_o); // (A34)
     }
 
-    /// The same controller with the levels of SPEC I that `levels` switches on.
+    /// The same controller with the levels of docs/model.md I that `levels` switches on.
     pub fn with_levels(mut self, levels: Levels) -> Self {
         self.set_levels(levels);
         self
@@ -263,7 +263,7 @@ mod tests {
                 "Λ = {lambda:?}"
             );
         }
-        // And the SPEC's printed default values.
+        // And the printed default values of docs/model.md.
         let kd = disturbance_gain(
             DMat2::ZERO,
             model.input,

@@ -9,7 +9,7 @@ use crate::scenario::{ControllerConfig, Scenario};
 pub struct KanayamaGains(pub [f64; 3]);
 
 impl KanayamaGains {
-    /// The gains of a scenario (by default the recommended (1, 1, 2): ω_n = v_r, ζ = 1, SPEC A.7).
+    /// The gains of a scenario (by default the recommended (1, 1, 2): ω_n = v_r, ζ = 1, docs/model.md A.7).
     pub fn from_config(c: &ControllerConfig) -> Self {
         Self(c.k)
     }
@@ -41,7 +41,7 @@ pub fn pose_errors(m: &Measurement, r: &ReferenceSample) -> ([f64; 3], [f64; 3])
     (e, f)
 }
 
-/// What the kinematic ESO of SPEC I.1 adds to the law: its estimates d̂ of (I2), and whether
+/// What the kinematic ESO of docs/model.md I.1 adds to the law: its estimates d̂ of (I2), and whether
 /// the skid term k3·d̂2 of (I3) is on.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Compensation {
@@ -51,7 +51,7 @@ pub struct Compensation {
     pub skid: bool,
 }
 
-/// Evaluates (A27)–(A30) with the measured velocities and μ = 0 (SPEC G.1.4).
+/// Evaluates (A27)–(A30) with the measured velocities and μ = 0 (docs/model.md G.1.4).
 pub fn tracking_command(
     m: &Measurement,
     r: &ReferenceSample,
@@ -78,7 +78,7 @@ pub fn compensated_command(
     // (A29), (I3)
     let v_c = r.v * c3 + k1 * e1 + d[0];
     let w_c = r.omega + r.v * (k2 * e2 + k3 * s3) + d[2] + skid;
-    // (A30); the derivative of d̂ itself is left to the dynamic GESO (SPEC I.1)
+    // (A30); the derivative of d̂ itself is left to the dynamic GESO (docs/model.md I.1)
     let v_c_dot = r.v_dot * c3 - r.v * s3 * e_dot[2] + k1 * e_dot[0];
     let w_c_dot =
         r.omega_dot + r.v_dot * (k2 * e2 + k3 * s3) + r.v * (k2 * e_dot[1] + k3 * c3 * e_dot[2]);

@@ -1,8 +1,8 @@
-//! The kinematic level of the two-level GESO (SPEC I.1): an extended-state observer per pose
+//! The kinematic level of the two-level GESO (docs/model.md I.1): an extended-state observer per pose
 //! error channel, which estimates the longitudinal slip d1, the lateral skid d2 and the yaw slip
 //! d3 that enter the pose errors (I1).
 
-/// Bounds on |d̂1|, |d̂2| [m/s] and |d̂3| [rad/s] (SPEC I.1).
+/// Bounds on |d̂1|, |d̂2| [m/s] and |d̂3| [rad/s] (docs/model.md I.1).
 const LIMITS: [f64; 3] = [0.5, 0.5, 3.0];
 
 /// (I2) per channel: ê' = f + d̂ + l1 (e − ê), d̂' = l2 (e − ê), l1 = 2 ω_k, l2 = ω_k².

@@ -1,6 +1,6 @@
 //! Controllers: pure math from a [`Measurement`] and a [`ReferenceSample`] to a [`Command`].
 //!
-//! A controller never reads the plant. It sees what SPEC F lists (pose, body velocities, wheel
+//! A controller never reads the plant. It sees what docs/model.md F lists (pose, body velocities, wheel
 //! rates, time) and keeps its own state (observer, oscillator phase, scaled time).
 
 mod computed_torque;
@@ -72,7 +72,7 @@ pub trait Controller {
 }
 
 /// Builds the controller a (validated) scenario names. Where the plant has a velocity servo
-/// (SPEC E) the law is wrapped in it; torque commands pass through it unchanged.
+/// (docs/model.md E) the law is wrapped in it; torque commands pass through it unchanged.
 pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
     let law: Box<dyn Controller> = match c.kind {

@@ -1,4 +1,4 @@
-//! Reference trajectories: pose and the velocity feed-forward a tracking law needs (SPEC A.5).
+//! Reference trajectories: pose and the velocity feed-forward a tracking law needs (docs/model.md A.5).
 
 use std::f64::consts::FRAC_PI_2;
 

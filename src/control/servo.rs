@@ -1,5 +1,5 @@
 //! Velocity servos: they let a velocity-level controller (oscillator, Kanayama, open-loop
-//! velocities) drive a torque plant (SPEC E).
+//! velocities) drive a torque plant (docs/model.md E).
 //!
 //! Both start with the rate limiter (E2). The skid-steering robot then runs the cascade of
 //! (E3)–(E4): a body-velocity PI loop and a wheel-rate PI loop with the track factor χ. The
@@ -13,7 +13,7 @@ use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
 use crate::scenario::{RobotConfig, Scenario, ServoConfig};
 
-/// Gains of the cascade (E3)–(E4); defaults from SPEC E.
+/// Gains of the cascade (E3)–(E4); defaults from docs/model.md E.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadeGains {
     /// Outer proportional gains [v, ω] (E3).
@@ -56,7 +56,7 @@ enum VelocityLoop {
 }
 
 impl VelocityLoop {
-    /// The loop of `robot` with the gains of `[servo]` and SPEC E's defaults; integrators at 0.
+    /// The loop of `robot` with the gains of `[servo]` and docs/model.md E's defaults; integrators at 0.
     fn new(robot: &RobotConfig, c: &ServoConfig) -> Self {
         match robot {
             RobotConfig::SkidSteer(r) => Self::Cascade {

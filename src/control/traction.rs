@@ -1,4 +1,4 @@
-//! The traction rule of SPEC I.3: detect that a wheel slides from what the robot measures, and
+//! The traction rule of docs/model.md I.3: detect that a wheel slides from what the robot measures, and
 //! stop the disturbance estimates from winding up while it does.
 //!
 //! The ground speed of P0 comes from a third-order observer on the pose fixes (I4), not from the

@@ -1,7 +1,7 @@
 //! Plants: what integrates the robot between controller samples.
 //!
-//! The ideal plants are the seed papers' own ODE models (SPEC A.4 and B.2), integrated with RK4
-//! at the scenario's step; the rapier plant (SPEC D, H) makes skid and slip happen. A plant reports
+//! The ideal plants are the seed papers' own ODE models (docs/model.md A.4 and B.2), integrated with RK4
+//! at the scenario's step; the rapier plant (docs/model.md D, H) makes skid and slip happen. A plant reports
 //! its [`TrueState`], from which the robot's sensors build what a controller reads
 //! ([`Sensors`](crate::robot::Sensors)), and the [`PlantTruth`] that only the telemetry sees.
 
@@ -54,7 +54,7 @@ impl SolverReport {
     }
 }
 
-/// Quantities a controller may not read, for telemetry and tests (SPEC D7–D8, F, H).
+/// Quantities a controller may not read, for telemetry and tests (docs/model.md D7–D8, F, H).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantTruth {
     /// The torques the wheels actually receive, after the motor envelope (H1, H2)

@@ -1,5 +1,5 @@
 //! The ground's friction map: a default μ with an optional time schedule, and patches
-//! (SPEC D, "Terrain").
+//! (docs/model.md D, "Terrain").
 
 use crate::scenario::{PatchConfig, TerrainConfig};
 

@@ -8,6 +8,7 @@ mod offscreen;
 pub mod palette;
 mod renderer;
 pub mod scene;
+pub mod ticks;
 
 pub use camera::{Camera, Viewport};
 pub use gpu::{DeviceLost, Gpu, GpuError, ScenePipeline};

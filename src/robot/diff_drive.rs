@@ -1,15 +1,15 @@
-//! Seed-000 differential-drive robot: the reduced dynamics in z = [v, ω] (SPEC A.1, A.4).
+//! Seed-000 differential-drive robot: the reduced dynamics in z = [v, ω] (docs/model.md A.1, A.4).
 
 use glam::{DMat2, DVec2};
 
 use crate::scenario::{DiffDriveConfig, RobotConfig};
 
-/// Builds a 2×2 matrix from its rows, the way the SPEC writes matrices.
+/// Builds a 2×2 matrix from its rows, the way docs/model.md writes matrices.
 pub fn mat2_rows(r0: [f64; 2], r1: [f64; 2]) -> DMat2 {
     DMat2::from_cols(DVec2::new(r0[0], r1[0]), DVec2::new(r0[1], r1[1]))
 }
 
-/// The reduced model of SPEC (A3)–(A13), evaluated for one parameter set.
+/// The reduced model (A3)–(A13) of docs/model.md, evaluated for one parameter set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiffDriveModel {
     /// Platform mass without wheels, mc [kg].

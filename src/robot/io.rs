@@ -19,7 +19,7 @@ pub struct TrueState {
     pub spins: [f64; 2],
 }
 
-/// What a controller reads of the plant: built by the robot's sensors (SPEC F, H.4).
+/// What a controller reads of the plant: built by the robot's sensors (docs/model.md F, H.4).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
     /// Time [s].

@@ -1,9 +1,9 @@
 //! Robot parameters and the nominal models derived from them.
 //!
 //! Both the plants and the controllers read these models: a plant builds its *true* model (which
-//! may carry the S1 model error of SPEC A.6), a controller builds the *nominal* one from the same
+//! may carry the S1 model error of docs/model.md A.6), a controller builds the *nominal* one from the same
 //! scenario fields. The robot's sensors ([`Sensors`]) turn the plant's true motion into the
-//! [`Measurement`] that a controller reads (SPEC H.4).
+//! [`Measurement`] that a controller reads (docs/model.md H.4).
 
 mod diff_drive;
 mod io;

@@ -1,4 +1,4 @@
-//! The robot's sensors (SPEC H.4): what turns the plant's true motion into the [`Measurement`]
+//! The robot's sensors (docs/model.md H.4): what turns the plant's true motion into the [`Measurement`]
 //! a controller reads.
 //!
 //! `ideal` passes the truth through (the seed papers' set-up). `onboard` has what a real robot

@@ -1,5 +1,5 @@
 //! Seed-001 four-wheel skid-steering robot: geometry, static loads and the stable-motion limit
-//! (SPEC B.1–B.3).
+//! (docs/model.md B.1–B.3).
 
 use crate::scenario::{SkidSteerConfig, TerrainConfig};
 

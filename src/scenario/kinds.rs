@@ -13,9 +13,9 @@ use super::schema::{ControllerKind, PlantKind, ReferenceConfig, RobotConfig, Sce
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RobotKind {
-    /// Seed-000 differential-drive robot (SPEC A.1).
+    /// Seed-000 differential-drive robot (docs/model.md A.1).
     DiffDrive,
-    /// Seed-001 four-wheel skid-steering robot (SPEC B.2, D).
+    /// Seed-001 four-wheel skid-steering robot (docs/model.md B.2, D).
     SkidSteer,
 }
 
@@ -97,7 +97,7 @@ pub enum Signal {
 pub struct PlantUses {
     /// The command it integrates.
     pub input: Signal,
-    /// A velocity servo (SPEC E) turns velocity commands into its torques.
+    /// A velocity servo (docs/model.md E) turns velocity commands into its torques.
     pub servo: bool,
     /// Ground friction: `terrain.mu`, `k_f`, `g` and `robot.mu_wheel`.
     pub friction: bool,
@@ -107,7 +107,7 @@ pub struct PlantUses {
     pub obstacles: bool,
     /// Per-wheel contacts: wheel modes (locked, prescribed) and the caster load.
     pub wheel_contacts: bool,
-    /// The injected skid and slip of SPEC A.6.
+    /// The injected skid and slip of docs/model.md A.6.
     pub injection: bool,
 }
 
@@ -115,7 +115,7 @@ impl PlantKind {
     /// What this plant does for `robot`.
     pub fn uses(self, robot: RobotKind) -> PlantUses {
         match (self, robot) {
-            // SPEC A.4: torques in, the seed's injected skid/slip, no ground model.
+            // docs/model.md A.4: torques in, the seed's injected skid/slip, no ground model.
             (Self::Ideal, RobotKind::DiffDrive) => PlantUses {
                 input: Signal::Torque,
                 servo: false,
@@ -125,7 +125,7 @@ impl PlantKind {
                 wheel_contacts: false,
                 injection: true,
             },
-            // SPEC B.2: perfect velocity tracking on uniform ground with lateral friction.
+            // docs/model.md B.2: perfect velocity tracking on uniform ground with lateral friction.
             (Self::Ideal, RobotKind::SkidSteer) => PlantUses {
                 input: Signal::Velocity,
                 servo: false,
@@ -135,7 +135,7 @@ impl PlantKind {
                 wheel_contacts: false,
                 injection: false,
             },
-            // SPEC D: a rigid body with per-wheel Coulomb friction.
+            // docs/model.md D: a rigid body with per-wheel Coulomb friction.
             (Self::Rapier, _) => PlantUses {
                 input: Signal::Torque,
                 servo: true,

@@ -1,7 +1,7 @@
 //! The parameter table: every number (and switch) a user may tweak, once.
 //!
 //! Each row holds a dotted key, its default (per robot or plant where it differs), the allowed
-//! range, the unit, a one-line meaning with its SPEC equation, whether an edit acts live or needs
+//! range, the unit, a one-line meaning with its equation in docs/model.md, whether an edit acts live or needs
 //! a reset, the kinds that use it and, for the window, a slider range. Everything else reads this
 //! table:
 //! - loading fills every unset key with its default ([`resolve`]), so a typed
@@ -12,7 +12,7 @@
 //! - a live edit is told from one that needs a reset ([`is_live`]);
 //! - the window's sliders and their tooltips, and `skidpad keys`.
 //!
-//! The equations are described in `docs/model.md`; SPEC numbers such as (A34) refer to it.
+//! The equations are described in `docs/model.md`; equation numbers such as (A34) refer to it.
 
 use std::fmt::Write as _;
 
@@ -148,9 +148,9 @@ pub enum Need {
     Friction,
     /// Per-wheel contacts.
     WheelContacts,
-    /// The injected skid/slip of SPEC A.6.
+    /// The injected skid/slip of docs/model.md A.6.
     Injection,
-    /// The velocity servo of SPEC E.
+    /// The velocity servo of docs/model.md E.
     Servo,
 }
 
@@ -171,10 +171,10 @@ impl Need {
             Self::Friction => "this plant has no ground friction model (use plant.kind = rapier)",
             Self::WheelContacts => "this plant has no wheel contacts (use plant.kind = rapier)",
             Self::Injection => {
-                "only the ideal diff-drive plant injects skid and slip (SPEC A.6); on the rapier \
+                "only the ideal diff-drive plant injects skid and slip (docs/model.md A.6); on the rapier \
                  plant they come from the friction physics"
             }
-            Self::Servo => "only the rapier plant has a velocity servo (SPEC E)",
+            Self::Servo => "only the rapier plant has a velocity servo (docs/model.md E)",
         }
     }
 }
@@ -197,7 +197,7 @@ pub struct Param {
     pub labels: &'static [&'static str],
     /// SI unit, empty for a pure number.
     pub unit: &'static str,
-    /// One line: what it is, with its SPEC equation.
+    /// One line: what it is, with its equation number.
     pub meaning: &'static str,
     /// Its default.
     pub default: Default,
@@ -411,7 +411,7 @@ const REF_SIZE: Range = Range::closed(1e-3, 10_000.0);
 const FLAG: Range = Range::closed(0.0, 1.0);
 const NOISE: Range = Range::closed(0.0, 10.0);
 
-/// k_f: the seed-001 smoothing on the ideal skid-steer plant, SPEC D's default on rapier.
+/// k_f: the seed-001 smoothing on the ideal skid-steer plant, docs/model.md D's default on rapier.
 fn default_k_f(k: Kinds) -> Value {
     match k.plant {
         PlantKind::Ideal => Number(10.0),
@@ -419,7 +419,7 @@ fn default_k_f(k: Kinds) -> Value {
     }
 }
 
-/// The rapier plant measures with the robot's own sensors (SPEC H.4); the ideal plants keep the
+/// The rapier plant measures with the robot's own sensors (docs/model.md H.4); the ideal plants keep the
 /// seed papers' exact measurement.
 fn default_sensors(plant: PlantKind) -> super::schema::SensorKind {
     match plant {
@@ -477,7 +477,7 @@ pub static PARAMS: &[Param] = &[
     row("dt", &["dt"], "s", "fixed integration and control step", Number(1e-3), Range::closed(1e-5, 0.05)),
     row("duration", &["duration"], "s", "simulated time", Number(20.0), Range::positive(86_400.0)),
     row("metric_from", &["metrics from"], "s", "RMS and max position errors count from this time on: a start away from the reference is not tracking error", Number(0.0), TIME),
-    // The diff-drive robot, SPEC A.1.
+    // The diff-drive robot, docs/model.md A.1.
     row("robot.mc", &["m_c"], "kg", "(A3) platform mass without wheels", Number(30.0), MASS).robots(DD),
     row("robot.mw", &["m_w"], "kg", "(A3) mass of one wheel with rotor", Number(1.0), Range::closed(0.0, 1000.0)).robots(DD),
     row("robot.ic", &["I_c"], "kg m²", "(A4) platform inertia about the vertical axis through P0", Number(15.625), INERTIA).robots(DD),
@@ -490,7 +490,7 @@ pub static PARAMS: &[Param] = &[
     row("robot.free_speed", &["w_free"], "rad/s", "(H1) no-load wheel speed: the motor's torque falls to 0 there", Number(120.0), Range::positive(1e6).or_infinite()).log_slider(10.0, 1000.0).robots(DD).needs(Need::WheelContacts),
     row("robot.caster_x", &["x_c"], "m", "(H4) caster position behind P0: it carries m g l / x_c", Value::Derived("none: the seed's model, no caster position"), LENGTH).robots(DD).needs(Need::WheelContacts),
     row("robot.caster_load", &["caster load"], "", "(D2), (H4) fraction of the weight on the passive caster", Value::Derived("l / caster_x with a caster position, else 0"), Range::closed(0.0, 0.95)).robots(DD).needs(Need::WheelContacts),
-    // The skid-steering robot, SPEC B.2 and D.
+    // The skid-steering robot, docs/model.md B.2 and D.
     row("robot.a", &["a"], "m", "(B1) COM to rear axle", Number(0.039), LENGTH).robots(SS),
     row("robot.b", &["b"], "m", "(B1) COM to front axle", Number(0.039), LENGTH).robots(SS),
     row("robot.c", &["c"], "m", "(B1) half track", Number(0.034), LENGTH).robots(SS),
@@ -522,7 +522,7 @@ pub static PARAMS: &[Param] = &[
     row("sensors.seed", &["noise seed"], "", "seed of the generator that draws every noise sample", Number(0.0), Range::closed(0.0, 9_007_199_254_740_992.0)).needs(Need::WheelContacts),
     row("wheels.from", &["from"], "s", "when wheels.mode takes over from torque drive", Number(0.0), TIME).needs(Need::WheelContacts),
     row("wheels.rates", &["ω_right", "ω_left"], "rad/s", "prescribed wheel spin rates (wheels.mode = prescribed)", List(&[0.0, 0.0]), Range::closed(-10_000.0, 10_000.0)).needs(Need::WheelContacts),
-    // The velocity servo, SPEC E.
+    // The velocity servo, docs/model.md E.
     row("servo.rate_limiter", &["rate limiter (E2)"], "", "(E2) limit the commanded accelerations", Flag(true), FLAG).controllers(SERVOED).needs(Need::Servo),
     row("servo.a_max", &["a_max"], "m/s²", "(E2) acceleration limit of the rate limiter", Number(6.0), Range::positive(1000.0)).log_slider(0.1, 50.0).controllers(SERVOED).needs(Need::Servo),
     row("servo.alpha_max", &["α_max"], "rad/s²", "(E2) yaw-acceleration limit of the rate limiter", Number(60.0), Range::positive(10_000.0)).log_slider(1.0, 500.0).controllers(SERVOED).needs(Need::Servo),
@@ -574,7 +574,7 @@ pub static PARAMS: &[Param] = &[
     row("controller.velocity_scaling", &["velocity scaling (B35)"], "", "(B35) scale (v_x, ω) so that |v_x ω| ≤ Γ", Flag(true), FLAG).controllers(OSCILLATOR),
     row("controller.time_scaling", &["time scaling (B36)"], "", "(B33), (B36) run the oscillator in scaled time", Flag(true), FLAG).controllers(OSCILLATOR),
     row("controller.value", &["right / v", "left / ω"], "N m or m/s, rad/s", "open-loop output before the first schedule step", List(&[0.0, 0.0]), Range::closed(-1e5, 1e5)).slider(-250.0, 250.0).controllers(&[OpenLoop]),
-    // Injected skid/slip and model error, SPEC A.6.
+    // Injected skid/slip and model error, docs/model.md A.6.
     row("disturbance.enabled", &["inject skid/slip"], "", "(A24) inject the skid μ(t) and slips ζ(t)", Flag(false), FLAG).needs(Need::Injection),
     row("disturbance.window", &["T_d"], "s", "(A23) length of the window wd(t)", Number(3.0), Range::closed(1e-3, 1000.0)).needs(Need::Injection),
     row("disturbance.skid_amplitude", &["μ amplitude"], "m/s", "(A24) amplitude of the lateral skid μ(t)", Number(0.3), Range::closed(0.0, 100.0)).needs(Need::Injection),

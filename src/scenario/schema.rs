@@ -1,4 +1,4 @@
-//! The scenario file format: one TOML table per section, every field named as in SPEC.
+//! The scenario file format: one TOML table per section, every field named as in docs/model.md.
 //!
 //! Unknown keys are rejected (`deny_unknown_fields`). A file names only what it changes: loading
 //! fills every other number from the parameter table ([`super::params`]) before the text is typed,
@@ -42,11 +42,11 @@ pub struct Scenario {
     pub disturbance: DisturbanceConfig,
     /// Initial state of the robot.
     pub initial: InitialConfig,
-    /// Velocity servo for kinematic controllers on the torque-driven rapier plant (SPEC E).
+    /// Velocity servo for kinematic controllers on the torque-driven rapier plant (docs/model.md E).
     pub servo: ServoConfig,
     /// Wheel drive mode: torque-driven, locked (a brake) or spinning at prescribed rates.
     pub wheels: WheelsConfig,
-    /// What the controller measures: exact truth, or the robot's own sensors (SPEC H.4).
+    /// What the controller measures: exact truth, or the robot's own sensors (docs/model.md H.4).
     pub sensors: SensorsConfig,
     /// What the window and `shot` show: plots and scene layers.
     #[serde(default, skip_serializing_if = "ViewConfig::is_default")]
@@ -64,9 +64,9 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum RobotConfig {
-    /// Seed-000 differential-drive robot (SPEC A.1).
+    /// Seed-000 differential-drive robot (docs/model.md A.1).
     DiffDrive(DiffDriveConfig),
-    /// Seed-001 four-wheel skid-steering robot (SPEC B.2, D).
+    /// Seed-001 four-wheel skid-steering robot (docs/model.md B.2, D).
     SkidSteer(SkidSteerConfig),
 }
 
@@ -86,7 +86,7 @@ impl RobotConfig {
     }
 }
 
-/// Parameters of the differential-drive robot, SPEC A.1 (seed values by default).
+/// Parameters of the differential-drive robot, docs/model.md A.1 (seed values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DiffDriveConfig {
@@ -108,7 +108,7 @@ pub struct DiffDriveConfig {
     pub d: f64,
     /// Torque limit per wheel [N m].
     pub tau_max: f64,
-    /// Fraction of the weight carried by the passive caster (rapier plant, SPEC D); unset, it
+    /// Fraction of the weight carried by the passive caster (rapier plant, docs/model.md D); unset, it
     /// follows from `caster_x` (H4), or is 0 without one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub caster_load: Option<f64>,
@@ -158,7 +158,7 @@ impl RobotConfig {
     }
 }
 
-/// Parameters of the skid-steering robot, SPEC B.2 and D (seed values by default).
+/// Parameters of the skid-steering robot, docs/model.md B.2 and D (seed values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SkidSteerConfig {
@@ -202,10 +202,10 @@ pub struct PlantConfig {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlantKind {
-    /// The seed papers' ODE models, SPEC A.4 and B.2, integrated with RK4.
+    /// The seed papers' ODE models, docs/model.md A.4 and B.2, integrated with RK4.
     #[default]
     Ideal,
-    /// A rapier2d rigid body with per-wheel Coulomb friction (SPEC D): skid and slip happen.
+    /// A rapier2d rigid body with per-wheel Coulomb friction (docs/model.md D): skid and slip happen.
     Rapier,
 }
 
@@ -544,7 +544,7 @@ impl ViewConfig {
     }
 }
 
-/// What the measurement a controller reads is built from (SPEC H.4).
+/// What the measurement a controller reads is built from (docs/model.md H.4).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SensorKind {
@@ -565,7 +565,7 @@ impl SensorKind {
     }
 }
 
-/// The robot's sensors (SPEC H.4); only `kind = "onboard"` reads the other fields.
+/// The robot's sensors (docs/model.md H.4); only `kind = "onboard"` reads the other fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorsConfig {
@@ -667,7 +667,7 @@ pub struct ControllerConfig {
     pub schedule: Option<Vec<ScheduleStep>>,
 }
 
-/// Injected skid/slip (A23)–(A25) and the S1 model error (SPEC A.6), diff-drive ideal plant only.
+/// Injected skid/slip (A23)–(A25) and the S1 model error (docs/model.md A.6), diff-drive ideal plant only.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceConfig {

@@ -225,7 +225,7 @@ impl Sim {
             patches: self.scenario.terrain.patches.clone(),
             obstacles: self.scenario.obstacles.clone(),
             slope: SlopeView::of(&self.scenario.terrain),
-            friction: Kinds::of(&self.scenario).plant_uses().friction,
+            mu_map: Kinds::of(&self.scenario).plant_uses().patches,
         }
     }
 

@@ -1,11 +1,11 @@
-//! The telemetry table of SPEC F: one [`Row`] per step, with typed columns that know their
+//! The telemetry table of docs/model.md F: one [`Row`] per step, with typed columns that know their
 //! names, units and MCAP channels. [`super::export`] writes it.
 
 /// Defines the column enum with each column's name, unit, meaning and MCAP channel together, so
 /// that they cannot drift apart.
 macro_rules! columns {
     ($($variant:ident => $name:literal, $unit:literal, $meaning:literal, $group:literal,)*) => {
-        /// A telemetry column (SPEC F), addressed by type rather than by name.
+        /// A telemetry column (docs/model.md F), addressed by type rather than by name.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Column {
             $(
@@ -14,7 +14,7 @@ macro_rules! columns {
             )*
         }
 
-        /// The CSV column names, in the order of SPEC F (the order of [`Column`]).
+        /// The CSV column names, in the order of docs/model.md F (the order of [`Column`]).
         pub const COLUMNS: [&str; [$($name),*].len()] = [$($name),*];
 
         impl Column {
@@ -154,7 +154,7 @@ pub struct Row {
     pub gamma_used: Option<f64>,
 }
 
-/// Yaw rates below this leave the ICR undefined in the telemetry [rad/s] (SPEC F).
+/// Yaw rates below this leave the ICR undefined in the telemetry [rad/s] (docs/model.md F).
 pub const ICR_MIN_YAW_RATE: f64 = 0.05;
 
 fn pair(p: Option<[f64; 2]>) -> [Option<f64>; 2] {

@@ -58,8 +58,9 @@ pub struct SceneView {
     pub obstacles: Vec<ObstacleConfig>,
     /// The ground's tilt, where it has one.
     pub slope: Option<SlopeView>,
-    /// The plant has ground friction, so that μ (and its legend) means something.
-    pub friction: bool,
+    /// The plant reads a μ map of the ground (the rapier plant), so that the μ legend means
+    /// something; the ideal plants have none.
+    pub mu_map: bool,
 }
 
 /// The tilt of the ground (H5), drawn as a downhill arrow.

@@ -52,7 +52,7 @@ pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
         .collect()
 }
 
-/// The velocity servo (SPEC E) runs only where a velocity command meets a plant with a servo.
+/// The velocity servo (docs/model.md E) runs only where a velocity command meets a plant with a servo.
 pub fn servo_runs(s: &Scenario) -> bool {
     let velocity_command = match s.controller.kind.info().output {
         Some(signal) => signal == crate::scenario::Signal::Velocity,
@@ -166,7 +166,7 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
             }
         });
     if !session.scenario.description.is_empty() {
-        ui.label(egui::RichText::new(&session.scenario.description).small());
+        ui.label(egui::RichText::new(&session.scenario.description).size(12.0));
     }
     if !session.scenario.lesson.is_empty() {
         egui::Frame::group(ui.style())
@@ -298,7 +298,7 @@ fn controller_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) 
     let mut edits = Vec::new();
     table_controls(ui, &s, values, "controller", &mut edits);
     if servo_runs(&s) && !control_rows(&s, "servo").is_empty() {
-        ui.label(egui::RichText::new("velocity servo (SPEC E)").strong());
+        ui.label(egui::RichText::new("velocity servo (model.md E)").strong());
         table_controls(ui, &s, values, "servo", &mut edits);
     }
     for edit in edits {
@@ -356,7 +356,7 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, valu
     let s = session.scenario.clone();
     let uses = Kinds::of(&s).plant_uses();
     if !uses.friction {
-        ui.label("this plant has no ground friction model (SPEC A.4)");
+        ui.label("this plant has no ground friction model (model.md A.4)");
         return;
     }
     let mut edits = Vec::new();
@@ -421,7 +421,7 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, valu
     }
 }
 
-/// The drive train and the sensors (SPEC H): edits that take effect at the next reset (R).
+/// The drive train and the sensors (docs/model.md H): edits that take effect at the next reset (R).
 fn robot_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
     let s = session.scenario.clone();
     if control_rows(&s, "robot").is_empty() && control_rows(&s, "sensors").is_empty() {
@@ -431,7 +431,7 @@ fn robot_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
     let mut edits = Vec::new();
     table_controls(ui, &s, values, "robot", &mut edits);
     if s.sensors.kind == crate::scenario::SensorKind::Onboard {
-        ui.label(egui::RichText::new("onboard sensors (SPEC H.4)").strong());
+        ui.label(egui::RichText::new("onboard sensors (model.md H.4)").strong());
         table_controls(ui, &s, values, "sensors", &mut edits);
     } else {
         ui.label("ideal sensing: the controller reads the exact pose and velocity");

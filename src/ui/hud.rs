@@ -14,7 +14,7 @@ pub fn show(ui: &Ui, rect: Rect, session: &Session, camera: &Camera) {
     state_box(ui, rect, session, &view);
 }
 
-/// The metre scale bar, the μ legend (where the plant has ground friction), the slip legend and
+/// The metre scale bar, the μ legend (where the plant has a μ map), the slip legend and
 /// the downhill arrow of a slope inside `rect`: what even a scene-only frame keeps, so that it
 /// can be read.
 pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, view: &SceneView) {
@@ -47,7 +47,7 @@ pub fn legends(ui: &Ui, rect: Rect, camera: &Camera, view: &SceneView) {
         pos2(rect.right() - 190.0, rect.top() + 14.0),
         vec2(150.0, 12.0),
     );
-    if view.friction {
+    if view.mu_map {
         gradient(&painter, bar, |t| {
             palette::mu_color(t * palette::MU_RANGE.1)
         });

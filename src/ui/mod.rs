@@ -5,7 +5,6 @@ mod camera;
 mod controls;
 mod hud;
 mod plots;
-mod ticks;
 mod top_bar;
 
 pub use camera::SceneCamera;
@@ -132,7 +131,7 @@ impl UiState {
 }
 
 /// The plots that show what a scenario is about, where it names none: velocities, slips and
-/// torques for an open loop; the disturbance estimate (or with the kinematic level of SPEC I its
+/// torques for an open loop; the disturbance estimate (or with the kinematic level of docs/model.md I its
 /// estimates) and torques for the diff-drive robot's tracking; the ICR and |v_x ω| for the
 /// skid-steering one (and slips on rapier).
 pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {

@@ -4,8 +4,8 @@
 use egui::Color32;
 use egui_plot::{Axis, AxisHints, HLine, Line, MarkerShape, Plot, PlotPoints, Points, Span};
 
-use super::ticks;
 use crate::render::palette;
+use crate::render::ticks;
 use crate::scenario::{ControllerKind, RobotConfig, Scenario};
 use crate::sim::{Column as C, History, Series};
 
@@ -171,41 +171,91 @@ fn icr_range(s: &Scenario) -> f64 {
 /// Limits are drawn once the data come within this share of them.
 const NEAR_LIMIT: f64 = 0.5;
 
-/// Horizontal reference lines and bands of a plot, from the scenario; `extent` is the largest
-/// |value| of the data shown.
-fn guides(kind: PlotKind, s: &Scenario, extent: f64, plot: &mut egui_plot::PlotUi) {
-    let limit = |name: &str, y: f64| HLine::new(name, y).color(palette::VERMILLION).width(1.5);
+/// The text size of a plot's legend [points].
+const LEGEND_SIZE: f32 = 12.0;
+
+/// A reference line or band of a plot: its legend name, colour and where it sits.
+struct Guide {
+    name: &'static str,
+    color: Color32,
+    at: GuideAt,
+}
+
+/// Where a guide is drawn.
+enum GuideAt {
+    /// A horizontal line at this value, dashed where `dashed`.
+    Line { y: f64, dashed: bool },
+    /// A shaded band of values.
+    Band(f64, f64),
+}
+
+/// The reference lines and bands of a plot, from the scenario; `extent` is the largest |value|
+/// of the data shown. They are named in the legend above the plot, never inside it.
+fn guides(kind: PlotKind, s: &Scenario, extent: f64) -> Vec<Guide> {
+    let line = |name, color, y, dashed| Guide {
+        name,
+        color,
+        at: GuideAt::Line { y, dashed },
+    };
     match (kind, &s.robot) {
-        (PlotKind::Icr, RobotConfig::SkidSteer(r)) => plot.span(
-            Span::new("axles (−a, b)", -r.a..=r.b)
-                .axis(Axis::Y)
-                .fill(palette::GREEN.gamma_multiply(0.15)),
-        ),
+        (PlotKind::Icr, RobotConfig::SkidSteer(r)) => vec![Guide {
+            name: "shaded: between the axles (−a, b)",
+            color: palette::GREEN,
+            at: GuideAt::Band(-r.a, r.b),
+        }],
         (PlotKind::Icr, RobotConfig::DiffDrive(_)) => {
-            plot.hline(HLine::new("axle", 0.0).color(palette::GREEN).width(1.0));
+            vec![line("the axle", palette::GREEN, 0.0, false)]
         }
         (PlotKind::Torque, _) => {
             // Scaled to the data: the limits only where the torques come near them.
             let tau = s.robot.drive_train().tau_stall;
             if extent >= NEAR_LIMIT * tau {
-                plot.hline(limit("+τ_max", tau));
-                plot.hline(limit("−τ_max", -tau));
+                vec![
+                    line("±τ_max", palette::INK, tau, true),
+                    line("", palette::INK, -tau, true),
+                ]
+            } else {
+                Vec::new()
             }
         }
         (PlotKind::Gamma, robot) => {
+            let mut out = Vec::new();
             if s.controller.kind == ControllerKind::Oscillator {
-                plot.hline(limit("Γ", s.controller.gamma));
+                out.push(line("Γ", palette::INK, s.controller.gamma, true));
             }
             if let RobotConfig::SkidSteer(r) = robot {
                 let model = crate::robot::SkidSteerModel::new(r, &s.terrain);
-                plot.hline(
-                    HLine::new("Γ_max (B10)", model.gamma_max())
-                        .color(palette::PURPLE)
-                        .width(1.0),
-                );
+                out.push(line(
+                    "Γ_max (B10)",
+                    palette::PURPLE,
+                    model.gamma_max(),
+                    false,
+                ));
             }
+            out
         }
-        _ => {}
+        _ => Vec::new(),
+    }
+}
+
+/// Draws `guides` into a plot, unnamed: the legend above the plot names them.
+fn draw_guides(guides: &[Guide], plot: &mut egui_plot::PlotUi) {
+    for g in guides {
+        match g.at {
+            GuideAt::Line { y, dashed } => {
+                let line = HLine::new("", y).color(g.color).width(1.5);
+                plot.hline(if dashed {
+                    line.style(egui_plot::LineStyle::dashed_loose())
+                } else {
+                    line
+                });
+            }
+            GuideAt::Band(lo, hi) => plot.span(
+                Span::new("", lo..=hi)
+                    .axis(Axis::Y)
+                    .fill(g.color.gamma_multiply(0.15)),
+            ),
+        }
     }
 }
 
@@ -256,8 +306,11 @@ fn traces(
 }
 
 /// The legend above a plot, where it covers no data: one coloured entry per series (a series
-/// without data is greyed), and how a variant is drawn.
-fn legend_row(ui: &mut egui::Ui, traces: &[Trace], compare: bool) {
+/// without data is greyed), one per reference line or band, and how a variant is drawn.
+fn legend_row(ui: &mut egui::Ui, traces: &[Trace], guides: &[Guide], notes: &[&str]) {
+    let entry = |ui: &mut egui::Ui, text: String, color: Color32| {
+        ui.label(egui::RichText::new(text).color(color).size(LEGEND_SIZE));
+    };
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 10.0;
         for t in traces.iter().filter(|t| !t.variant) {
@@ -266,17 +319,22 @@ fn legend_row(ui: &mut egui::Ui, traces: &[Trace], compare: bool) {
             } else {
                 t.color
             };
-            ui.label(
-                egui::RichText::new(format!("— {}", t.name))
-                    .color(color)
-                    .small(),
-            );
+            entry(ui, format!("— {}", t.name), color);
         }
-        if compare {
-            ui.label(egui::RichText::new("solid: base, dashed: variant").small());
+        for g in guides.iter().filter(|g| !g.name.is_empty()) {
+            let mark = match g.at {
+                GuideAt::Line { dashed: true, .. } => "- -",
+                GuideAt::Line { dashed: false, .. } => "—",
+                GuideAt::Band(..) => "",
+            };
+            entry(ui, format!("{mark} {}", g.name).trim().to_string(), g.color);
+        }
+        let weak = ui.visuals().text_color();
+        for note in notes {
+            entry(ui, (*note).to_string(), weak);
         }
         if traces.iter().any(|t| !t.off_scale.is_empty()) {
-            ui.label(egui::RichText::new("triangles at the edge: off scale").small());
+            entry(ui, "triangles at the edge: off scale".to_string(), weak);
         }
     });
 }
@@ -308,7 +366,15 @@ pub fn show(
             .flat_map(|t| t.points.iter().map(|p| p[1].abs()))
             .fold(0.0, f64::max);
         ui.label(egui::RichText::new(kind.title()).strong());
-        legend_row(ui, &traces, variant.is_some());
+        let guides = guides(kind, scenario, extent);
+        let mut notes = Vec::new();
+        if variant.is_some() {
+            notes.push("solid: base, dashed: variant");
+        }
+        if kind == PlotKind::Kinematic {
+            notes.push("shaded: the traction flag is up");
+        }
+        legend_row(ui, &traces, &guides, &notes);
         let x_labels = ticks::X.hide_below;
         let y_labels = ticks::Y.hide_below;
         Plot::new(kind.title())
@@ -338,13 +404,13 @@ pub fn show(
                 if let Some(limit) = clamp {
                     plot.set_plot_bounds_y(-limit * 1.05..=limit * 1.05);
                 }
-                guides(kind, scenario, extent, plot);
+                draw_guides(&guides, plot);
                 if kind == PlotKind::Kinematic {
                     let flags =
                         history.decimate(from, to, columns, Series::Column(C::TractionFlag));
                     for (t0, t1) in flag_intervals(&flags) {
                         plot.span(
-                            Span::new("traction flag", t0..=t1)
+                            Span::new("", t0..=t1)
                                 .axis(Axis::X)
                                 .fill(palette::VERMILLION.gamma_multiply(0.15)),
                         );

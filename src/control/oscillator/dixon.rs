@@ -1,5 +1,5 @@
 //! The Dixon transformation of the regulation error and the group operation of the auxiliary
-//! system (SPEC B.4–B.5).
+//! system (docs/model.md B.4–B.5).
 
 /// a*ᵀ J b* with J = [[0, −1], [1, 0]] (B14): a2 b1 − a1 b2.
 pub(super) fn cross_j(a: [f64; 2], b: [f64; 2]) -> f64 {

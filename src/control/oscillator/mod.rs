@@ -1,5 +1,5 @@
 //! Tunable-oscillator practical stabiliser of the skid-steering robot, with velocity and time
-//! scaling (SPEC B.4–B.7, (B11)–(B36)).
+//! scaling (docs/model.md B.4–B.7, (B11)–(B36)).
 
 use glam::DVec2;
 
@@ -10,7 +10,7 @@ use dixon::{cross_j, transform};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::scenario::{ControllerConfig, Scenario};
 
-/// Gains of the oscillator stabiliser (defaults from SPEC B.8, in the parameter table).
+/// Gains of the oscillator stabiliser (defaults from docs/model.md B.8, in the parameter table).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OscillatorGains {
     /// Decay rate of z* (B25) [1/s].
@@ -94,7 +94,7 @@ impl Controller for Oscillator {
             m.pose[0] - r.pose[0],
             m.pose[1] - r.pose[1],
             m.pose[2] - r.pose[2],
-        ]; // (B11), θ̃ not wrapped (SPEC G.1.1)
+        ]; // (B11), θ̃ not wrapped (docs/model.md G.1.1)
         let x = transform(q_tilde, theta); // (B12)
         let x_star = DVec2::new(x[0], x[1]);
         let (phi, phi_dot) = self.amplitudes(); // (B30)

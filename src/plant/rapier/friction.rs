@@ -1,5 +1,5 @@
 //! Implicit per-wheel Coulomb friction: one backward-Euler velocity step posed as a convex
-//! minimisation and solved by damped Newton (SPEC (D3)–(D4), (D9)–(D11)), with the wheels'
+//! minimisation and solved by damped Newton ((D3)–(D4), (D9)–(D11) of docs/model.md), with the wheels'
 //! rolling resistance (H3) as one more convex term on the spins.
 //!
 //! Unknowns u = [v_com,x, v_com,y, ω, w_0, w_1]: the chassis velocity (world frame) and the free

@@ -1,4 +1,4 @@
-//! Where the wheels are and what they carry: the rapier robots of SPEC D.
+//! Where the wheels are and what they carry: the rapier robots of docs/model.md D.
 
 use glam::DVec2;
 
@@ -25,7 +25,7 @@ pub struct Wheel {
 /// The rigid body and wheels of one robot on the rapier plant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {
-    /// Wheels, in telemetry order (diff-drive: right, left; skid-steer: 1–4 of SPEC B.1).
+    /// Wheels, in telemetry order (diff-drive: right, left; skid-steer: 1–4 of docs/model.md B.1).
     pub wheels: Vec<Wheel>,
     /// Wheel radius [m].
     pub radius: f64,

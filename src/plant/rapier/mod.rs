@@ -1,6 +1,6 @@
-//! The rapier plant (SPEC D): the chassis is a rapier2d rigid body (f64 build) in a top-down
+//! The rapier plant (docs/model.md D): the chassis is a rapier2d rigid body (f64 build) in a top-down
 //! world, and every wheel-ground contact is an implicit regularised Coulomb friction impulse
-//! computed here. Skidding and slipping come out of the physics. The drive train of SPEC H.1–H.3
+//! computed here. Skidding and slipping come out of the physics. The drive train of docs/model.md H.1–H.3
 //! sits between the command and the wheels: the motor envelope and its lag, rolling resistance,
 //! a placed caster and a tilted ground.
 
@@ -123,6 +123,8 @@ pub struct RapierPlant {
     spins: [f64; SPINS],
     /// Unwrapped heading θ (rapier's angle is wrapped to (−π, π]).
     heading: f64,
+    /// The heading the last friction solve worked in: the frame its velocity u⁺ belongs to.
+    solve_heading: f64,
     /// The controllers' nominal model, for the lumped-disturbance truth (D8); diff-drive only.
     nominal: Option<DiffDriveModel>,
     /// Measured z and applied torque at the previous sample, for (D8).
@@ -208,6 +210,7 @@ impl RapierPlant {
             motors: Motors::new(&layout, s.dt),
             spins,
             heading: theta,
+            solve_heading: theta,
             nominal,
             previous: None,
             layout,
@@ -243,9 +246,15 @@ impl RapierPlant {
     }
 
     /// Body-frame [forward, lateral] velocity of the reference point and the yaw rate.
+    ///
+    /// The velocity is the implicit step's u⁺ (D10), solved in the body frame at the step's
+    /// start; it is read in that same frame. Read in the frame a step later, after the chassis
+    /// turned by ω dt, its forward velocity would leak into the lateral one (v_lat off by
+    /// −v ω dt, x_ICR by +v dt).
     fn body_velocity(&self) -> (DVec2, f64) {
         let body = &self.world.bodies[self.body];
-        let (origin, rotation) = self.pose();
+        let (origin, _) = self.pose();
+        let rotation = DVec2::from_angle(self.solve_heading);
         let world = body.velocity_at_point(origin);
         let local = DVec2::new(world.dot(rotation), world.dot(rotation.perp()));
         (local, body.angvel())
@@ -489,6 +498,7 @@ impl Plant for RapierPlant {
         self.apply_halves(impulses);
         let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
             - std::f64::consts::PI;
+        self.solve_heading = self.heading;
         self.heading += turn;
         truth
     }

@@ -96,6 +96,28 @@ pub fn spacer(spacing: Spacing) -> impl Fn(GridInput) -> Vec<GridMark> {
     }
 }
 
+/// Ticks of a logarithmic axis drawn in log10 units: every decade, 2 and 5 times each decade
+/// (labelled where there is room, so that even an axis spanning less than a decade has labels),
+/// and the other whole multiples unlabelled between.
+pub fn log_spacer(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let mut marks = Vec::new();
+    for decade in (lo.floor() as i32 - 1)..=(hi.ceil() as i32) {
+        for k in 1..10 {
+            let value = f64::from(decade) + f64::from(k).log10();
+            let step_size = match k {
+                1 => 1.0,
+                2 | 5 => 0.3,
+                _ => 0.05,
+            };
+            if (lo..=hi).contains(&value) {
+                marks.push(GridMark { value, step_size });
+            }
+        }
+    }
+    marks
+}
+
 /// A tick's label with the decimals its step needs (`0.25`, `10`, `-0.004`).
 pub fn label(mark: GridMark) -> String {
     // The fewest decimals that write the step exactly (0.25 needs two).
