@@ -457,3 +457,21 @@ fn keys_says_which_robot_or_reference_each_row_is_for_and_lists_the_kinds() {
         .collect();
     assert_eq!(fors, ["robot.kind = diff_drive", "robot.kind = skid_steer"]);
 }
+
+#[test]
+fn a_run_shorter_than_its_error_window_scores_the_whole_run_and_says_so() {
+    // ellipse_ice scores from t = 5 s; cut to 2 s the window would be empty.
+    let out = skidpad(&["run", "ellipse_ice", "--duration", "2"]);
+    let (stdout, err) = (text(&out.stdout), text(&out.stderr));
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("metric_from = 5 s is past the end of the run"),
+        "{err}"
+    );
+    assert!(
+        stdout.contains("RMS position error") && stdout.contains("(t ≥ 0 s)"),
+        "{stdout}"
+    );
+    let full = text(&skidpad(&["run", "ellipse_ice", "--duration", "6"]).stdout);
+    assert!(full.contains("(t ≥ 5 s)"), "{full}");
+}

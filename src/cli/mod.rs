@@ -114,6 +114,14 @@ impl ScenarioArgs {
             .chain(extra.iter().cloned())
             .collect();
         let scenario = scenario::load(&self.scenario, &overrides)?;
+        if scenario.error_window_from() != scenario.metric_from {
+            log::warn!(
+                "metric_from = {} s is past the end of the run (duration = {} s): the error \
+                 metrics count from the start",
+                scenario.metric_from,
+                scenario.duration
+            );
+        }
         for key in scenario.unused_keys() {
             log::warn!(
                 "{key} is set but controller.kind = {} does not use it",

@@ -268,6 +268,16 @@ impl Scenario {
         parse_table(&self.name, self.source.clone(), overrides)
     }
 
+    /// Where the error metrics start [s]: `metric_from`, or 0 where the run ends before it (a
+    /// lesson that scores from 5 s, run with `--duration 2`), so that a window is never empty.
+    pub fn error_window_from(&self) -> f64 {
+        if self.metric_from < self.duration {
+            self.metric_from
+        } else {
+            0.0
+        }
+    }
+
     /// The keys this scenario sets that its controller does not read (kept for a switch of
     /// `controller.kind`), for a warning.
     pub fn unused_keys(&self) -> Vec<String> {

@@ -50,15 +50,6 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
             format!("{} s is longer than duration = {} s", s.dt, s.duration),
         );
     }
-    if s.metric_from.is_finite() && s.duration.is_finite() && s.metric_from >= s.duration {
-        c.fail(
-            "metric_from",
-            format!(
-                "{} s leaves no time for the error metrics: it must be below duration = {} s",
-                s.metric_from, s.duration
-            ),
-        );
-    }
     check_terrain(&mut c, &s.terrain);
     check_obstacles(&mut c, &s.obstacles);
     check_controller(&mut c, &s.controller, s.dt, Kinds::of(s));

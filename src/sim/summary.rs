@@ -38,10 +38,11 @@ impl Summary {
 
     /// An empty summary for a scenario: saturation counts wherever torques drive the robot
     /// (not on the ideal skid-steer plant, which takes velocities), and the errors count from its
-    /// `metric_from` on.
+    /// `metric_from` on (from the start where the run ends before it).
     pub fn for_scenario(s: &crate::scenario::Scenario) -> Self {
         use crate::scenario::{Kinds, Signal};
-        Self::new(Kinds::of(s).plant_uses().input == Signal::Torque).with_window_from(s.metric_from)
+        Self::new(Kinds::of(s).plant_uses().input == Signal::Torque)
+            .with_window_from(s.error_window_from())
     }
 
     /// The same summary with its RMS and max errors over t ≥ `from` only, so that a start away

@@ -34,6 +34,15 @@ pub const SPIN_BOUND: f64 = 1e6;
 /// Ground speed over which a contact's law blends from k_rest to k_f, v_st of (H3b) [m/s].
 const REST_SPEED: f64 = 0.01;
 
+/// (H3b): the law's stiffness of a contact whose ground speed is `speed` [m/s]:
+/// `k_f + (k_rest − k_f) (1 − u / v_st)²` below v_st, exactly `k_f` from v_st on, so that a
+/// sliding contact keeps the law of (D4). (An exponential blend, tried first, left 3.7 k_f at
+/// 3.6 cm/s with the default k_rest / k_f = 100.)
+fn rest_blend(k_f: f64, k_rest: f64, speed: f64) -> f64 {
+    let share = (1.0 - speed / REST_SPEED).max(0.0);
+    k_f + (k_rest - k_f) * share * share
+}
+
 /// The friction force of one wheel during the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelForce {
@@ -289,10 +298,13 @@ impl RapierPlant {
         let (origin, rotation) = self.pose();
         let body = &self.world.bodies[self.body];
         let com = body.center_of_mass();
-        // (H3b): k_i = k_f + (k_rest − k_f) exp(−u_i / v_st), u_i the contact's ground speed.
+        // (H3b): k_i from the contact's ground speed u_i, k_rest at rest and k_f from v_st on.
         let stiffness = |point: DVec2| {
-            let speed = body.velocity_at_point(point).length();
-            self.k_f + (self.k_rest - self.k_f) * (-speed / REST_SPEED).exp()
+            rest_blend(
+                self.k_f,
+                self.k_rest,
+                body.velocity_at_point(point).length(),
+            )
         };
         let load = self.slope.load_factor;
         let mut out = Contacts::default();
@@ -545,5 +557,25 @@ impl Plant for RapierPlant {
 
     fn solver_report(&self) -> SolverReport {
         self.solver
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rest_blend;
+
+    #[test]
+    fn a_contact_at_rest_is_stiff_and_a_sliding_one_keeps_k_f() {
+        assert_eq!(rest_blend(100.0, 1e4, 0.0), 1e4);
+        for speed in [0.01, 0.0101, 0.036, 0.046, 1.0] {
+            assert_eq!(rest_blend(100.0, 1e4, speed), 100.0, "{speed} m/s");
+        }
+        let half = rest_blend(100.0, 1e4, 0.005);
+        assert!((half - (100.0 + 9900.0 * 0.25)).abs() < 1e-9, "{half}");
+        // Monotone between.
+        let k: Vec<f64> = (0..=10)
+            .map(|i| rest_blend(100.0, 1e4, 0.001 * f64::from(i)))
+            .collect();
+        assert!(k.windows(2).all(|w| w[1] <= w[0]), "{k:?}");
     }
 }
