@@ -28,17 +28,18 @@ fn travel(rows: &[Row]) -> f64 {
 
 #[test]
 fn no_wheel_spins_past_its_free_speed_on_ice_or_against_a_wall() {
-    // The seed GESO on ice loses traction and winds up (docs/model.md G.3): its wheels run to the motor's
-    // free speed of 120 rad/s and no further; without the envelope they spin far beyond it.
+    // The seed GESO on ice loses traction and winds up (docs/model.md G.3): its wheels run up to
+    // the motor's free speed of 120 rad/s and no further; without the envelope they spin far beyond it.
     let seed = [
         "controller.kinematic_level=false",
         "controller.traction_rule=false",
     ];
     let limited = fastest_wheel(&run("ellipse_ice_skid", &seed));
     assert!(limited <= 120.0 * (1.0 + 1e-9), "{limited} rad/s");
+    // The peak the maintainers' notes give: 118.2 rad/s.
     assert!(
-        limited > 100.0,
-        "the GESO does drive them near it: {limited} rad/s"
+        (limited - 118.2).abs() < 0.1,
+        "the GESO drives them near it: {limited} rad/s"
     );
     let unlimited = fastest_wheel(&run(
         "ellipse_ice_skid",
@@ -96,42 +97,67 @@ fn an_electrical_lag_delays_a_torque_step_by_its_time_constant() {
 }
 
 #[test]
-fn a_coasting_robot_stops_after_v0_squared_over_2_crr_g() {
-    for v0 in [1.0, 2.0] {
-        let c_rr = 0.02;
-        let expected = v0 * v0 / (2.0 * c_rr * G);
-        let rows = run(
-            "brake_test",
+fn a_coasting_robot_stops_after_v0_squared_over_2_crr_g_times_its_rolling_mass() {
+    // Rolling resistance C_rr m g stops the robot, but its wheels' spin inertia coasts too: the
+    // rolling mass is m̄ = m + n I_w / r², and the robot stops after m̄ v0² / (2 m C_rr g).
+    // m̄ / m is 1.0139 for the diff drive (2 I_w / r² = 0.44 kg on 32 kg) and 1.114 for the skid
+    // steer (4 I_w / r² = 0.11 kg on 1 kg). Measured: within 0.02 % of it.
+    let c_rr = 0.02;
+    let diff_drive = 1.0 + 2.0 * 0.005 / (0.15 * 0.15) / 32.0;
+    let skid_steer = 1.0 + 4.0 * 2e-5 / (0.0265 * 0.0265) / 1.0;
+    let cases: [(&str, &[&str], f64); 2] = [
+        ("brake_test", &["wheels.mode=torque"], diff_drive),
+        (
+            "ssmr_rapier_gamma8",
             &[
-                "wheels.mode=torque",
-                &format!("initial.v={v0}"),
-                &format!("robot.rolling_resistance={c_rr}"),
-                &format!("duration={}", 1.5 * v0 / (c_rr * G)),
-                "terrain.mu=1",
+                "controller.kind=open_loop",
+                "controller.signal=torque",
+                "controller.value=[0, 0]",
+                "initial.pose=[0, 0, 0]",
             ],
-        );
-        let last = rows.last().unwrap();
-        assert!(last.v.abs() < 1e-3, "at rest: v = {}", last.v);
-        let distance = travel(&rows);
-        // The wheels' spin inertia adds 2 I_w / r² = 0.44 kg to the 32 kg that coast: +1.4 %.
-        assert!(
-            (distance / expected - 1.0).abs() < 0.05,
-            "v0 = {v0}: {distance} m against {expected} m"
-        );
-        let free = run(
-            "brake_test",
-            &[
-                "wheels.mode=torque",
-                &format!("initial.v={v0}"),
-                "robot.rolling_resistance=0",
-                "duration=5",
-            ],
-        );
-        assert!(
-            (free.last().unwrap().v - v0).abs() < 1e-6,
-            "without (H3) it rolls on"
-        );
+            skid_steer,
+        ),
+    ];
+    for (name, set_up, rolling_mass) in cases {
+        for v0 in [1.0, 2.0] {
+            let expected = rolling_mass * v0 * v0 / (2.0 * c_rr * G);
+            let mut overrides: Vec<String> = set_up.iter().map(|s| s.to_string()).collect();
+            overrides.extend([
+                format!("initial.v={v0}"),
+                format!("robot.rolling_resistance={c_rr}"),
+                format!("duration={}", 1.5 * rolling_mass * v0 / (c_rr * G)),
+                "terrain.mu=1".to_string(),
+            ]);
+            let refs: Vec<&str> = overrides.iter().map(String::as_str).collect();
+            let rows = run(name, &refs);
+            let last = rows.last().unwrap();
+            assert!(last.v.abs() < 1e-3, "{name}: at rest, v = {}", last.v);
+            let distance = travel(&rows);
+            assert!(
+                (distance / expected - 1.0).abs() < 1e-3,
+                "{name}, v0 = {v0}: {distance} m against {expected} m"
+            );
+            // Without m̄ / m the formula is short by the wheels' share.
+            let rigid = expected / rolling_mass;
+            assert!(
+                distance / rigid - 1.0 > 0.9 * (rolling_mass - 1.0),
+                "{name}"
+            );
+        }
     }
+    let free = run(
+        "brake_test",
+        &[
+            "wheels.mode=torque",
+            "initial.v=2",
+            "robot.rolling_resistance=0",
+            "duration=5",
+        ],
+    );
+    assert!(
+        (free.last().unwrap().v - 2.0).abs() < 1e-6,
+        "without (H3) it rolls on"
+    );
 }
 
 /// Locked wheels on a slope of `alpha` with friction `mu`, backing down (the centre of mass
@@ -262,30 +288,33 @@ fn braking_from_v0_stops_after_v0_squared_over_2_mu_g_to_a_tenth_of_a_percent() 
 
 #[test]
 fn with_a_placed_caster_locked_wheels_brake_at_the_wheels_share_of_mu_g() {
-    // (H4): a caster 0.45 m behind P0 carries 0.625 m g and no braking force, so locked wheels
-    // decelerate the robot at (1 − 0.625) μ g and it stops after v0² / (2 · 0.375 μ g).
+    // (H4): a caster 0.45 m behind P0 carries 0.625 m g and no braking force, only its rolling
+    // drag C_rr 0.625 m g: locked wheels on μ = 0.5 decelerate the robot at
+    // (0.375 μ + 0.625 C_rr) g and it stops after v0² / (2 (0.375 μ + 0.625 C_rr) g).
+    // Measured within 0.01 %; the formula without the caster's drag is 3.2 % long.
+    let c_rr = 0.01;
     let rows = run(
         "brake_test",
-        &[
-            "robot.caster_x=0.45",
-            "robot.rolling_resistance=0",
-            "terrain.mu=1",
-            "initial.v=2",
-            "duration=2",
-        ],
+        &["robot.caster_x=0.45", "initial.v=2", "duration=2"],
     );
-    let expected = 2.0 * 2.0 / (2.0 * 0.375 * G);
+    let expected = 2.0 * 2.0 / (2.0 * (0.375 * 0.5 + 0.625 * c_rr) * G);
     let distance = travel(&rows);
     assert!(
-        (distance / expected - 1.0).abs() < 0.02,
+        (distance / expected - 1.0).abs() < 1e-3,
         "{distance} m against {expected} m"
     );
-    // Without the caster the wheels carry the whole weight.
-    let plain = travel(&run(
-        "brake_test",
-        &["terrain.mu=1", "initial.v=2", "duration=2"],
-    ));
-    assert!((plain / (expected * 0.375) - 1.0).abs() < 0.02, "{plain} m");
+    let without_drag = 2.0 * 2.0 / (2.0 * 0.375 * 0.5 * G);
+    assert!(
+        distance / without_drag - 1.0 < -0.03,
+        "{distance} m against {without_drag} m"
+    );
+    // Without the caster the wheels carry the whole weight and brake at μ g.
+    let plain = travel(&run("brake_test", &["initial.v=2", "duration=2"]));
+    let at_mu_g = 2.0 * 2.0 / (2.0 * 0.5 * G);
+    assert!(
+        (plain / at_mu_g - 1.0).abs() < 1e-3,
+        "{plain} m against {at_mu_g} m"
+    );
 }
 
 #[test]

@@ -153,9 +153,9 @@ fn traction_claims(name: &str) {
     );
     let last = ruled.last().unwrap().e_pos;
     assert!(last <= 5e-3, "{name}: final error {last} m");
-    // Far from the free speed: 37 and 65 rad/s measured.
+    // Far from the free speed: 36.6 and 65.006 rad/s measured (the README's "at most 65.0").
     assert!(
-        fastest(&ruled) <= 70.0,
+        fastest(&ruled) <= 65.1,
         "{name}: wheels at {}",
         fastest(&ruled)
     );
@@ -218,6 +218,93 @@ fn with_sensor_noise_the_observer_bandwidth_must_come_down() {
     );
 }
 
+/// The torque chatter of the right wheel over t ≥ 5 s: the RMS of its deviation from a 0.1 s
+/// moving mean [N m].
+fn torque_chatter(rows: &[Row]) -> f64 {
+    let tau: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.t >= 5.0)
+        .map(|r| r.torque.unwrap()[0])
+        .collect();
+    let k = 50;
+    let deviation: Vec<f64> = (0..tau.len())
+        .map(|i| {
+            let window = &tau[i.saturating_sub(k)..(i + k).min(tau.len())];
+            tau[i] - window.iter().sum::<f64>() / window.len() as f64
+        })
+        .collect();
+    (deviation.iter().map(|d| d * d).sum::<f64>() / deviation.len() as f64).sqrt()
+}
+
+#[test]
+fn noise_loses_the_fast_geso_only_where_the_ice_cannot_carry_its_chatter() {
+    let fast = [SEED[0], SEED[1], "controller.omega_o=100"];
+    let with = |extra: &[&str]| -> Vec<String> {
+        fast.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let runs = |extra: &[&str]| {
+        let overrides = with(extra);
+        let refs: Vec<&str> = overrides.iter().map(String::as_str).collect();
+        run("ellipse_ice_noisy", &refs)
+    };
+    // The same noise on dry ground, or with the patch at μ = 0.5: ω_o = 100 tracks (1.3 mm
+    // measured in both). The ice at μ = 0.15 is what loses it (0.71 m).
+    let dry = runs(&["terrain.patches=[]"]);
+    let grippy = late_rms(&runs(&["terrain.patches.0.mu=0.5"]));
+    assert!(late_rms(&dry) <= 3e-3, "dry: {} m", late_rms(&dry));
+    assert!(grippy <= 3e-3, "patch at μ = 0.5: {grippy} m");
+    assert!(late_rms(&runs(&[])) >= 0.3, "on the ice it is lost");
+    // The two-level GESO without the rule, dry: 0.47 mm measured (1.1 m on the ice).
+    let two_level = late_rms(&run(
+        "ellipse_ice_noisy",
+        &[
+            "controller.omega_o=100",
+            "controller.traction_rule=false",
+            "terrain.patches=[]",
+        ],
+    ));
+    assert!(two_level <= 1.5e-3, "two-level, dry: {two_level} m");
+    // The cause: the noise makes the torques chatter (4.9 N m measured) by more than the grip
+    // a wheel has on the ice, r μ N = 0.15 · 0.15 · 32 g / 2 = 3.5 N m; without noise they do not.
+    let grip = 0.15 * 0.15 * 32.0 * 9.81 / 2.0;
+    let chatter = torque_chatter(&dry);
+    assert!(
+        chatter > grip && chatter < 2.0 * grip,
+        "{chatter} N m against {grip} N m"
+    );
+    let quiet = runs(&[
+        "terrain.patches=[]",
+        "sensors.encoder_cpr=0",
+        "sensors.gyro_noise=0",
+        "sensors.pose_noise_xy=0",
+        "sensors.pose_noise_theta=0",
+    ]);
+    assert!(
+        torque_chatter(&quiet) < 0.01,
+        "without noise: {} N m",
+        torque_chatter(&quiet)
+    );
+    // At ω_o = 30 the 16 mm on the ice is the same interplay: dry, the same noise costs 1.3 mm.
+    let slow_dry = late_rms(&run(
+        "ellipse_ice_noisy",
+        &[SEED[0], SEED[1], "terrain.patches=[]"],
+    ));
+    let slow_ice = late_rms(&run("ellipse_ice_noisy", &SEED));
+    assert!(
+        slow_dry <= 3e-3 && slow_ice >= 4.0 * slow_dry,
+        "{slow_dry} m dry, {slow_ice} m"
+    );
+    // The lesson's figures, for the two-level GESO it opens on: about 1.5 cm on the ice at
+    // ω_o = 30 against half a millimetre dry (15.4 and 0.46 mm measured).
+    let lesson_ice = late_rms(&run("ellipse_ice_noisy", &[]));
+    let lesson_dry = late_rms(&run("ellipse_ice_noisy", &["terrain.patches=[]"]));
+    assert!(
+        (0.01..=0.02).contains(&lesson_ice),
+        "{lesson_ice} m on the ice"
+    );
+    assert!(lesson_dry <= 1e-3, "{lesson_dry} m dry");
+}
+
 /// Mean lateral error e2 of (A27) over [10, 15] s and the mean skid d2 = −v_lat there.
 fn hillside(extra: &[&str]) -> (f64, f64) {
     let rows = run("hillside", extra);
@@ -247,4 +334,34 @@ fn on_a_hillside_the_skid_term_makes_the_robot_crab_into_the_slope() {
         (e2 / expected - 1.0).abs() <= 0.2,
         "without it: e2 = {e2} m against {expected} m"
     );
+}
+
+#[test]
+fn the_readme_table_gives_what_these_runs_measure() {
+    // The README's table "The two-level GESO and the traction rule", row by row: scenario, extra
+    // overrides, then RMS of e_pos over t ≥ 5 s [m] for the baseline, the seed GESO and the
+    // two-level GESO with the rule, as printed there. Each is checked to 3 %.
+    let table: [(&str, &[&str], [f64; 3]); 6] = [
+        (
+            "ellipse_ice",
+            &["terrain.patches=[]"],
+            [4.9e-3, 1.31e-3, 0.15e-3],
+        ),
+        ("ellipse_ice", &[], [5.05e-3, 1.69e-3, 0.30e-3]),
+        ("ellipse_ice_deep", &[], [59.2e-3, 0.745, 62.2e-3]),
+        ("ellipse_ice_skid", &[], [137.7e-3, 2.39, 138.2e-3]),
+        ("ellipse_model_error", &[], [102.3e-3, 1.37e-3, 0.134e-3]),
+        ("ellipse_ice_noisy", &[], [16.9e-3, 16.3e-3, 15.4e-3]),
+    ];
+    for (name, extra, printed) in table {
+        for (column, controller) in [&[BASELINE][..], &SEED[..], &[][..]].iter().enumerate() {
+            let overrides: Vec<&str> = extra.iter().chain(controller.iter()).copied().collect();
+            let measured = late_rms(&run(name, &overrides));
+            assert!(
+                (measured / printed[column] - 1.0).abs() <= 0.03,
+                "{name} {extra:?} column {column}: measured {measured} m, printed {} m",
+                printed[column]
+            );
+        }
+    }
 }
