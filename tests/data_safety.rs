@@ -82,6 +82,23 @@ fn no_verb_writes_over_its_own_input() {
             "{args:?} changed the input"
         );
     }
+    // A saved session is replay's input.
+    let session = temp("own_input.session.toml");
+    let record = "until = 0.2\n[scenario]\nname = \"s\"\nduration = 0.5\n";
+    std::fs::write(&session, record).unwrap();
+    let out = skidpad(&[
+        "replay",
+        session.to_str().unwrap(),
+        "--csv",
+        session.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("it is also an input"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert_eq!(std::fs::read_to_string(&session).unwrap(), record);
     // The variant's file is an output too: FILE.variant.csv may not be the scenario either.
     let base = temp("own_input.csv");
     let variant_of = temp("own_input.variant.csv");

@@ -369,6 +369,43 @@ mod tests {
     }
 
     #[test]
+    fn legend_values_read_as_a_person_writes_them_and_no_two_lines_look_alike() {
+        assert_eq!(short(0.0833333333333), "0.08333");
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(100.0), "100");
+        assert_eq!(short(2.5e-4), "0.00025");
+        let styles: Vec<String> = (0..18).map(|i| format!("{:?}", line_style(i))).collect();
+        for (i, a) in styles.iter().enumerate() {
+            assert!(
+                !styles[..i].contains(a),
+                "line {i} looks like an earlier one"
+            );
+        }
+    }
+
+    #[test]
+    fn a_log_axis_labels_its_lowest_decade_and_each_two_and_five() {
+        // log10 of 5e-4 to 0.5.
+        let marks = ticks::log_spacer(egui_plot::GridInput {
+            bounds: (5e-4f64.log10(), 0.5f64.log10()),
+            base_step_size: 0.01,
+        });
+        let labelled: Vec<String> = marks
+            .iter()
+            .filter(|m| m.step_size >= 0.3)
+            .map(|m| power_label(*m))
+            .collect();
+        for expected in [
+            "0.0005", "0.001", "0.002", "0.005", "0.01", "0.1", "0.2", "0.5",
+        ] {
+            assert!(
+                labelled.iter().any(|l| l == expected),
+                "{expected} in {labelled:?}"
+            );
+        }
+    }
+
+    #[test]
     fn a_two_key_table_gives_a_line_per_value_of_the_second_key_named_by_it() {
         let t = table(
             "index,controller.omega_o,controller.k.1,rms_e_pos,max_e_pos,final_e_pos,saturation_pct,\
@@ -403,7 +440,8 @@ mod tests {
             value,
             step_size: 0.2,
         };
-        assert_eq!(power_label(mark(-1.0)), "0.10");
+        assert_eq!(power_label(mark(-1.0)), "0.1");
         assert_eq!(power_label(mark(2.0)), "100");
+        assert_eq!(power_label(mark(0.5f64.log10())), "0.5");
     }
 }

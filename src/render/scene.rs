@@ -287,6 +287,54 @@ fn paint_robot(
 mod tests {
     use super::*;
 
+    /// The most opaque alpha of the robot's chassis fill: the vertices of the colour `INK`.
+    fn chassis_alpha(ghost: bool) -> u8 {
+        let scenario = crate::scenario::load("seed000_s1", &[]).unwrap();
+        let view = crate::sim::Sim::new(&scenario).view(None);
+        let layer = RobotLayer {
+            view: &view,
+            trail: &[],
+            color: palette::ORANGE,
+            ghost,
+        };
+        let mut mesh = Mesh::new();
+        let viewport = Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: 640.0,
+            height: 480.0,
+        };
+        paint_robot(
+            &mut mesh,
+            &layer,
+            &Camera::default(),
+            &viewport,
+            Layers::default(),
+        );
+        let ink = palette::INK;
+        mesh.vertices
+            .iter()
+            .filter(|v| {
+                let [r, g, b, a] = v.color;
+                let near = |c: u8, target: u8| {
+                    (f32::from(c) * 255.0 / f32::from(a) - f32::from(target)).abs() <= 4.0
+                };
+                a > 0 && near(r, ink.r()) && near(g, ink.g()) && near(b, ink.b())
+            })
+            .map(|v| v.color[3])
+            .max()
+            .unwrap_or(0)
+    }
+
+    #[test]
+    fn a_ghost_robot_lets_the_robot_under_it_show() {
+        // A compared variant is drawn over the base run: its chassis must be see-through.
+        let solid = chassis_alpha(false);
+        let ghost = chassis_alpha(true);
+        assert!(solid >= 200, "the base robot is opaque: {solid}");
+        assert!(ghost <= 100, "the variant lets the base show: {ghost}");
+    }
+
     #[test]
     fn grid_lines_are_about_80_px_apart() {
         for scale in [0.5, 3.0, 40.0, 1234.0] {

@@ -110,7 +110,7 @@ pub fn log_spacer(input: GridInput) -> Vec<GridMark> {
                 2 | 5 => 0.3,
                 _ => 0.05,
             };
-            if (lo..=hi).contains(&value) {
+            if (lo - 1e-9..=hi + 1e-9).contains(&value) {
                 marks.push(GridMark { value, step_size });
             }
         }

@@ -121,30 +121,9 @@ fn slope_arrow(painter: &egui::Painter, at: Pos2, slope: SlopeView, font: FontId
 fn state_box(ui: &Ui, rect: Rect, session: &Session, view: &SceneView) {
     let painter = ui.painter_at(rect);
     if let Some(row) = session.history().last() {
-        let mut lines = vec![
-            format!("v     {} m/s", signed(row.v, 3)),
-            format!("ω     {} rad/s", signed(row.omega, 3)),
-            format!("v_lat {} m/s", signed(row.v_lat, 3)),
-        ];
-        // An open loop follows no reference: its distance from one means nothing.
-        if session.sim().scenario().controller.kind != ControllerKind::OpenLoop {
-            lines.push(format!("e_pos {}", length(row.e_pos)));
-        }
-        for (i, w) in view.robot.wheels.iter().enumerate() {
-            // μ under the wheel (D2), from the telemetry: only plants with friction report it.
-            let mu = row
-                .mu
-                .get(i)
-                .copied()
-                .flatten()
-                .map_or(String::new(), |mu| format!("μ {mu:.2}  "));
-            lines.push(format!(
-                "wheel {}: {mu}ζ {} rad/s",
-                i + 1,
-                signed(w.slip, 2)
-            ));
-        }
-        let text = lines.join("\n");
+        let tracks = session.sim().scenario().controller.kind != ControllerKind::OpenLoop;
+        let slips: Vec<f64> = view.robot.wheels.iter().map(|w| w.slip).collect();
+        let text = state_lines(&row, tracks, &slips).join("\n");
         let galley = painter.layout_no_wrap(text, FontId::monospace(12.0), palette::INK);
         let size = galley.size();
         let origin = pos2(rect.right() - size.x - 16.0, rect.bottom() - size.y - 16.0);
@@ -211,6 +190,30 @@ pub fn help(ctx: &egui::Context, open: &mut bool) {
         });
 }
 
+/// The HUD's lines for `row`: velocities, the position error where the controller `tracks` a
+/// reference (an open loop follows none, so its distance from one means nothing), and each
+/// wheel's μ (from the telemetry: only plants with friction report it, D2) and slip.
+fn state_lines(row: &crate::sim::Row, tracks: bool, slips: &[f64]) -> Vec<String> {
+    let mut lines = vec![
+        format!("v     {} m/s", signed(row.v, 3)),
+        format!("ω     {} rad/s", signed(row.omega, 3)),
+        format!("v_lat {} m/s", signed(row.v_lat, 3)),
+    ];
+    if tracks {
+        lines.push(format!("e_pos {}", length(row.e_pos)));
+    }
+    for (i, slip) in slips.iter().enumerate() {
+        let mu = row
+            .mu
+            .get(i)
+            .copied()
+            .flatten()
+            .map_or(String::new(), |mu| format!("μ {mu:.2}  "));
+        lines.push(format!("wheel {}: {mu}ζ {} rad/s", i + 1, signed(*slip, 2)));
+    }
+    lines
+}
+
 /// `value` with its sign and `decimals` decimals, in 7 characters; a value that rounds to zero
 /// shows as +0, never −0.
 fn signed(value: f64, decimals: usize) -> String {
@@ -235,7 +238,28 @@ fn length(metres: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{length, signed};
+    use super::{length, signed, state_lines};
+    use crate::sim::Row;
+
+    #[test]
+    fn the_hud_shows_a_tracking_error_in_its_unit_and_none_for_an_open_loop() {
+        let row = Row {
+            e_pos: 3.0e-4,
+            v_lat: -0.0004,
+            ..Row::default()
+        };
+        let tracking = state_lines(&row, true, &[0.0, -0.001]);
+        assert!(
+            tracking.iter().any(|l| l == "e_pos   0.30 mm"),
+            "{tracking:?}"
+        );
+        assert!(tracking.iter().all(|l| !l.contains("-0.0")), "{tracking:?}");
+        let open_loop = state_lines(&row, false, &[0.0, 0.0]);
+        assert!(
+            open_loop.iter().all(|l| !l.starts_with("e_pos")),
+            "{open_loop:?}"
+        );
+    }
 
     #[test]
     fn small_values_read_in_their_own_unit_and_never_as_minus_zero() {

@@ -472,3 +472,61 @@ fn paint(
         session.edit(patches_edit(&patches));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario;
+
+    fn load(name: &str) -> Scenario {
+        scenario::load(name, &[]).unwrap()
+    }
+
+    #[test]
+    fn each_scenario_opens_on_plots_that_have_something_to_show() {
+        // The baseline estimates no disturbance: on rapier its story is the wheels' slip.
+        let circle = UiState::new(&load("circle_test")).plots;
+        assert!(!circle.contains(&PlotKind::Disturbance), "{circle:?}");
+        assert!(circle.contains(&PlotKind::Slip), "{circle:?}");
+        // An open loop turning in place tracks no reference: no error plot.
+        let turn = UiState::new(&load("lesson_turn_in_place")).plots;
+        assert!(!turn.contains(&PlotKind::TrackingError), "{turn:?}");
+        assert!(turn.contains(&PlotKind::Velocity) && turn.contains(&PlotKind::Icr));
+        // The GESO keeps its estimate plot.
+        let geso = UiState::new(&load("seed000_s1")).plots;
+        assert!(geso.contains(&PlotKind::Disturbance), "{geso:?}");
+    }
+
+    #[test]
+    fn compare_offers_a_variant_that_differs_from_the_base() {
+        assert_eq!(
+            default_compare(&load("seed000_s1")),
+            "controller.kind=computed_torque"
+        );
+        assert_eq!(
+            default_compare(&load("circle_test")),
+            "controller.kind=geso"
+        );
+        // The skid steer runs no tracking torque law on rapier: a change of ground instead.
+        assert_eq!(
+            default_compare(&load("lesson_turn_in_place")),
+            "terrain.mu=0.15"
+        );
+        for (name, _) in scenario::BUILTIN {
+            let base = load(name);
+            let variant = default_compare(&base);
+            assert!(
+                base.with_overrides(std::slice::from_ref(&variant)).is_ok(),
+                "{name}: {variant} is refused"
+            );
+        }
+    }
+
+    #[test]
+    fn the_mu_legend_shows_only_where_the_plant_reads_a_mu_map() {
+        let view = |name: &str| crate::sim::Sim::new(&load(name)).view(None);
+        assert!(view("ellipse_ice").mu_map);
+        assert!(!view("seed000_s1").mu_map);
+        assert!(!view("seed001_gamma40").mu_map);
+    }
+}

@@ -456,6 +456,32 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_gamma_plot_names_its_limits_apart_from_the_measured_series() {
+        let s = crate::scenario::load("seed001_gamma40", &[]).unwrap();
+        let guides = guides(PlotKind::Gamma, &s, 50.0);
+        let names: Vec<&str> = guides.iter().map(|g| g.name).collect();
+        assert_eq!(names, ["Γ", "Γ_max (B10)"]);
+        let measured = series(PlotKind::Gamma)
+            .iter()
+            .map(|(_, _, color)| *color)
+            .collect::<Vec<_>>();
+        for g in &guides {
+            assert!(
+                !measured.contains(&g.color),
+                "{} drawn in a series' colour",
+                g.name
+            );
+        }
+        // The axle band of x_ICR is named in the legend too.
+        let icr = guides_names(PlotKind::Icr, &s);
+        assert_eq!(icr, ["shaded: between the axles (−a, b)"]);
+    }
+
+    fn guides_names(kind: PlotKind, s: &Scenario) -> Vec<&'static str> {
+        guides(kind, s, 0.0).iter().map(|g| g.name).collect()
+    }
+
+    #[test]
     fn every_plot_has_the_view_name_of_its_place() {
         assert_eq!(PlotKind::ALL.len(), crate::scenario::VIEW_PLOTS.len());
         for kind in PlotKind::ALL {
