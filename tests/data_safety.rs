@@ -28,21 +28,29 @@ fn scenario_file(name: &str) -> PathBuf {
     path
 }
 
-#[test]
-fn no_verb_writes_over_its_own_input() {
-    let scenario = scenario_file("own_input.toml");
-    let s = scenario.to_str().unwrap();
-    let before = std::fs::read(&scenario).unwrap();
-    let table = temp("own_input_table.csv");
-    let made = skidpad(&[
+/// A sweep of two short runs of `scenario` into the table `name`; returns its path.
+fn small_sweep(scenario: &str, name: &str) -> PathBuf {
+    let table = temp(name);
+    let out = skidpad(&[
         "sweep",
-        s,
+        scenario,
+        "--duration",
+        "0.5",
         "--vary",
         "controller.omega_o=10:20:2",
         "--out",
         table.to_str().unwrap(),
     ]);
-    assert!(made.status.success(), "{}", text(&made.stderr));
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    table
+}
+
+#[test]
+fn no_verb_writes_over_its_own_input() {
+    let scenario = scenario_file("own_input.toml");
+    let s = scenario.to_str().unwrap();
+    let before = std::fs::read(&scenario).unwrap();
+    let table = small_sweep(s, "own_input_table.csv");
     let t = table.to_str().unwrap();
     let cases: Vec<Vec<&str>> = vec![
         vec!["run", s, "--csv", s],
@@ -300,18 +308,7 @@ fn a_reader_that_closes_standard_output_still_gets_the_summary_on_standard_error
 
 #[test]
 fn a_metric_without_values_is_refused_with_those_that_have_them() {
-    let table = temp("no_icr.csv");
-    let out = skidpad(&[
-        "sweep",
-        "seed000_s1",
-        "--duration",
-        "0.5",
-        "--vary",
-        "controller.omega_o=10:20:2",
-        "--out",
-        table.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    let table = small_sweep("seed000_s1", "no_icr.csv");
     let chart = temp("no_icr.png");
     let _ = std::fs::remove_file(&chart);
     let out = skidpad(&[
