@@ -489,3 +489,62 @@ fn a_run_shorter_than_its_error_window_scores_the_whole_run_and_says_so() {
     let full = text(&skidpad(&["run", "ellipse_ice", "--duration", "6"]).stdout);
     assert!(full.contains("(t ≥ 5 s)"), "{full}");
 }
+
+#[test]
+fn a_sweep_stopped_by_sigint_keeps_its_rows_and_resumes_to_the_same_table() {
+    let grid = ["--vary", "controller.omega_o=10:200:120", "--duration", "5"];
+    let whole = temp("sweep_whole.csv");
+    let out = skidpad(
+        &[
+            &["sweep", "ellipse_ice"][..],
+            &grid,
+            &["--out", whole.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let part = temp("sweep_part.csv");
+    let _ = std::fs::remove_file(&part);
+    let child = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(["sweep", "ellipse_ice"])
+        .args(grid)
+        .args(["--out", part.to_str().unwrap()])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let lines = |p: &Path| std::fs::read_to_string(p).map_or(0, |t| t.lines().count());
+    while lines(&part) < 6 {
+        assert!(Instant::now() < deadline, "the sweep wrote no rows");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let stopped = child.wait_with_output().unwrap();
+    let err = text(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("stopped by SIGINT after") && err.contains("--resume runs the"),
+        "{err}"
+    );
+    let kept = std::fs::read_to_string(&part).unwrap();
+    assert!(kept.ends_with('\n'));
+    let full = std::fs::read_to_string(&whole).unwrap();
+    assert!(
+        full.starts_with(&kept),
+        "the kept rows are the first rows of the whole table"
+    );
+    assert!(kept.len() < full.len(), "it stopped before the end");
+    let resumed = skidpad(
+        &[
+            &["sweep", "ellipse_ice"][..],
+            &grid,
+            &["--out", part.to_str().unwrap(), "--resume"],
+        ]
+        .concat(),
+    );
+    assert!(resumed.status.success(), "{}", text(&resumed.stderr));
+    assert_eq!(std::fs::read_to_string(&part).unwrap(), full);
+}

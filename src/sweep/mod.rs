@@ -64,9 +64,10 @@ pub fn plan(
 
 /// Runs `jobs` in parallel and hands each row to `on_row` in index order as soon as every
 /// earlier one has finished, so that a table written from it is deterministic and a killed sweep
-/// keeps what it finished. Once `stop` returns true no job starts, the runs in flight are
-/// abandoned, and the rows that finished are handed on in index order (with gaps where a run was
-/// abandoned, which `--resume` fills).
+/// keeps what it finished. Once `stop` returns true no job starts and the runs in flight are
+/// abandoned; the rows up to the first abandoned one are handed on, and those finished after it
+/// are dropped (at most a run per thread), so that the table stays in index order and `--resume`
+/// ends with the table an uninterrupted sweep writes.
 pub fn run_jobs(
     jobs: Vec<Job>,
     stop: &(dyn Fn() -> bool + Sync),
@@ -92,7 +93,6 @@ pub fn run_jobs(
                 next += 1;
             }
         }
-        finished.into_values().for_each(on_row);
     });
 }
 
