@@ -144,6 +144,9 @@ fn main() -> ExitCode {
                 CliError::BadInput(e) => eprintln!("error: {e:#}"),
                 CliError::Diverged(d) => eprintln!("error: the simulation {d}"),
                 CliError::DivergedAt(why) => eprintln!("error: the simulation {why}"),
+                CliError::AssertionsFailed(failed) => {
+                    failed.iter().for_each(|f| eprintln!("error: {f}"));
+                }
                 CliError::Interrupted { message, .. } => eprintln!("skidpad: {message}"),
             }
             ExitCode::from(failure.exit_code())

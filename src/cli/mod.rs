@@ -40,6 +40,8 @@ pub enum CliError {
     Diverged(Divergence),
     /// The simulation diverged, as the session reported it (exit code 1).
     DivergedAt(String),
+    /// `--assert` checks that did not hold, each named with its value (exit code 1).
+    AssertionsFailed(Vec<String>),
     /// SIGINT or SIGTERM stopped the work; its files are closed whole (exit code 130 or 143).
     Interrupted {
         /// The signal.
@@ -54,7 +56,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             Self::BadInput(_) => 2,
-            Self::Diverged(_) | Self::DivergedAt(_) => 1,
+            Self::Diverged(_) | Self::DivergedAt(_) | Self::AssertionsFailed(_) => 1,
             Self::Interrupted { signal, .. } => signal.exit_code(),
         }
     }

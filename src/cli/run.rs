@@ -12,6 +12,7 @@ use clap::Args;
 use skidpad::plant::SolverReport;
 use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
+use skidpad::sweep::{Accumulator, Assertion, Failure, SweepRow};
 
 use super::interrupt::{self, Signal};
 use super::progress::Progress;
@@ -49,6 +50,11 @@ pub struct RunArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
+    /// Fail (exit 1) unless the run's metric holds, e.g. 'rms_e_pos < 0.001' (repeat for
+    /// several); metrics: rms_e_pos, max_e_pos, final_e_pos, saturation_pct, max_v_omega,
+    /// icr_in_band.
+    #[arg(long = "assert", value_name = "EXPR", value_parser = Assertion::parse, conflicts_with = "compare")]
+    assert: Vec<Assertion>,
 }
 
 /// Standard output, for `--csv -`.
@@ -57,6 +63,8 @@ const STDOUT: &str = "-";
 /// One finished, diverged or interrupted run.
 struct Outcome {
     summary: Summary,
+    /// The metrics `--assert` checks.
+    metrics: SweepRow,
     wall: f64,
     diverged: Option<Divergence>,
     /// The signal that stopped the run before its end.
@@ -138,7 +146,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         if let Some(signal) = base.interrupted {
             return Err(stopped(signal, &base, &outputs, scenario.duration));
         }
-        return base.diverged.map_or(Ok(()), |d| Err(CliError::Diverged(d)));
+        if let Some(d) = base.diverged {
+            return Err(CliError::Diverged(d));
+        }
+        return check_assertions(&args.assert, &base.metrics);
     };
     let other = simulate(&variant, &variant_outputs)?;
     if args.json {
@@ -175,6 +186,26 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             args.compare.join(", ")
         ))),
         _ => Ok(()),
+    }
+}
+
+/// Checks every `--assert` against the run's metrics: exit 1 naming each that failed, with its
+/// value; exit 2 for one whose metric has no value here.
+fn check_assertions(assertions: &[Assertion], metrics: &SweepRow) -> Result<(), CliError> {
+    let mut broken = Vec::new();
+    for a in assertions {
+        match a.check(metrics) {
+            Ok(()) => {}
+            Err(no_value @ Failure::NoValue { .. }) => {
+                return Err(CliError::BadInput(anyhow::anyhow!("{no_value}")));
+            }
+            Err(failure) => broken.push(failure.to_string()),
+        }
+    }
+    if broken.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::AssertionsFailed(broken))
     }
 }
 
@@ -278,7 +309,7 @@ impl Writers {
 fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError> {
     let mut writers = Writers::create(outputs, scenario)?;
     let mut sim = Sim::new(scenario);
-    let mut summary = Summary::for_scenario(scenario);
+    let mut metrics = Accumulator::new(scenario);
     let mut progress = Progress::new(sim.total_steps() + 1);
     let mut write_error = None;
     let mut interrupted = None;
@@ -295,11 +326,11 @@ fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError>
             Ok(row) => row,
             Err(d) => break Err(d),
         };
-        summary.add(&row);
+        metrics.add(&row);
         if write_error.is_none() {
             write_error = writers.write(&row).err();
         }
-        progress.update(summary.rows(), row.t);
+        progress.update(metrics.summary().rows(), row.t);
     };
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
@@ -307,12 +338,15 @@ fn simulate(scenario: &Scenario, outputs: &Outputs) -> Result<Outcome, CliError>
         return Err(e.into());
     }
     writers.finish()?;
+    let summary = metrics.summary().clone();
+    let diverged = outcome.err();
     Ok(Outcome {
         rows_written: outputs.selection.rows_kept(summary.rows()),
         reader_gone: writers.reader_gone,
         summary,
+        metrics: metrics.finish(0, Vec::new(), diverged.clone()),
         wall,
-        diverged: outcome.err(),
+        diverged,
         interrupted,
         solver: sim.solver_report(),
     })

@@ -10,7 +10,9 @@ use anyhow::{Context, anyhow};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use skidpad::sweep::{self, Grid, Metric, Provenance, Shard, TableWriter, Vary};
+use skidpad::sweep::{
+    self, Assertion, Failure, Grid, Metric, Provenance, Shard, SweepRow, TableWriter, Vary,
+};
 
 use super::chart::{self, Chart};
 use super::{CliError, ScenarioArgs, interrupt, output};
@@ -57,6 +59,10 @@ pub struct SweepArgs {
     /// The metric the chart shows.
     #[arg(long, value_enum, default_value = "rms_e_pos")]
     metric: Metric,
+    /// Fail (exit 1) unless every run's metric holds, e.g. 'rms_e_pos < 0.01' (repeat for
+    /// several); the runs that fail are listed.
+    #[arg(long = "assert", value_name = "EXPR", value_parser = Assertion::parse, conflicts_with = "merge")]
+    assert: Vec<Assertion>,
 }
 
 /// Runs or merges.
@@ -180,7 +186,46 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         grid.len(),
         rows.len() as f64 / wall.max(1e-9)
     );
-    Ok(())
+    check_rows(&args.assert, &grid, &rows)
+}
+
+/// Checks every `--assert` against every run: exit 1 listing the runs that fail (a diverged run
+/// fails every assertion), exit 2 for a metric with no value in this sweep.
+fn check_rows(assertions: &[Assertion], grid: &Grid, rows: &[SweepRow]) -> Result<(), CliError> {
+    if assertions.is_empty() {
+        return Ok(());
+    }
+    let mut failed = Vec::new();
+    for row in rows {
+        let values: Vec<String> = grid
+            .axes
+            .iter()
+            .zip(&row.values)
+            .map(|(axis, v)| format!("{}={v}", axis.key))
+            .collect();
+        let run = format!("run {} ({})", row.index, values.join(", "));
+        for a in assertions {
+            if let Some(t) = row.diverged_at {
+                failed.push(format!(
+                    "{run}: --assert '{}': diverged at t = {t} s",
+                    a.text
+                ));
+                continue;
+            }
+            match a.check(row) {
+                Ok(()) => {}
+                Err(no_value @ Failure::NoValue { .. }) => {
+                    return Err(anyhow!("{no_value}").into());
+                }
+                Err(failure) => failed.push(format!("{run}: {failure}")),
+            }
+        }
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::AssertionsFailed(failed))
+    }
 }
 
 /// A key both fixed with `--set` (or `--duration`, `--metric-from`) and varied with `--vary`

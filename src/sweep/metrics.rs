@@ -102,7 +102,8 @@ impl Metric {
 }
 
 /// Collects the metrics while a run streams its rows.
-pub(super) struct Accumulator {
+#[derive(Debug, Clone)]
+pub struct Accumulator {
     summary: Summary,
     band: Option<(f64, f64)>,
     turning: u64,
@@ -110,7 +111,8 @@ pub(super) struct Accumulator {
 }
 
 impl Accumulator {
-    pub(super) fn new(s: &Scenario) -> Self {
+    /// An empty accumulator for a run of `s`.
+    pub fn new(s: &Scenario) -> Self {
         let band = match &s.robot {
             RobotConfig::DiffDrive(_) => None,
             RobotConfig::SkidSteer(r) => Some((-r.a, r.b)),
@@ -123,7 +125,8 @@ impl Accumulator {
         }
     }
 
-    pub(super) fn add(&mut self, row: &Row) {
+    /// Adds one row of the run.
+    pub fn add(&mut self, row: &Row) {
         self.summary.add(row);
         if let (Some((lo, hi)), Some([x, _])) = (self.band, row.icr)
             && row.omega.abs() >= ICR_MIN_YAW_RATE
@@ -135,7 +138,13 @@ impl Accumulator {
         }
     }
 
-    pub(super) fn finish(
+    /// The run summary so far.
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+
+    /// The metrics row of the run, as combination `index` with `values`.
+    pub fn finish(
         self,
         index: usize,
         values: Vec<f64>,

@@ -1,12 +1,16 @@
 //! Parameter sweeps: every combination of a grid of `--vary` values, run headless in parallel,
 //! one metrics row per run; deterministic shards for batch engines, and merging of shards.
 
+mod assertion;
 mod grid;
 mod metrics;
 mod provenance;
 
+pub use assertion::{Assertion, Failure};
 pub use grid::{Grid, Shard, Vary};
-pub use metrics::{Merged, Metric, SweepRow, Table, TableWriter, merge, read_rows, write_rows};
+pub use metrics::{
+    Accumulator, Merged, Metric, SweepRow, Table, TableWriter, merge, read_rows, write_rows,
+};
 pub use provenance::Provenance;
 
 use std::collections::{BTreeMap, BTreeSet};
