@@ -77,3 +77,173 @@ fn sweep_assert_lists_the_runs_that_fail() {
     );
     assert!(!err.contains("run 1 ("), "ω_o = 100 holds: {err}");
 }
+
+/// A folder of stand-ins for `sbatch` and GNU `parallel` that run what they are given here, as
+/// the scheduler would: `sbatch` runs an `--array=1-N` script once per task with the
+/// `SLURM_ARRAY_TASK_*` variables set, and `parallel -q` runs its command once per input line
+/// with `{}` replaced.
+fn schedulers(dir: &std::path::Path) {
+    std::fs::create_dir_all(dir).unwrap();
+    let sbatch = r#"#!/bin/bash
+set -euo pipefail
+script=$(mktemp)
+cat > "$script"
+range=$(sed -n 's/^#SBATCH --array=\(.*\)$/\1/p' "$script")
+if [ -n "$range" ]; then
+  first=${range%-*}; last=${range#*-}
+  for id in $(seq "$first" "$last"); do
+    SLURM_ARRAY_TASK_ID=$id SLURM_ARRAY_TASK_MIN=$first SLURM_ARRAY_TASK_COUNT=$((last - first + 1)) \
+      bash "$script"
+  done
+else
+  bash "$script"
+fi
+echo 4242
+"#;
+    let parallel = r#"#!/bin/bash
+set -euo pipefail
+[ "$1" = "-q" ] && shift
+while read -r item; do
+  args=()
+  for a in "$@"; do args+=("${a//\{\}/$item}"); done
+  "${args[@]}"
+done
+"#;
+    for (name, text) in [("sbatch", sbatch), ("parallel", parallel)] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        std::process::Command::new("chmod")
+            .arg("+x")
+            .arg(&path)
+            .status()
+            .unwrap();
+    }
+}
+
+#[test]
+fn emitted_cluster_scripts_merge_to_the_table_of_one_local_sweep() {
+    let root = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emit");
+    let _ = std::fs::remove_dir_all(&root);
+    let bin = root.join("bin");
+    schedulers(&bin);
+    let skidpad_dir = std::path::Path::new(env!("CARGO_BIN_EXE_skidpad"))
+        .parent()
+        .unwrap();
+    let path = format!(
+        "{}:{}:{}",
+        bin.display(),
+        skidpad_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let grid = [
+        "--duration",
+        "6",
+        "--set",
+        "terrain.patches=[]",
+        "--vary",
+        "controller.omega_o=10:100:5",
+        "--vary",
+        "controller.lambda.0=5:20:2",
+    ];
+    let local = root.join("local.csv");
+    let out = skidpad(
+        &[
+            &["sweep", "ellipse_ice"][..],
+            &grid,
+            &["--out", local.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let expected = std::fs::read_to_string(&local).unwrap();
+    for emit in ["slurm", "parallel"] {
+        let work = root.join(emit);
+        std::fs::create_dir_all(&work).unwrap();
+        let table = work.join("mu.csv");
+        let printed = skidpad(
+            &[
+                &["sweep", "ellipse_ice"][..],
+                &grid,
+                &[
+                    "--shards",
+                    "3",
+                    "--emit",
+                    emit,
+                    "--out",
+                    table.to_str().unwrap(),
+                ],
+            ]
+            .concat(),
+        );
+        assert!(printed.status.success(), "{}", stderr(&printed));
+        let script = work.join("job.sh");
+        std::fs::write(&script, &printed.stdout).unwrap();
+        let ran = std::process::Command::new("bash")
+            .arg(&script)
+            .current_dir(&work)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(ran.status.success(), "{emit}: {}", stderr(&ran));
+        for k in 1..=3 {
+            let shard = std::fs::read_to_string(work.join(format!("mu_{k}.csv"))).unwrap();
+            let first = shard.lines().next().unwrap();
+            assert!(first.contains(&format!("shard={k}/3")), "{emit}: {first}");
+            if emit == "slurm" {
+                assert!(
+                    first.contains(&format!("shard_from=slurm:{k}-1/3")),
+                    "{first}"
+                );
+            }
+        }
+        assert_eq!(std::fs::read_to_string(&table).unwrap(), expected, "{emit}");
+    }
+}
+
+#[test]
+fn shard_auto_reads_the_scheduler_or_names_what_it_looked_for() {
+    let run = |env: &[(&str, &str)], extra: &[&str]| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_skidpad"));
+        cmd.args([
+            "sweep",
+            "seed000_s1",
+            "--duration",
+            "1",
+            "--vary",
+            "controller.omega_o=10:100:4",
+        ])
+        .args(["--shard", "auto"])
+        .args(extra)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX");
+        for (k, v) in env {
+            cmd.env(k, v);
+        }
+        cmd.output().unwrap()
+    };
+    let none = run(&[], &[]);
+    let err = stderr(&none);
+    assert_eq!(none.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("SLURM_ARRAY_TASK_ID") && err.contains("JOB_COMPLETION_INDEX"),
+        "{err}"
+    );
+    let k8s = run(&[("JOB_COMPLETION_INDEX", "1")], &["--shards", "2"]);
+    assert!(k8s.status.success(), "{}", stderr(&k8s));
+    let table = String::from_utf8_lossy(&k8s.stdout);
+    assert!(
+        table
+            .lines()
+            .next()
+            .unwrap()
+            .contains("shard=2/2 shard_from=k8s:1/2"),
+        "{table}"
+    );
+    // Combinations 1 and 3 of 0..4 belong to the second of two slices.
+    let indices: Vec<&str> = table
+        .lines()
+        .skip(2)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(indices, ["1", "3"]);
+}

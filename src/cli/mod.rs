@@ -11,6 +11,7 @@ macro_rules! emit {
 
 mod chart;
 mod interrupt;
+mod jobs;
 mod keys;
 mod output;
 mod progress;

@@ -25,19 +25,28 @@ pub struct SweepArgs {
     scenario: Option<String>,
     /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
     #[arg(long = "set", value_name = "KEY=VALUE")]
-    set: Vec<String>,
+    pub(super) set: Vec<String>,
     /// The error metrics count from this time on [s] (the same as --set metric_from=SECONDS).
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
-    metric_from: Option<f64>,
+    pub(super) metric_from: Option<f64>,
     /// Simulated time of every run [s], overriding the scenario's `duration`.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
-    duration: Option<f64>,
+    pub(super) duration: Option<f64>,
     /// A varied key: key=start:stop:count (repeat for a grid; the first varies slowest).
     #[arg(long, value_name = "KEY=START:STOP:COUNT", value_parser = Vary::parse)]
-    vary: Vec<Vary>,
-    /// Run only the K-th of N deterministic slices of the combinations.
-    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
-    shard: Option<Shard>,
+    pub(super) vary: Vec<Vary>,
+    /// Run only the K-th of N deterministic slices of the combinations; `auto` reads them from a
+    /// Slurm job array or an indexed Kubernetes Job (with --shards N).
+    #[arg(long, value_name = "K/N|auto", value_parser = parse_shard)]
+    shard: Option<ShardArg>,
+    /// The number of slices: for --shard auto under a Kubernetes indexed Job, and for --emit.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(super) shards: Option<u32>,
+    /// Print a job script that runs this sweep in --shards slices on a cluster and merges them,
+    /// instead of running it: `slurm` (an sbatch array and a merge job after it) or `parallel`
+    /// (a GNU parallel line).
+    #[arg(long, value_enum, requires = "shards", conflicts_with_all = ["merge", "shard", "resume"])]
+    emit: Option<Emit>,
     /// With --out: keep the rows already in that table and run only the missing combinations.
     #[arg(long, requires = "out", conflicts_with = "merge")]
     resume: bool,
@@ -49,7 +58,7 @@ pub struct SweepArgs {
     merge: Vec<PathBuf>,
     /// Where the table goes (standard output if omitted).
     #[arg(long, value_name = "FILE.csv")]
-    out: Option<PathBuf>,
+    pub(super) out: Option<PathBuf>,
     /// Also draw a chart of --metric against the first varied key into this PNG.
     #[arg(long, value_name = "FILE.png", conflicts_with = "merge")]
     plot: Option<PathBuf>,
@@ -63,6 +72,48 @@ pub struct SweepArgs {
     /// several); the runs that fail are listed.
     #[arg(long = "assert", value_name = "EXPR", value_parser = Assertion::parse, conflicts_with = "merge")]
     assert: Vec<Assertion>,
+}
+
+/// `--shard`: a fixed slice, or `auto` from the scheduler's variables.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShardArg {
+    /// `--shard K/N`.
+    Fixed(Shard),
+    /// `--shard auto`.
+    Auto,
+}
+
+fn parse_shard(text: &str) -> Result<ShardArg, String> {
+    if text.trim() == "auto" {
+        Ok(ShardArg::Auto)
+    } else {
+        Shard::parse(text)
+            .map(ShardArg::Fixed)
+            .map_err(|e| format!("{e}, or auto"))
+    }
+}
+
+/// The batch systems `--emit` writes for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Emit {
+    /// An sbatch job array and a merge job that runs after it (afterok).
+    Slurm,
+    /// A GNU parallel line, then the merge.
+    Parallel,
+}
+
+/// The shard to run and, for `--shard auto`, where it came from.
+fn resolve_shard(args: &SweepArgs) -> Result<(Shard, Option<String>), CliError> {
+    match args.shard {
+        None => Ok((Shard::ALL, None)),
+        Some(ShardArg::Fixed(shard)) => Ok((shard, None)),
+        Some(ShardArg::Auto) => {
+            let env = |name: &str| std::env::var(name).ok();
+            let shards = args.shards.map(|n| n as usize);
+            let (shard, from) = Shard::from_scheduler(&env, shards).map_err(|e| anyhow!(e))?;
+            Ok((shard, Some(from)))
+        }
+    }
 }
 
 /// Runs or merges.
@@ -95,8 +146,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = scenario_args.load(&window)?;
     let grid = Grid::new(args.vary.clone()).map_err(|e| anyhow!(e))?;
-    let shard = args.shard.unwrap_or(Shard::ALL);
-    let provenance = Provenance::new(&scenario, &grid, shard);
+    if let Some(emit) = args.emit {
+        emit!("{}", super::jobs::script(emit, args, &name));
+        return Ok(());
+    }
+    let (shard, shard_from) = resolve_shard(args)?;
+    let provenance = match shard_from {
+        Some(from) => Provenance::new(&scenario, &grid, shard).with_shard_from(from),
+        None => Provenance::new(&scenario, &grid, shard),
+    };
     let done = match (&args.out, args.resume) {
         (Some(path), true) if path.exists() => resumed(path, &provenance)?,
         _ => BTreeSet::new(),
@@ -332,7 +390,7 @@ pub struct PlotArgs {
     metric: Metric,
     /// The PNG file to write.
     #[arg(long, value_name = "FILE.png")]
-    out: PathBuf,
+    pub(super) out: PathBuf,
     /// Draw the value axis on a logarithmic scale.
     #[arg(long)]
     log_y: bool,

@@ -147,6 +147,63 @@ impl Shard {
         Ok(Self { k, n })
     }
 
+    /// `--shard auto`: the slice a batch scheduler gives this task, from its variables (`env`
+    /// looks one up): a Slurm job array's `SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN` of
+    /// `SLURM_ARRAY_TASK_COUNT`, or an indexed Kubernetes Job's `JOB_COMPLETION_INDEX` of
+    /// `shards` (`--shards N`). Returns the slice and what it was resolved from, for the
+    /// table's provenance.
+    pub fn from_scheduler(
+        env: &dyn Fn(&str) -> Option<String>,
+        shards: Option<usize>,
+    ) -> Result<(Self, String), String> {
+        let number = |name: &str| -> Result<Option<usize>, String> {
+            env(name)
+                .map(|v| {
+                    v.trim()
+                        .parse::<usize>()
+                        .map_err(|_| format!("--shard auto: {name}={v:?} is not a whole number"))
+                })
+                .transpose()
+        };
+        let slice = |index: usize, count: usize, from: String| {
+            if count == 0 || index >= count {
+                return Err(format!(
+                    "--shard auto: task {index} of {count} is outside the slices ({from})"
+                ));
+            }
+            Ok((
+                Self {
+                    k: index + 1,
+                    n: count,
+                },
+                from,
+            ))
+        };
+        if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+            let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let count = number("SLURM_ARRAY_TASK_COUNT")?.ok_or(
+                "--shard auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not",
+            )?;
+            let index = id.checked_sub(min).ok_or_else(|| {
+                format!(
+                    "--shard auto: SLURM_ARRAY_TASK_ID={id} is below SLURM_ARRAY_TASK_MIN={min}"
+                )
+            })?;
+            return slice(index, count, format!("slurm:{id}-{min}/{count}"));
+        }
+        if let Some(index) = number("JOB_COMPLETION_INDEX")? {
+            let count = shards.ok_or(
+                "--shard auto: JOB_COMPLETION_INDEX is set; give the Job's completions as --shards N",
+            )?;
+            return slice(index, count, format!("k8s:{index}/{count}"));
+        }
+        Err(
+            "--shard auto: found none of SLURM_ARRAY_TASK_ID (with SLURM_ARRAY_TASK_MIN and \
+             SLURM_ARRAY_TASK_COUNT) or JOB_COMPLETION_INDEX (with --shards N); give --shard K/N"
+                .to_string(),
+        )
+    }
+
     /// True if combination `index` belongs to this slice.
     pub fn contains(&self, index: usize) -> bool {
         index % self.n == self.k - 1
@@ -161,6 +218,38 @@ impl fmt::Display for Shard {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn auto_shards_come_from_the_schedulers_variables() {
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |name: &str| {
+                pairs
+                    .iter()
+                    .find(|(k, _)| *k == name)
+                    .map(|(_, v)| v.to_string())
+            }
+        };
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "16"),
+        ]);
+        let (shard, from) = Shard::from_scheduler(&slurm, None).unwrap();
+        assert_eq!((shard.k, shard.n), (3, 16));
+        assert_eq!(from, "slurm:5-3/16");
+        let k8s = env(&[("JOB_COMPLETION_INDEX", "0")]);
+        let (shard, _) = Shard::from_scheduler(&k8s, Some(4)).unwrap();
+        assert_eq!((shard.k, shard.n), (1, 4));
+        assert!(
+            Shard::from_scheduler(&k8s, None)
+                .unwrap_err()
+                .contains("--shards N")
+        );
+        let past = env(&[("JOB_COMPLETION_INDEX", "4")]);
+        assert!(Shard::from_scheduler(&past, Some(4)).is_err());
+        let none = Shard::from_scheduler(&env(&[]), None).unwrap_err();
+        assert!(none.contains("SLURM_ARRAY_TASK_ID") && none.contains("JOB_COMPLETION_INDEX"));
+    }
+
     use super::*;
 
     #[test]

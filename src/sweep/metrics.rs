@@ -341,6 +341,7 @@ pub fn merge(inputs: &[&Path], mut out: impl Write, allow_partial: bool) -> Resu
     }
     let whole = Provenance {
         shard: Shard::ALL,
+        shard_from: None,
         ..provenance
     };
     writeln!(out, "{}", whole.line()).map_err(|e| e.to_string())?;

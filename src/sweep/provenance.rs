@@ -21,6 +21,8 @@ pub struct Provenance {
     pub shard: Shard,
     /// Combinations in the whole grid.
     pub total: usize,
+    /// Where `--shard auto` found the shard (`slurm:ID-MIN/COUNT`, `k8s:INDEX/N`), if it did.
+    pub shard_from: Option<String>,
 }
 
 /// FNV-1a, 64 bit: a fixed, portable hash (unlike std's, which may change between releases).
@@ -45,13 +47,24 @@ impl Provenance {
                 .join(" "),
             shard,
             total: grid.len(),
+            shard_from: None,
         }
     }
 
-    /// The line: `# skidpad sweep scenario=… hash=… shard=K/N total=T grid=…`.
+    /// The same, recording where `--shard auto` resolved the shard from.
+    pub fn with_shard_from(mut self, from: String) -> Self {
+        self.shard_from = Some(from);
+        self
+    }
+
+    /// The line: `# skidpad sweep scenario=… hash=… shard=K/N [shard_from=…] total=T grid=…`.
     pub fn line(&self) -> String {
+        let from = self
+            .shard_from
+            .as_ref()
+            .map_or(String::new(), |f| format!(" shard_from={f}"));
         format!(
-            "{PREFIX} scenario={} hash={} shard={} total={} grid={}",
+            "{PREFIX} scenario={} hash={} shard={}{from} total={} grid={}",
             self.scenario, self.hash, self.shard, self.total, self.grid
         )
     }
@@ -71,6 +84,7 @@ impl Provenance {
             grid: grid.to_string(),
             shard: Shard::parse(fields.get("shard")?).ok()?,
             total: fields.get("total")?.parse().ok()?,
+            shard_from: fields.get("shard_from").map(|f| f.to_string()),
         })
     }
 
