@@ -247,3 +247,71 @@ fn shard_auto_reads_the_scheduler_or_names_what_it_looked_for() {
         .collect();
     assert_eq!(indices, ["1", "3"]);
 }
+
+#[test]
+fn shot_expect_matches_a_golden_fails_on_a_change_and_writes_one_on_request() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("expect");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let golden = dir.join("gamma8.png");
+    let g = golden.to_str().unwrap();
+    let shot = |extra: &[&str], env: Option<(&str, &str)>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_skidpad"));
+        cmd.args([
+            "shot",
+            "seed001_gamma8",
+            "--at",
+            "2",
+            "--size",
+            "640x360",
+            "--expect",
+            g,
+        ])
+        .args(extra)
+        .env_remove("UPDATE_SNAPSHOTS");
+        if let Some((k, v)) = env {
+            cmd.env(k, v);
+        }
+        cmd.output().unwrap()
+    };
+    let missing = shot(&[], None);
+    assert_eq!(missing.status.code(), Some(2), "{}", stderr(&missing));
+    assert!(
+        stderr(&missing).contains("--update"),
+        "{}",
+        stderr(&missing)
+    );
+    let written = shot(&[], Some(("UPDATE_SNAPSHOTS", "1")));
+    assert!(
+        written.status.success() && golden.exists(),
+        "{}",
+        stderr(&written)
+    );
+    let same = shot(&[], None);
+    assert!(same.status.success(), "{}", stderr(&same));
+    // The same frame with another Γ moves the robot and its plots: thousands of pixels.
+    let changed = shot(&["--set", "controller.gamma=6"], None);
+    let err = stderr(&changed);
+    assert_eq!(changed.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("pixels over the threshold 0.6, the budget is 20"),
+        "{err}"
+    );
+    assert!(
+        dir.join("gamma8.diff.png").exists(),
+        "the diff image is written"
+    );
+    // A budget as large as the change lets it pass.
+    let lenient = shot(
+        &["--set", "controller.gamma=6", "--budget", "1000000"],
+        None,
+    );
+    assert!(lenient.status.success(), "{}", stderr(&lenient));
+    let rewritten = shot(&["--set", "controller.gamma=6", "--update"], None);
+    assert!(rewritten.status.success(), "{}", stderr(&rewritten));
+    assert!(
+        shot(&["--set", "controller.gamma=6"], None)
+            .status
+            .success()
+    );
+}

@@ -3,6 +3,7 @@
 //! This is the only room that knows winit and the only one that imports `ui`.
 
 mod compose;
+pub mod golden;
 mod shot;
 mod window;
 

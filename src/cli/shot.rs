@@ -7,6 +7,7 @@ use anyhow::{Context, anyhow};
 use clap::Args;
 
 use skidpad::app::Shooter;
+use skidpad::app::golden::{self, Policy, Verdict};
 use skidpad::sim::{Session, Status};
 
 use super::{CliError, ScenarioArgs, output};
@@ -20,8 +21,21 @@ pub struct ShotArgs {
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     at: f64,
     /// The PNG file to write.
-    #[arg(long, value_name = "FILE.png")]
-    out: PathBuf,
+    #[arg(long, value_name = "FILE.png", required_unless_present = "expect")]
+    out: Option<PathBuf>,
+    /// Compare the frame with this golden PNG: exit 0 on a match, 1 on a mismatch (writing
+    /// GOLDEN.diff.png), 2 where the golden is missing.
+    #[arg(long, value_name = "GOLDEN.png")]
+    expect: Option<PathBuf>,
+    /// With --expect: the per-pixel YIQ distance above which a pixel fails (0 to 1000).
+    #[arg(long, value_name = "F", requires = "expect", default_value_t = Policy::DEFAULT_THRESHOLD)]
+    tolerance: f32,
+    /// With --expect: how many failed pixels still match.
+    #[arg(long, value_name = "PIXELS", requires = "expect", default_value_t = Policy::DEFAULT_BUDGET)]
+    budget: usize,
+    /// With --expect: write the frame as the golden instead of comparing (as UPDATE_SNAPSHOTS=1).
+    #[arg(long, requires = "expect")]
+    update: bool,
     /// Image size in pixels, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: [u32; 2],
@@ -65,11 +79,27 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 /// Runs to `--at`, renders and writes the PNG. A divergence before then still writes the frame
 /// at the divergence, then exits 1.
 pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
-    let out = Some(args.out.clone());
     output::check_all(
-        &[output::File::new(&out, "--out", "PNG file", &["png"])],
+        &[
+            output::File::new(&args.out, "--out", "PNG file", &["png"]),
+            output::File::new(&args.expect, "--expect", "golden PNG", &["png"]),
+        ],
         &args.scenario.inputs(),
     )?;
+    if !(0.0..=1000.0).contains(&args.tolerance) {
+        return Err(anyhow!("--tolerance {}: allowed 0 to 1000", args.tolerance).into());
+    }
+    let update = args.update || std::env::var_os("UPDATE_SNAPSHOTS").is_some();
+    if let Some(golden) = &args.expect
+        && !update
+        && !golden.is_file()
+    {
+        return Err(anyhow!(
+            "--expect {}: no such golden; write it with --update (or UPDATE_SNAPSHOTS=1)",
+            golden.display()
+        )
+        .into());
+    }
     let started = Instant::now();
     let view: Vec<String> = [("plots", &args.plots), ("layers", &args.layers)]
         .into_iter()
@@ -84,33 +114,82 @@ pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
         )
         .into());
     }
-    if args
-        .out
-        .extension()
-        .is_none_or(|e| !e.eq_ignore_ascii_case("png"))
-    {
-        return Err(anyhow!("--out {}: the file must end in .png", args.out.display()).into());
-    }
     let mut session = Session::new(scenario);
     session.run_until(args.at);
     let mut shooter = Shooter::new()?;
     let image = shooter
         .render(&mut session, args.size, !args.no_ui)
         .map_err(|e| anyhow!("rendering on {} failed: {e}", shooter.adapter_name()))?;
-    image
-        .save(&args.out)
-        .with_context(|| format!("cannot write the PNG file {}", args.out.display()))?;
-    emit!(
-        "wrote {} ({}×{} at t = {:.3} s, {}) in {:.2} s",
-        args.out.display(),
-        args.size[0],
-        args.size[1],
-        session.time(),
-        shooter.adapter_name(),
-        started.elapsed().as_secs_f64()
-    );
-    match &session.status {
-        Status::Diverged(why) => Err(CliError::DivergedAt(why.clone())),
-        _ => Ok(()),
+    if let Some(out) = &args.out {
+        image
+            .save(out)
+            .with_context(|| format!("cannot write the PNG file {}", out.display()))?;
+        emit!(
+            "wrote {} ({}×{} at t = {:.3} s, {}) in {:.2} s",
+            out.display(),
+            args.size[0],
+            args.size[1],
+            session.time(),
+            shooter.adapter_name(),
+            started.elapsed().as_secs_f64()
+        );
+    }
+    if let Status::Diverged(why) = &session.status {
+        return Err(CliError::DivergedAt(why.clone()));
+    }
+    match &args.expect {
+        Some(golden) if update => {
+            image
+                .save(golden)
+                .with_context(|| format!("cannot write the golden {}", golden.display()))?;
+            emit!("wrote the golden {}", golden.display());
+            Ok(())
+        }
+        Some(golden) => expect(&image, golden, args, &shooter.adapter_name()),
+        None => Ok(()),
+    }
+}
+
+/// `--expect`: the frame against its golden, under the policy of skidpad's own goldens.
+fn expect(
+    image: &image::RgbaImage,
+    golden: &std::path::Path,
+    args: &ShotArgs,
+    adapter: &str,
+) -> Result<(), CliError> {
+    let policy = Policy {
+        threshold: args.tolerance,
+        budget: args.budget,
+    };
+    match golden::compare(image, golden, policy).map_err(|e| anyhow!(e))? {
+        Verdict::Match => {
+            emit!(
+                "{} matches (at most {} pixels over {})",
+                golden.display(),
+                policy.budget,
+                policy.threshold
+            );
+            Ok(())
+        }
+        Verdict::Mismatch { failed, diff } => Err(CliError::AssertionsFailed(vec![format!(
+            "{} does not match: {failed} pixels over the threshold {}, the budget is {} \
+             (rendered on {adapter}); the changes are marked in {}",
+            golden.display(),
+            policy.threshold,
+            policy.budget,
+            diff.display()
+        )])),
+        Verdict::SizeMismatch { expected, actual } => {
+            Err(CliError::AssertionsFailed(vec![format!(
+                "{} is {}×{}, the frame {}×{}: give --size {}x{}",
+                golden.display(),
+                expected.0,
+                expected.1,
+                actual.0,
+                actual.1,
+                expected.0,
+                expected.1
+            )]))
+        }
     }
 }

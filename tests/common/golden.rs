@@ -3,23 +3,20 @@
 
 use egui_kittest::SnapshotOptions;
 use skidpad::app::Shooter;
+use skidpad::app::golden::Policy;
 use skidpad::sim::Session;
 
 /// Size of every golden frame.
 pub const SIZE: [u32; 2] = [1280, 720];
 
-/// Per-pixel YIQ threshold (egui_kittest's default) and failed-pixel budget. Mesa's Vulkan
-/// (lavapipe) and GL (llvmpipe) backends render these frames identically here; the small budget
-/// leaves room for driver updates, while a robot moved by three pixels (about a hundred pixels)
-/// or a recoloured plot line (thousands) fails.
+/// The policy of `skidpad::app::golden`, the same that `shot --expect` applies, on the goldens in
+/// `tests/snapshots/`.
 pub fn options() -> SnapshotOptions {
-    SnapshotOptions::new()
-        .threshold(0.6)
-        .max_failed_pixels(BUDGET)
+    Policy::default().options(std::path::Path::new("tests/snapshots"))
 }
 
 /// Pixels allowed to exceed the threshold.
-pub const BUDGET: usize = 20;
+pub const BUDGET: usize = Policy::DEFAULT_BUDGET;
 
 /// Renders `scenario` (with overrides) at `t` seconds.
 pub fn render(
