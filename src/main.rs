@@ -8,7 +8,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use cli::{
-    CheckArgs, CliError, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs, SweepArgs,
+    CheckArgs, CliError, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs,
+    SnapshotsArgs, SweepArgs,
 };
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
@@ -31,6 +32,8 @@ enum Command {
     Run(RunArgs),
     /// Simulate headless to a time and write the frame the window would show as PNG.
     Shot(ShotArgs),
+    /// Compare a manifest of screenshots with their goldens, with a table and a JUnit report.
+    Snapshots(SnapshotsArgs),
     /// Run a grid of parameter values in parallel (one metrics row per run), or merge shards.
     Sweep(SweepArgs),
     /// Overlay sweep tables on one chart (PNG).
@@ -110,6 +113,7 @@ fn main() -> ExitCode {
         Some(Command::Open(args)) => cli::open(&args),
         Some(Command::Run(args)) => cli::run(&args),
         Some(Command::Shot(args)) => cli::shot(&args),
+        Some(Command::Snapshots(args)) => cli::snapshots(&args),
         Some(Command::Replay(args)) => cli::replay(&args),
         Some(Command::Sweep(args)) => cli::sweep(&args),
         Some(Command::Plot(args)) => cli::plot(&args),

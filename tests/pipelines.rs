@@ -315,3 +315,63 @@ fn shot_expect_matches_a_golden_fails_on_a_change_and_writes_one_on_request() {
             .success()
     );
 }
+
+#[test]
+fn a_snapshot_suite_reports_each_entry_in_a_table_and_in_junit() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("suite");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("goldens")).unwrap();
+    let suite = dir.join("suite.toml");
+    let manifest = |gamma: f64| {
+        format!(
+            "[[snapshot]]\nname = \"gamma8_2s\"\nscenario = \"seed001_gamma8\"\nat = 2.0\n\
+             size = \"640x360\"\nexpect = \"goldens/gamma8_2s.png\"\n\
+             sets = [\"controller.gamma={gamma}\"]\n\n\
+             [[snapshot]]\nname = \"brake_scene\"\nscenario = \"brake_test\"\nat = 1.0\n\
+             size = \"480x270\"\nplots = [\"velocity\"]\nlayers = [\"trail\"]\n\
+             expect = \"goldens/brake.png\"\n"
+        )
+    };
+    std::fs::write(&suite, manifest(8.0)).unwrap();
+    let s = suite.to_str().unwrap();
+    let junit = dir.join("report.xml");
+    let j = junit.to_str().unwrap();
+    let written = skidpad(&["snapshots", s, "--update"]);
+    assert!(written.status.success(), "{}", stderr(&written));
+    let pass = skidpad(&["snapshots", s, "--junit", j]);
+    let table = String::from_utf8_lossy(&pass.stdout).into_owned();
+    assert!(pass.status.success(), "{table}{}", stderr(&pass));
+    assert!(
+        table.contains("gamma8_2s") && table.contains("2 of 2 snapshots passed"),
+        "{table}"
+    );
+    let report = std::fs::read_to_string(&junit).unwrap();
+    assert!(
+        report.contains("tests=\"2\"") && report.contains("failures=\"0\""),
+        "{report}"
+    );
+    // Another Γ changes the first frame, not the second.
+    std::fs::write(&suite, manifest(6.0)).unwrap();
+    let fail = skidpad(&["snapshots", s, "--junit", j]);
+    let table = String::from_utf8_lossy(&fail.stdout).into_owned();
+    assert_eq!(fail.status.code(), Some(1), "{table}{}", stderr(&fail));
+    assert!(
+        table.contains("MISMATCH") && table.contains("1 of 2 snapshots passed"),
+        "{table}"
+    );
+    assert!(dir.join("goldens/gamma8_2s.diff.png").exists());
+    let report = std::fs::read_to_string(&junit).unwrap();
+    assert!(
+        report.contains("failures=\"1\"") && report.contains("<failure"),
+        "{report}"
+    );
+    // A bad key in the manifest names the file, the entry and the keys there are.
+    std::fs::write(&suite, "[[snapshot]]\nname = \"x\"\nscenario = \"brake_test\"\nat = 1\nexpect = \"a.png\"\nsize_px = 3\n").unwrap();
+    let bad = skidpad(&["snapshots", s]);
+    let err = stderr(&bad);
+    assert_eq!(bad.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("size_px") && err.contains("snapshot[0]") && err.contains("keys of an entry"),
+        "{err}"
+    );
+}

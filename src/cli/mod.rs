@@ -19,6 +19,7 @@ mod replay;
 mod run;
 mod shot;
 mod size;
+mod snapshots;
 mod sweep;
 
 use clap::Args;
@@ -27,6 +28,7 @@ pub use keys::{KeysArgs, keys};
 pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
+pub use snapshots::{SnapshotsArgs, snapshots};
 pub use sweep::{PlotArgs, SweepArgs, plot, sweep};
 
 use skidpad::scenario::{self, BUILTIN, Scenario};

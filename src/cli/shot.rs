@@ -52,7 +52,7 @@ pub struct ShotArgs {
 }
 
 /// `--plots a,b` as the override `view.plots=["a", "b"]` (an empty list for "").
-fn view_override(key: &str, list: &str) -> String {
+pub(super) fn view_override(key: &str, list: &str) -> String {
     let names: Vec<String> = list
         .split(',')
         .map(str::trim)
@@ -63,7 +63,7 @@ fn view_override(key: &str, list: &str) -> String {
 }
 
 /// Parses "1280x720" into [1280, 720], each side 16 to 8192 pixels.
-fn parse_size(text: &str) -> Result<[u32; 2], String> {
+pub(super) fn parse_size(text: &str) -> Result<[u32; 2], String> {
     let err =
         || format!("--size {text:?}: expected WIDTHxHEIGHT, each 16 to 8192 pixels, e.g. 1280x720");
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(err)?;
