@@ -251,16 +251,19 @@ fn a_compared_run_prints_json_when_asked() {
 #[test]
 fn the_summary_counts_the_rows_it_wrote() {
     let csv = temp("every.csv");
-    let out = skidpad(&[
-        "run",
-        "seed000_s1",
-        "--duration",
-        "1",
-        "--every",
-        "400",
-        "--csv",
-        csv.to_str().unwrap(),
-    ]);
+    let thinned = |extra: &[&str]| {
+        let args = [
+            "run",
+            "seed000_s1",
+            "--duration",
+            "1",
+            "--every",
+            "400",
+            "--csv",
+        ];
+        skidpad(&[&args[..], &[csv.to_str().unwrap()], extra].concat())
+    };
+    let out = thinned(&[]);
     let lines = std::fs::read_to_string(&csv).unwrap().lines().count() as u64 - 1;
     assert_eq!(lines, 4, "rows 0, 400, 800 and the last, 1000");
     assert!(
@@ -268,17 +271,7 @@ fn the_summary_counts_the_rows_it_wrote() {
         "{}",
         text(&out.stdout)
     );
-    let json = skidpad(&[
-        "run",
-        "seed000_s1",
-        "--duration",
-        "1",
-        "--every",
-        "400",
-        "--csv",
-        csv.to_str().unwrap(),
-        "--json",
-    ]);
+    let json = thinned(&["--json"]);
     let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
     assert_eq!(value["rows_written"], lines);
     assert_eq!(value["rows"], 1001);
