@@ -2,16 +2,13 @@
 //! and every output a script reads is what it says (JSON where asked, row counts as written,
 //! a metric without values refused).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn skidpad(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skidpad"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::skidpad;
 
 fn temp(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)

@@ -1,13 +1,11 @@
-//! skidpad in other people's pipelines: number regressions with `--assert`.
+//! skidpad in other people's pipelines: screenshot regressions (`shot --expect`, `snapshots`), number
+//! regressions (`--assert`) and cluster jobs (`--shard auto`, `--emit`).
 
 use std::process::{Command, Output};
 
-fn skidpad(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skidpad"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+
+use common::skidpad;
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

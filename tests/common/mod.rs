@@ -7,6 +7,14 @@ pub mod golden;
 use skidpad::scenario;
 use skidpad::sim::{Row, Sim};
 
+/// Runs the `skidpad` binary with `args` to its end.
+pub fn skidpad(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
 /// Runs a built-in scenario with overrides and returns every row; panics on divergence.
 pub fn run(name: &str, overrides: &[&str]) -> Vec<Row> {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
