@@ -372,4 +372,16 @@ fn a_snapshot_suite_reports_each_entry_in_a_table_and_in_junit() {
         err.contains("size_px") && err.contains("snapshot[0]") && err.contains("keys of an entry"),
         "{err}"
     );
+    // A golden that is not a PNG (here the manifest itself) is refused before --update writes.
+    let own =
+        "[[snapshot]]\nname = \"x\"\nscenario = \"brake_test\"\nat = 1\nexpect = \"suite.toml\"\n";
+    std::fs::write(&suite, own).unwrap();
+    let refused = skidpad(&["snapshots", s, "--update"]);
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    assert!(
+        stderr(&refused).contains("must be a .png"),
+        "{}",
+        stderr(&refused)
+    );
+    assert_eq!(std::fs::read_to_string(&suite).unwrap(), own);
 }

@@ -129,3 +129,33 @@ fn same_file(a: &Path, b: &Path) -> bool {
     };
     resolve(a) == resolve(b)
 }
+
+/// Writes a file whole or not at all: `write` fills a temporary file beside `path`, which is
+/// then renamed over it, so that a kill mid-write (a signal, a full disk) never leaves a torn
+/// file where a reader expects a whole one.
+pub fn write_whole(
+    path: &Path,
+    write: impl FnOnce(&Path) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    // The temporary name keeps the extension, which the image encoder reads.
+    let partial = path
+        .with_file_name(format!(".{name}.partial.{}", std::process::id()))
+        .with_extension(path.extension().unwrap_or_default());
+    let written = write(&partial).and_then(|()| {
+        std::fs::rename(&partial, path).map_err(|e| {
+            anyhow!(
+                "cannot move {} to {}: {e}",
+                partial.display(),
+                path.display()
+            )
+        })
+    });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    written
+}

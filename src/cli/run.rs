@@ -12,7 +12,7 @@ use clap::Args;
 use skidpad::plant::SolverReport;
 use skidpad::scenario::Scenario;
 use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
-use skidpad::sweep::{Accumulator, Assertion, Failure, SweepRow};
+use skidpad::sweep::{self, Accumulator, Assertion, SweepRow};
 
 use super::interrupt::{self, Signal};
 use super::progress::Progress;
@@ -192,16 +192,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 /// Checks every `--assert` against the run's metrics: exit 1 naming each that failed, with its
 /// value; exit 2 for one whose metric has no value here.
 fn check_assertions(assertions: &[Assertion], metrics: &SweepRow) -> Result<(), CliError> {
-    let mut broken = Vec::new();
-    for a in assertions {
-        match a.check(metrics) {
-            Ok(()) => {}
-            Err(no_value @ Failure::NoValue { .. }) => {
-                return Err(CliError::BadInput(anyhow::anyhow!("{no_value}")));
-            }
-            Err(failure) => broken.push(failure.to_string()),
-        }
-    }
+    let broken = sweep::broken(assertions, metrics)
+        .map_err(|no_value| CliError::BadInput(anyhow::anyhow!("{no_value}")))?;
     if broken.is_empty() {
         Ok(())
     } else {

@@ -121,9 +121,11 @@ pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
         .render(&mut session, args.size, !args.no_ui)
         .map_err(|e| anyhow!("rendering on {} failed: {e}", shooter.adapter_name()))?;
     if let Some(out) = &args.out {
-        image
-            .save(out)
-            .with_context(|| format!("cannot write the PNG file {}", out.display()))?;
+        output::write_whole(out, |tmp| {
+            image
+                .save(tmp)
+                .with_context(|| format!("cannot write the PNG file {}", out.display()))
+        })?;
         emit!(
             "wrote {} ({}×{} at t = {:.3} s, {}) in {:.2} s",
             out.display(),
@@ -139,9 +141,11 @@ pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
     }
     match &args.expect {
         Some(golden) if update => {
-            image
-                .save(golden)
-                .with_context(|| format!("cannot write the golden {}", golden.display()))?;
+            output::write_whole(golden, |tmp| {
+                image
+                    .save(tmp)
+                    .with_context(|| format!("cannot write the golden {}", golden.display()))
+            })?;
             emit!("wrote the golden {}", golden.display());
             Ok(())
         }

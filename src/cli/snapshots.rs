@@ -117,6 +117,21 @@ fn read_suite(path: &Path) -> Result<Suite, CliError> {
     if suite.snapshot.is_empty() {
         return Err(anyhow!("{}: no [[snapshot]] entries", path.display()).into());
     }
+    // A golden is a PNG: `--update` can then never write over a scenario or the manifest.
+    for (i, entry) in suite.snapshot.iter().enumerate() {
+        let png = entry
+            .expect
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        if !png {
+            return Err(anyhow!(
+                "{}: snapshot[{i}].expect = {:?}: the golden must be a .png file",
+                path.display(),
+                entry.expect.display().to_string()
+            )
+            .into());
+        }
+    }
     Ok(suite)
 }
 
@@ -242,9 +257,14 @@ fn compare(
         Err(e) => return Outcome::Failed(format!("rendering failed: {e}")),
     };
     if update {
-        return match image.save(&golden) {
+        let written = output::write_whole(&golden, |tmp| {
+            image
+                .save(tmp)
+                .with_context(|| format!("cannot write {}", golden.display()))
+        });
+        return match written {
             Ok(()) => Outcome::Written,
-            Err(e) => Outcome::Failed(format!("cannot write {}: {e}", golden.display())),
+            Err(e) => Outcome::Failed(format!("{e:#}")),
         };
     }
     if !golden.is_file() {
@@ -294,10 +314,12 @@ fn write_junit(
     }
     let mut report = Report::new("skidpad snapshots");
     report.add_test_suite(suite);
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("cannot write the JUnit report {}", path.display()))?;
-    report
-        .serialize(std::io::BufWriter::new(file))
-        .map_err(|e| anyhow!("cannot write the JUnit report {}: {e}", path.display()))?;
+    output::write_whole(path, |tmp| {
+        let file = std::fs::File::create(tmp)
+            .with_context(|| format!("cannot write the JUnit report {}", path.display()))?;
+        report
+            .serialize(std::io::BufWriter::new(file))
+            .map_err(|e| anyhow!("cannot write the JUnit report {}: {e}", path.display()))
+    })?;
     Ok(())
 }

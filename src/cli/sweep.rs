@@ -11,7 +11,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use skidpad::sweep::{
-    self, Assertion, Failure, Grid, Metric, Provenance, Shard, SweepRow, TableWriter, Vary,
+    self, Assertion, Grid, Metric, Provenance, Shard, SweepRow, TableWriter, Vary,
 };
 
 use super::chart::{self, Chart};
@@ -262,22 +262,14 @@ fn check_rows(assertions: &[Assertion], grid: &Grid, rows: &[SweepRow]) -> Resul
             .map(|(axis, v)| format!("{}={v}", axis.key))
             .collect();
         let run = format!("run {} ({})", row.index, values.join(", "));
-        for a in assertions {
-            if let Some(t) = row.diverged_at {
-                failed.push(format!(
-                    "{run}: --assert '{}': diverged at t = {t} s",
-                    a.text
-                ));
-                continue;
-            }
-            match a.check(row) {
-                Ok(()) => {}
-                Err(no_value @ Failure::NoValue { .. }) => {
-                    return Err(anyhow!("{no_value}").into());
-                }
-                Err(failure) => failed.push(format!("{run}: {failure}")),
-            }
+        if let Some(t) = row.diverged_at {
+            failed.push(format!(
+                "{run}: diverged at t = {t} s, so no assertion holds"
+            ));
+            continue;
         }
+        let broken = sweep::broken(assertions, row).map_err(|no_value| anyhow!("{no_value}"))?;
+        failed.extend(broken.into_iter().map(|b| format!("{run}: {b}")));
     }
     if failed.is_empty() {
         Ok(())

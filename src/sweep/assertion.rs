@@ -133,6 +133,20 @@ impl Assertion {
     }
 }
 
+/// Checks every assertion against one run's metrics: the messages of those that broke, or the
+/// first whose metric has no value for the run (a bad input rather than a failure).
+pub fn broken(assertions: &[Assertion], row: &SweepRow) -> Result<Vec<String>, Failure> {
+    let mut broken = Vec::new();
+    for a in assertions {
+        match a.check(row) {
+            Ok(()) => {}
+            Err(no_value @ Failure::NoValue { .. }) => return Err(no_value),
+            Err(failure) => broken.push(failure.to_string()),
+        }
+    }
+    Ok(broken)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,7 +6,7 @@ mod grid;
 mod metrics;
 mod provenance;
 
-pub use assertion::{Assertion, Failure};
+pub use assertion::{Assertion, Failure, broken};
 pub use grid::{Grid, Shard, Vary};
 pub use metrics::{
     Accumulator, Merged, Metric, SweepRow, Table, TableWriter, merge, read_rows, write_rows,
