@@ -4,6 +4,7 @@
 //! rates, time) and keeps its own state (observer, oscillator phase, scaled time).
 
 mod computed_torque;
+mod external;
 mod geso;
 mod kanayama;
 mod kinematic_eso;
@@ -14,6 +15,7 @@ mod servo;
 mod traction;
 
 pub use computed_torque::ComputedTorque;
+pub use external::{CommandSlot, External};
 pub use geso::{Geso, Levels, disturbance_gain};
 pub use kanayama::{
     Compensation, Kanayama, KanayamaGains, TrackingCommand, compensated_command, pose_errors,
@@ -28,7 +30,7 @@ pub use traction::{TractionGains, TractionRule};
 
 use crate::robot::DiffDriveModel;
 pub use crate::robot::{Command, Measurement};
-use crate::scenario::{ControllerKind, Kinds, Scenario};
+use crate::scenario::{ControllerKind, Kinds, Scenario, Signal};
 
 /// A command together with the controller internals that the telemetry records.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,21 +63,43 @@ impl ControlOutput {
     }
 }
 
-/// A feedback law with internal state, sampled once per fixed step.
-pub trait Controller {
+/// A feedback law with internal state, sampled once per fixed step; `Send`, so that runs can
+/// move between threads.
+pub trait Controller: Send {
     /// Computes the command at `m.t` for reference `r`, then advances the controller's own state
     /// by `dt` assuming the command is held over the step.
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput;
     /// Takes the gains of `s` (same controller kind), keeping the internal state: observer,
     /// oscillator phase, integrators. Used for live tuning between steps.
     fn retune(&mut self, s: &Scenario);
+    /// Why the law could not give its last command (a user's controller that raised); the run
+    /// stops there. The built-in laws never fail.
+    fn failure(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// Builds the controller a (validated) scenario names. Where the plant has a velocity servo
 /// (docs/model.md E) the law is wrapped in it; torque commands pass through it unchanged.
 pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
+    drive(s, law(s, initial), initial)
+}
+
+/// What the law of a (validated) scenario outputs: what an external law in its place gives too.
+pub fn signal_of(s: &Scenario) -> Signal {
+    match s.controller.kind.info().output {
+        Some(signal) => signal,
+        None => match OpenLoop::from_config(&s.controller, &s.robot).signal() {
+            crate::scenario::OpenLoopSignal::Torque => Signal::Torque,
+            crate::scenario::OpenLoopSignal::Velocity => Signal::Velocity,
+        },
+    }
+}
+
+/// The law a (validated) scenario names, without the servo.
+fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
-    let law: Box<dyn Controller> = match c.kind {
+    match c.kind {
         ControllerKind::Geso => Box::new(
             Geso::new(
                 DiffDriveModel::nominal_of(&s.robot),
@@ -94,7 +118,16 @@ pub fn build(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
         ControllerKind::Oscillator => Box::new(Oscillator::new(OscillatorGains::from_config(c))),
         ControllerKind::Kanayama => Box::new(Kanayama::new(KanayamaGains::from_config(c))),
         ControllerKind::OpenLoop => Box::new(OpenLoop::from_config(c, &s.robot)),
-    };
+    }
+}
+
+/// Lets `law` drive the plant of `s`: wrapped in the velocity servo (docs/model.md E) where the
+/// plant has one, so that a velocity law drives a torque plant; as it is elsewhere.
+pub fn drive(
+    s: &Scenario,
+    law: Box<dyn Controller>,
+    initial: &Measurement,
+) -> Box<dyn Controller> {
     if Kinds::of(s).plant_uses().servo {
         Box::new(Servoed::new(law, &s.robot, &s.servo, initial))
     } else {

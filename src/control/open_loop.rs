@@ -26,6 +26,11 @@ impl OpenLoop {
         }
     }
 
+    /// What it outputs.
+    pub fn signal(&self) -> OpenLoopSignal {
+        self.signal
+    }
+
     fn value_at(&self, t: f64) -> [f64; 2] {
         self.schedule
             .iter()

@@ -223,6 +223,10 @@ impl Controller for Servoed {
             (current, fresh) => *current = fresh,
         }
     }
+
+    fn failure(&mut self) -> Option<String> {
+        self.inner.failure()
+    }
 }
 
 #[cfg(test)]

@@ -81,8 +81,8 @@ fn first_beyond<const N: usize>(
         .find(|&(_, value, bound)| !value.is_finite() || value.abs() > bound)
 }
 
-/// A simulated robot that a controller drives.
-pub trait Plant {
+/// A simulated robot that a controller drives; `Send`, so that runs can move between threads.
+pub trait Plant: Send {
     /// The true motion at time `t`.
     fn state(&self, t: f64) -> TrueState;
     /// Integrates from `t` to `t + dt` with `command` held, and returns the truth at `t` before

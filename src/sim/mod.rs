@@ -25,7 +25,9 @@ pub use view::{ReferenceView, RobotView, SceneView, SlopeView, wheel_size};
 use std::collections::VecDeque;
 use std::fmt;
 
-use crate::control::{self, Command, ControlOutput, Controller, Measurement, Reference};
+use crate::control::{
+    self, Command, ControlOutput, Controller, Measurement, Reference, ReferenceSample,
+};
 use crate::plant::terrain::Terrain;
 use crate::plant::{self, Plant, PlantTruth, SolverReport};
 use crate::robot::{Outline, Sensors, TrueState};
@@ -42,10 +44,20 @@ pub struct Divergence {
     pub value: f64,
     /// The bound it crossed.
     pub bound: f64,
+    /// What a controller that failed said (a user's controller raised); `quantity` is then
+    /// `"controller"`.
+    pub cause: Option<String>,
 }
 
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(cause) = &self.cause {
+            return write!(
+                f,
+                "stopped at t = {:.3} s: the controller failed: {cause}",
+                self.t
+            );
+        }
         write!(
             f,
             "diverged at t = {:.3} s: {} = {}",
@@ -78,7 +90,10 @@ pub struct Sim {
     pending: VecDeque<(u64, ControlOutput)>,
     /// The output acting now.
     acting: ControlOutput,
-    /// The measurement of the last control sample (the first one, before step 0).
+    /// The output of the latest control sample (it may not act yet: a latency).
+    latest: ControlOutput,
+    /// The measurement of the latest control sample: taken at the end of the step before it
+    /// (the first one, at t = 0, when the run is built).
     measured: Measurement,
     /// Sum of the applied torques over the steps since the last control sample [N m s / dt].
     applied_sum: Option<[f64; 2]>,
@@ -137,6 +152,15 @@ impl Sim {
         Self::with_plant(scenario, plant::build(scenario), make)
     }
 
+    /// Builds the run with an external law in the place of the scenario's own: it gives what
+    /// that law gives ([`control::signal_of`]), through the servo where one runs, and takes each
+    /// command from the returned slot.
+    pub fn with_external(scenario: &Scenario) -> (Self, control::CommandSlot) {
+        let (law, slot) = control::External::new(control::signal_of(scenario));
+        let sim = Self::with_controller(scenario, |m| control::drive(scenario, Box::new(law), m));
+        (sim, slot)
+    }
+
     /// Builds the run on a plant of the caller's making (for tests of what a controller reads).
     pub fn with_plant(
         scenario: &Scenario,
@@ -166,6 +190,7 @@ impl Sim {
             latency_steps: (scenario.controller.latency / scenario.dt).round() as u64,
             pending: VecDeque::new(),
             acting: ControlOutput::command(zero),
+            latest: ControlOutput::command(zero),
             measured,
             applied_sum: None,
             reference,
@@ -265,23 +290,25 @@ impl Sim {
                 quantity,
                 value,
                 bound,
+                cause: None,
             });
         }
         let state = self.state;
         let r = self.reference.sample(t);
-        if self.step_index.is_multiple_of(self.steps_per_sample) {
-            // The first measurement was taken when the controller was built.
-            if self.step_index > 0 {
-                self.measured = self.sensors.measure(t, &state);
-                let steps = self.steps_per_sample as f64;
-                self.measured.applied_torque = self
-                    .applied_sum
-                    .take()
-                    .map(|sum| sum.map(|tau| tau / steps));
-            }
+        if self.at_control_sample() {
             let period = dt * self.steps_per_sample as f64;
             let out = self.controller.control(&self.measured, &r, period);
+            if let Some(cause) = self.controller.failure() {
+                return Err(Divergence {
+                    t,
+                    quantity: "controller",
+                    value: f64::NAN,
+                    bound: 0.0,
+                    cause: Some(cause),
+                });
+            }
             check_command(t, &out.command)?;
+            self.latest = out;
             self.pending
                 .push_back((self.step_index + self.latency_steps, out));
         }
@@ -304,7 +331,52 @@ impl Sim {
         self.step_index += 1;
         self.state = self.plant.state(self.time());
         self.sensors.advance(&self.state, dt);
+        if self.at_control_sample() && !self.is_finished() {
+            self.measure();
+        }
         Ok(row)
+    }
+
+    /// Senses the control sample that starts now: the measurement the controller reads at it,
+    /// with the applied torques averaged over the period that just ended.
+    fn measure(&mut self) {
+        self.measured = self.sensors.measure(self.time(), &self.state);
+        let steps = self.steps_per_sample as f64;
+        self.measured.applied_torque = self
+            .applied_sum
+            .take()
+            .map(|sum| sum.map(|tau| tau / steps));
+    }
+
+    /// True where the next step starts with a control sample.
+    pub fn at_control_sample(&self) -> bool {
+        self.step_index.is_multiple_of(self.steps_per_sample)
+    }
+
+    /// Plant steps per control sample.
+    pub fn steps_per_sample(&self) -> u64 {
+        self.steps_per_sample
+    }
+
+    /// The measurement of the latest control sample: at a control sample, what the controller
+    /// reads at the next step.
+    pub fn measurement(&self) -> &Measurement {
+        &self.measured
+    }
+
+    /// The reference at the time of the next step.
+    pub fn reference_now(&self) -> ReferenceSample {
+        self.reference.sample(self.time())
+    }
+
+    /// The output of the latest control sample (before any latency lets it act).
+    pub fn latest_output(&self) -> &ControlOutput {
+        &self.latest
+    }
+
+    /// The plant's true state at the next step: truth, for telemetry and tests, never for control.
+    pub fn true_state(&self) -> &TrueState {
+        &self.state
     }
 
     /// How the plant's friction solve fared so far.
@@ -333,6 +405,7 @@ fn check_command(t: f64, command: &Command) -> Result<(), Divergence> {
                 quantity,
                 value,
                 bound: COMMAND_BOUND,
+                cause: None,
             });
         }
     }
