@@ -9,4 +9,4 @@ mod window;
 
 pub use compose::{Composer, Composition};
 pub use shot::Shooter;
-pub use window::{WindowError, open};
+pub use window::{WindowError, open, open_with};

@@ -11,6 +11,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::Composer;
+use crate::control::UserLaw;
 use crate::render::{DeviceLost, Gpu, GpuError, OffscreenTarget, Renderer};
 use crate::scenario::Scenario;
 use crate::sim::Session;
@@ -41,8 +42,15 @@ fn display_problem(e: &winit::error::EventLoopError) -> String {
 }
 
 pub fn open(scenario: Scenario) -> Result<(), WindowError> {
+    open_with(scenario, None)
+}
+
+/// Opens the window on `scenario` with the user's own law driving the robot (where given), and
+/// runs until it is closed.
+pub fn open_with(scenario: Scenario, user: Option<Arc<dyn UserLaw>>) -> Result<(), WindowError> {
     let event_loop = EventLoop::new().map_err(|e| WindowError::NoDisplay(display_problem(&e)))?;
     let mut app = App {
+        user,
         scenario: Some(scenario),
         running: None,
         error: None,
@@ -54,6 +62,7 @@ pub fn open(scenario: Scenario) -> Result<(), WindowError> {
 }
 
 struct App {
+    user: Option<Arc<dyn UserLaw>>,
     scenario: Option<Scenario>,
     running: Option<Running>,
     error: Option<WindowError>,
@@ -81,7 +90,7 @@ impl ApplicationHandler for App {
         let Some(scenario) = self.scenario.take() else {
             return;
         };
-        match Running::new(event_loop, scenario) {
+        match Running::new(event_loop, scenario, self.user.clone()) {
             Ok(running) => self.running = Some(running),
             Err(e) => {
                 self.error = Some(e);
@@ -151,7 +160,11 @@ fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<wgpu::TextureFormat> {
 }
 
 impl Running {
-    fn new(event_loop: &ActiveEventLoop, scenario: Scenario) -> Result<Self, WindowError> {
+    fn new(
+        event_loop: &ActiveEventLoop,
+        scenario: Scenario,
+        user: Option<Arc<dyn UserLaw>>,
+    ) -> Result<Self, WindowError> {
         let attributes = Window::default_attributes()
             .with_title(format!("skidpad · {}", scenario.name))
             .with_inner_size(PhysicalSize::new(1600, 900))
@@ -211,7 +224,7 @@ impl Running {
             None,
             Some(gpu.device.limits().max_texture_dimension_2d as usize),
         );
-        let mut session = Session::new(scenario);
+        let mut session = Session::with_user_law(scenario, user);
         session.set_playing(true);
         Ok(Self {
             window,

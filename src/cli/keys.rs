@@ -4,8 +4,8 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use skidpad::scenario::params::{self, Applies, Default as RowDefault, PARAMS, Param};
-use skidpad::scenario::{Kinds, controllers_for, kind_names};
+use skidpad::scenario::Kinds;
+use skidpad::scenario::catalog::{self, choices, default_text, rows};
 
 use super::CliError;
 
@@ -32,84 +32,14 @@ pub struct KeysArgs {
 impl KeysArgs {
     /// The kinds the filters name, or `None` without any filter.
     fn kinds(&self) -> Result<Option<Kinds>, CliError> {
-        let filters = [
-            ("robot", &self.robot),
-            ("plant", &self.plant),
-            ("controller", &self.controller),
-            ("reference", &self.reference),
-        ];
-        if filters.iter().all(|(_, value)| value.is_none()) {
-            return Ok(None);
-        }
-        let mut table = toml::Table::new();
-        for (section, value) in filters {
-            let Some(value) = value else { continue };
-            let allowed = kind_names(section);
-            if !allowed.contains(&value.as_str()) {
-                return Err(CliError::BadInput(anyhow!(
-                    "--{section}: unknown kind {value:?}: allowed {}",
-                    allowed.join(", ")
-                )));
-            }
-            let mut body = toml::Table::new();
-            body.insert("kind".into(), toml::Value::String(value.clone()));
-            table.insert(section.into(), toml::Value::Table(body));
-        }
-        Ok(Some(params::kinds_of(&table)))
+        catalog::kinds_named(&[
+            ("robot", self.robot.as_deref()),
+            ("plant", self.plant.as_deref()),
+            ("controller", self.controller.as_deref()),
+            ("reference", self.reference.as_deref()),
+        ])
+        .map_err(|e| CliError::BadInput(anyhow!("--{e}")))
     }
-}
-
-/// The rows to list: every row, or those the kinds read.
-fn rows(kinds: Option<Kinds>) -> Vec<&'static Param> {
-    PARAMS
-        .iter()
-        .filter(|p| match kinds {
-            None => true,
-            Some(k) => {
-                p.belongs(k)
-                    && match p.applies(k) {
-                        Applies::Used => true,
-                        Applies::UnusedByController | Applies::Ignored(_) => false,
-                    }
-            }
-        })
-        .collect()
-}
-
-/// The default as text: the value for the kinds, or "per kind" where it depends on them and no
-/// kinds were named.
-fn default_text(p: &Param, kinds: Option<Kinds>) -> String {
-    match (p.default, kinds) {
-        (RowDefault::Per(_), None) => "(per kind)".to_string(),
-        (_, Some(k)) => p.default_for(k).describe(),
-        (RowDefault::Fixed(v), None) => v.describe(),
-    }
-}
-
-/// The choice keys (`robot.kind` …) as (key, default, allowed names, meaning); the defaults
-/// are those of the kinds named, or of a scenario that names none.
-fn choices(kinds: Option<Kinds>) -> Vec<(&'static str, &'static str, String, &'static str)> {
-    let for_kinds = kinds.unwrap_or_else(|| params::kinds_of(&toml::Table::new()));
-    params::CHOICES
-        .iter()
-        .map(|&(key, meaning)| {
-            let section = key.split_once('.').map_or(key, |(s, _)| s);
-            let names: Vec<&str> = match kinds {
-                Some(k) if section == "controller" => controllers_for(k.robot, k.plant)
-                    .into_iter()
-                    .map(|c| c.name())
-                    .collect(),
-                _ => kind_names(section).to_vec(),
-            };
-            let allowed = format!("one of {}", names.join(", "));
-            (
-                key,
-                params::choice_default(key, for_kinds),
-                allowed,
-                meaning,
-            )
-        })
-        .collect()
 }
 
 /// `skidpad keys`.
@@ -118,34 +48,7 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
     let rows = rows(kinds);
     let choices = choices(kinds);
     if args.json {
-        let choice_items = choices.iter().map(|(key, default, allowed, meaning)| {
-            serde_json::json!({
-                "key": key,
-                "for": "",
-                "default": default,
-                "allowed": allowed,
-                "unit": "",
-                "live": *key == "controller.kind",
-                "meaning": meaning,
-            })
-        });
-        let items: Vec<serde_json::Value> = choice_items
-            .chain(rows.iter().map(|p| {
-                serde_json::json!({
-                    "key": p.key,
-                    "for": p.scope(),
-                    "default": default_text(p, kinds),
-                    "min": p.range.lo,
-                    "min_excluded": p.range.lo_open,
-                    "max": p.range.hi,
-                    "inf_allowed": p.range.infinite,
-                    "unit": p.unit,
-                    "live": p.live,
-                    "meaning": p.meaning,
-                })
-            }))
-            .collect();
-        emit!("{}", serde_json::Value::Array(items));
+        emit!("{}", catalog::json(kinds));
         return Ok(());
     }
     let width = rows.iter().map(|p| p.key.len()).max().unwrap_or(3).max(15);

@@ -11,7 +11,7 @@ use clap::Args;
 
 use skidpad::plant::SolverReport;
 use skidpad::scenario::Scenario;
-use skidpad::sim::{CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
+use skidpad::sim::{self, CsvWriter, Divergence, McapWriter, Row, Selection, Sim, Summary};
 use skidpad::sweep::{self, Accumulator, Assertion, SweepRow};
 
 use super::interrupt::{self, Signal};
@@ -431,29 +431,17 @@ fn summary_lines(name: &str, o: &Outcome, outputs: &Outputs) -> Vec<String> {
     lines
 }
 
-/// The summary of one run as one JSON object, in SI units.
+/// The summary of one run as one JSON object, in SI units: the library's, with what this run
+/// wrote and whether a signal stopped it.
 fn summary_json(name: &str, o: &Outcome, outputs: &Outputs) -> serde_json::Value {
-    let s = &o.summary;
-    serde_json::json!({
-        "scenario": name,
-        "simulated_s": s.last_time(),
-        "wall_s": o.wall,
-        "rows": s.rows(),
-        "rows_written": (outputs.csv.is_some() || outputs.mcap.is_some()).then_some(o.rows_written),
-        "metric_from_s": s.window_from(),
-        "final_e_pos_m": s.final_position_error(),
-        "rms_e_pos_m": s.rms_position_error(),
-        "max_e_pos_m": s.max_position_error(),
-        "saturation_percent": s.saturation_percent(),
-        "max_velocity_product_m_s2": s.max_velocity_product(),
-        "newton_iterations_per_step": (o.solver.steps > 0)
-            .then(|| o.solver.iterations as f64 / o.solver.steps as f64),
-        "unconverged_steps": o.solver.unconverged,
-        "diverged": o.diverged.as_ref().map(ToString::to_string),
-        "interrupted": o.interrupted.map(Signal::name),
-        "csv": outputs.csv.as_ref().map(|p| p.display().to_string()),
-        "mcap": outputs.mcap.as_ref().map(|p| p.display().to_string()),
-    })
+    let mut map = sim::summary_json(name, &o.summary, o.wall, &o.solver, o.diverged.as_ref());
+    let written = (outputs.csv.is_some() || outputs.mcap.is_some()).then_some(o.rows_written);
+    let path = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());
+    map.insert("rows_written".into(), written.into());
+    map.insert("interrupted".into(), o.interrupted.map(Signal::name).into());
+    map.insert("csv".into(), path(&outputs.csv).into());
+    map.insert("mcap".into(), path(&outputs.mcap).into());
+    serde_json::Value::Object(map)
 }
 
 fn print_comparison(name: &str, changes: &[String], a: &Outcome, b: &Outcome) {

@@ -13,6 +13,7 @@ mod oscillator;
 mod reference;
 mod servo;
 mod traction;
+mod user;
 
 pub use computed_torque::ComputedTorque;
 pub use external::{CommandSlot, External};
@@ -27,6 +28,7 @@ pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
 pub use servo::{CascadeGains, Servoed};
 pub use traction::{TractionGains, TractionRule};
+pub use user::{Knob, UserLaw};
 
 use crate::robot::DiffDriveModel;
 pub use crate::robot::{Command, Measurement};
@@ -96,6 +98,13 @@ pub fn signal_of(s: &Scenario) -> Signal {
     }
 }
 
+/// True where a law giving `signal` can drive the plant of `s`: the plant takes it, or a servo
+/// turns body velocities into its torques.
+pub fn accepts(s: &Scenario, signal: Signal) -> bool {
+    let uses = Kinds::of(s).plant_uses();
+    uses.input == signal || (uses.servo && signal == Signal::Velocity)
+}
+
 /// The law a (validated) scenario names, without the servo.
 fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     let c = &s.controller;
@@ -123,11 +132,7 @@ fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
 
 /// Lets `law` drive the plant of `s`: wrapped in the velocity servo (docs/model.md E) where the
 /// plant has one, so that a velocity law drives a torque plant; as it is elsewhere.
-pub fn drive(
-    s: &Scenario,
-    law: Box<dyn Controller>,
-    initial: &Measurement,
-) -> Box<dyn Controller> {
+pub fn drive(s: &Scenario, law: Box<dyn Controller>, initial: &Measurement) -> Box<dyn Controller> {
     if Kinds::of(s).plant_uses().servo {
         Box::new(Servoed::new(law, &s.robot, &s.servo, initial))
     } else {

@@ -19,6 +19,16 @@ pub enum RobotKind {
     SkidSteer,
 }
 
+impl RobotKind {
+    /// The `robot.kind` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::DiffDrive => "diff_drive",
+            Self::SkidSteer => "skid_steer",
+        }
+    }
+}
+
 /// The reference kinds (`reference.kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

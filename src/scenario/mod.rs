@@ -5,6 +5,7 @@
 //! [`Scenario`] → validation. Each stage names the dotted key of anything it rejects.
 
 mod builtin;
+pub mod catalog;
 mod error;
 mod kinds;
 mod overrides;

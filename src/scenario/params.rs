@@ -322,7 +322,7 @@ impl Param {
     /// the row is the same for every one (a key may have one row per robot, with its own default
     /// and meaning).
     pub fn scope(&self) -> String {
-        let robots: Vec<&str> = self.robots.iter().map(|r| robot_name(*r)).collect();
+        let robots: Vec<&str> = self.robots.iter().map(|r| RobotKind::name(*r)).collect();
         let references: Vec<&str> = self.references.iter().map(|r| r.name()).collect();
         let mut parts = Vec::new();
         if self.section() == "robot" && !robots.is_empty() {
@@ -337,7 +337,7 @@ impl Param {
     /// Whether it matters for `kinds`.
     pub fn applies(&self, kinds: Kinds) -> Applies {
         if !self.robots.is_empty() && !self.robots.contains(&kinds.robot) {
-            let names: Vec<&str> = self.robots.iter().map(|r| robot_name(*r)).collect();
+            let names: Vec<&str> = self.robots.iter().map(|r| RobotKind::name(*r)).collect();
             return Applies::Ignored(format!(
                 "applies to robot.kind = {} only",
                 names.join(" or ")
@@ -368,13 +368,6 @@ impl Param {
             }
         );
         tip
-    }
-}
-
-fn robot_name(r: RobotKind) -> &'static str {
-    match r {
-        RobotKind::DiffDrive => "diff_drive",
-        RobotKind::SkidSteer => "skid_steer",
     }
 }
 
@@ -456,7 +449,7 @@ pub const CHOICES: &[(&str, &str)] = &[
 /// The default of the choice `key` (see [`CHOICES`]) for `kinds`.
 pub fn choice_default(key: &str, kinds: Kinds) -> &'static str {
     match key {
-        "robot.kind" => robot_name(kinds.robot),
+        "robot.kind" => RobotKind::name(kinds.robot),
         "plant.kind" => kinds.plant.name(),
         "controller.kind" => {
             let fits = super::controllers_for(kinds.robot, kinds.plant);

@@ -13,12 +13,12 @@ mod telemetry;
 mod view;
 
 pub use clock::Clock;
-pub use export::{CsvWriter, McapWriter, Selection};
+pub use export::{ColumnTable, CsvWriter, McapWriter, Selection};
 pub use history::{History, RECENT_ROWS, Series, decimate};
 pub use record::{RecordedEdit, SessionRecord};
 pub use run_log::RunLog;
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
-pub use summary::Summary;
+pub use summary::{Summary, summary_json};
 pub use telemetry::{COLUMNS, Column, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, SlopeView, wheel_size};
 
@@ -152,11 +152,11 @@ impl Sim {
         Self::with_plant(scenario, plant::build(scenario), make)
     }
 
-    /// Builds the run with an external law in the place of the scenario's own: it gives what
-    /// that law gives ([`control::signal_of`]), through the servo where one runs, and takes each
-    /// command from the returned slot.
-    pub fn with_external(scenario: &Scenario) -> (Self, control::CommandSlot) {
-        let (law, slot) = control::External::new(control::signal_of(scenario));
+    /// Builds the run with an external law in the place of the scenario's own, giving `signal`
+    /// (one that [`control::accepts`]) through the servo where one runs, and taking each command
+    /// from the returned slot.
+    pub fn with_external(scenario: &Scenario, signal: Signal) -> (Self, control::CommandSlot) {
+        let (law, slot) = control::External::new(signal);
         let sim = Self::with_controller(scenario, |m| control::drive(scenario, Box::new(law), m));
         (sim, slot)
     }

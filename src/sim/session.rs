@@ -2,11 +2,13 @@
 //! its history, playback pacing, the timeline (seek and replay) and the side-by-side variant.
 //! The window, `skidpad shot` and `skidpad replay` all drive one.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use super::record::{RecordedEdit, SessionRecord};
 use super::run_log::RunLog;
 use super::{EditEffect, History, SceneView, Sim, SlopeView, Summary};
+use crate::control::{self, Knob, UserLaw};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Most steps one frame may run, so that a slow frame cannot snowball (2 s of simulated time at
@@ -73,14 +75,23 @@ pub struct Session {
     owed: f64,
     /// Furthest simulated time reached on the current timeline [s].
     horizon: f64,
+    /// The user's own law, which drives the main robot in place of the scenario's.
+    user: Option<Arc<dyn UserLaw>>,
 }
 
 impl Session {
     /// A session at t = 0, paused, with the first row recorded.
     pub fn new(scenario: Scenario) -> Self {
+        Self::with_user_law(scenario, None)
+    }
+
+    /// A session whose main robot runs `user` (where given) in place of the scenario's law;
+    /// a comparison's variant runs the scenario's own.
+    pub fn with_user_law(scenario: Scenario, user: Option<Arc<dyn UserLaw>>) -> Self {
         let track = RunLog::new(&scenario);
         let mut session = Self {
-            sim: Sim::new(&scenario),
+            sim: make_sim(&scenario, user.as_deref()),
+            user,
             start: scenario.clone(),
             timeline: Vec::new(),
             replayed: 0,
@@ -122,7 +133,7 @@ impl Session {
         self.timeline.clear();
         self.replayed = 0;
         self.horizon = 0.0;
-        self.sim = Sim::new(&self.scenario);
+        self.sim = make_sim(&self.scenario, self.user.as_deref());
         self.track = RunLog::new(&self.scenario);
         self.rebuild_variant();
         self.pending.clear();
@@ -202,7 +213,7 @@ impl Session {
     fn rebuild_from_start(&mut self) {
         self.scenario = self.start.clone();
         self.replayed = 0;
-        self.sim = Sim::new(&self.start);
+        self.sim = make_sim(&self.start, self.user.as_deref());
         self.track = RunLog::new(&self.start);
         self.rebuild_variant();
         self.pending.clear();
@@ -446,6 +457,24 @@ impl Session {
             v.sim = Sim::new(&start);
             v.track = RunLog::new(&start);
             v.diverged = None;
+        }
+    }
+
+    /// The user's law driving the main robot, if any.
+    pub fn user_law(&self) -> Option<&dyn UserLaw> {
+        self.user.as_deref()
+    }
+
+    /// The user's law's sliders, with their values now (none without a user's law).
+    pub fn knobs(&self) -> Vec<Knob> {
+        self.user.as_ref().map(|u| u.knobs()).unwrap_or_default()
+    }
+
+    /// Sets a number of the user's law, live; a refusal goes to `edit_error`. It is not part of
+    /// the timeline: a seek back replays with the value it has now.
+    pub fn set_knob(&mut self, name: &str, value: f64) {
+        if let Some(user) = &self.user {
+            self.edit_error = user.set_knob(name, value).err();
         }
     }
 
@@ -728,5 +757,15 @@ mod tests {
             panic!()
         };
         assert_eq!(r.mc, 40.0);
+    }
+}
+
+/// The run of `scenario`, with the user's law in place of its own where there is one.
+fn make_sim(scenario: &Scenario, user: Option<&dyn UserLaw>) -> Sim {
+    match user {
+        Some(user) => Sim::with_controller(scenario, |m| {
+            control::drive(scenario, user.build(scenario, m), m)
+        }),
+        None => Sim::new(scenario),
     }
 }

@@ -1,6 +1,7 @@
 //! Running metrics of a run, for the CLI summary and sweeps.
 
-use super::Row;
+use super::{Divergence, Row};
+use crate::plant::SolverReport;
 
 /// Accumulates the headline metrics of a run, row by row.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,4 +140,40 @@ mod tests {
         assert!((s.saturation_percent().unwrap() - 200.0 / 3.0).abs() < 1e-9);
         assert!((s.max_velocity_product() - 0.4).abs() < 1e-12);
     }
+}
+
+/// The fields of a run's summary that `run --json` prints and Python's `run` returns, in SI
+/// units: the metrics, the wall time, how the friction solve fared and any divergence.
+pub fn summary_json(
+    name: &str,
+    s: &Summary,
+    wall: f64,
+    solver: &SolverReport,
+    diverged: Option<&Divergence>,
+) -> serde_json::Map<String, serde_json::Value> {
+    use serde_json::Value;
+    let fields: [(&str, Value); 13] = [
+        ("scenario", name.into()),
+        ("simulated_s", s.last_time().into()),
+        ("wall_s", wall.into()),
+        ("rows", s.rows().into()),
+        ("metric_from_s", s.window_from().into()),
+        ("final_e_pos_m", s.final_position_error().into()),
+        ("rms_e_pos_m", s.rms_position_error().into()),
+        ("max_e_pos_m", s.max_position_error().into()),
+        ("saturation_percent", s.saturation_percent().into()),
+        ("max_velocity_product_m_s2", s.max_velocity_product().into()),
+        (
+            "newton_iterations_per_step",
+            (solver.steps > 0)
+                .then(|| solver.iterations as f64 / solver.steps as f64)
+                .into(),
+        ),
+        ("unconverged_steps", solver.unconverged.into()),
+        ("diverged", diverged.map(ToString::to_string).into()),
+    ];
+    fields
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
 }

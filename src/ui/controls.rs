@@ -279,7 +279,38 @@ pub fn export_mcap(session: &Session, path: &str) -> String {
     }
 }
 
+/// The sliders of the user's own law (`skidpad.open(sc, controller=obj)`), in place of the
+/// built-in controller's gains.
+fn user_law_section(ui: &mut Ui, session: &mut Session, name: &str) {
+    ui.heading("Your controller");
+    ui.label(name).on_hover_text(
+        "your law, through skidpad.open; its params are live edits, not part of a seek's replay",
+    );
+    for knob in session.knobs() {
+        let log = knob.low > 0.0 && knob.high / knob.low >= 100.0;
+        let tip = format!("{}: from {} to {}", knob.name, knob.low, knob.high);
+        if let Some(v) = slider(
+            ui,
+            &knob.name,
+            knob.value,
+            knob.low..=knob.high,
+            "",
+            &tip,
+            log,
+        ) {
+            session.set_knob(&knob.name, v);
+        }
+    }
+}
+
 fn controller_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
+    if let Some(name) = session.user_law().map(|u| u.name()) {
+        user_law_section(ui, session, &name);
+        if let Some(error) = &session.edit_error {
+            ui.colored_label(crate::render::palette::VERMILLION, error);
+        }
+        return;
+    }
     ui.heading("Controller");
     let s = session.scenario.clone();
     let kinds = controllers_for(s.robot.kind(), s.plant.kind);

@@ -5,9 +5,11 @@ mod batches;
 mod csv;
 mod mcap;
 pub mod number;
+mod table;
 
 pub use self::csv::CsvWriter;
 pub use self::mcap::McapWriter;
+pub use self::table::ColumnTable;
 
 use super::{COLUMNS, Column, Row};
 

@@ -1,0 +1,211 @@
+"""Gymnasium environments on skidpad's plant: ``skidpad/Tracking-v0`` and
+``skidpad/Regulation-v0``, registered when ``skidpad`` is imported (where gymnasium is
+installed), and a vector environment over :class:`skidpad.Batch`.
+
+Both are pure Python on top of :class:`skidpad.Sim`: the physics, the sensors and their noise
+run in Rust, exactly as ``skidpad run`` runs them.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+
+from ._batch import Batch
+from ._result import _scenario
+from ._skidpad import Diverged, Scenario, Sim
+
+#: The observation's entries, in order.
+OBSERVATION_FIELDS = (
+    "e_1",  # along-track error in the robot frame [m]: cos θ (x_r − x) + sin θ (y_r − y)
+    "e_2",  # cross-track error in the robot frame [m]: −sin θ (x_r − x) + cos θ (y_r − y)
+    "e_3",  # heading error θ_r − θ, wrapped to (−π, π] [rad]
+    "v",  # measured forward velocity [m/s]
+    "omega",  # measured yaw rate [rad/s]
+    "v_r",  # reference speed [m/s] (0 for regulation)
+    "omega_r",  # reference yaw rate [rad/s]
+    "wheel_rate_a",  # encoder rates [rad/s] (diff drive: right, left; skid steer: left, right)
+    "wheel_rate_b",
+)
+
+
+def observe(m: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """The observation from measurements ``m`` (..., 10) and references ``r`` (..., 8): the
+    tracking errors of the *measured* pose, and what the robot measures (float32)."""
+    x, y, theta = m[..., 1], m[..., 2], m[..., 3]
+    dx, dy = r[..., 1] - x, r[..., 2] - y
+    c, s = np.cos(theta), np.sin(theta)
+    e3 = np.remainder(r[..., 3] - theta + np.pi, 2 * np.pi) - np.pi
+    return np.stack(
+        [c * dx + s * dy, -s * dx + c * dy, e3, m[..., 4], m[..., 5], r[..., 4], r[..., 5], m[..., 6], m[..., 7]],
+        axis=-1,
+    ).astype(np.float32)
+
+
+def _spaces() -> tuple:
+    observation = spaces.Box(-np.inf, np.inf, shape=(len(OBSERVATION_FIELDS),), dtype=np.float32)
+    action = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+    return observation, action
+
+
+class SkidpadEnv(gym.Env):
+    """A robot of skidpad's driven by normalised wheel (or side) torques.
+
+    - **Action**: ``a`` in [−1, 1]², the torques ``a · robot.tau_max`` [N m], right then left.
+    - **Observation**: float32, the entries of ``skidpad.gym.OBSERVATION_FIELDS``: the tracking
+      errors of the measured pose in the robot's frame, and what the sensors give. Nothing of the
+      true state.
+    - **Reward** per control period ``dt``: ``−(e_pos² + theta_weight · e_θ²) · dt −
+      torque_cost · |a|² · dt``, from the true errors of the telemetry row (e_pos [m], e_θ
+      [rad]).
+    - **terminated** when the run diverges or e_pos passes ``error_limit`` [m]; **truncated**
+      at the scenario's duration.
+    - ``reset(seed=...)`` seeds ``sensors.seed``: the same seed gives the same episode, another
+      seed another noise (on scenarios whose sensors are noisy).
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        scenario: Union[Scenario, str],
+        error_limit: float = 2.0,
+        theta_weight: float = 0.1,
+        torque_cost: float = 0.01,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError("render_mode: skidpad's environments do not render (use skidpad.open)")
+        self._base = _scenario(scenario)
+        # Checks that the plant takes torques, and fails here rather than in reset.
+        Sim(self._base, controller="external", command="torque", record=False)
+        self._tau_max = float(self._base["robot.tau_max"])
+        self._error_limit = float(error_limit)
+        self._theta_weight = float(theta_weight)
+        self._torque_cost = float(torque_cost)
+        self._dt = self._base.control_period
+        self.observation_space, self.action_space = _spaces()
+        self._sim: Optional[Sim] = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        sensor_seed = int(self.np_random.integers(0, 2**31))
+        scenario = self._base.with_set({"sensors.seed": sensor_seed})
+        self._sim = Sim(scenario, controller="external", command="torque", record=False)
+        m = self._sim.reset()
+        return observe(m.array(), self._sim.reference().array()), {"sensors_seed": sensor_seed}
+
+    def step(self, action: Any):
+        if self._sim is None:
+            raise RuntimeError("step() before reset()")
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
+        info: dict = {}
+        try:
+            m = self._sim.step((a[0] * self._tau_max, a[1] * self._tau_max))
+            diverged = False
+        except Diverged as e:
+            m = self._sim.measurement()
+            diverged = True
+            info["diverged"] = str(e)
+        row = self._sim.row()
+        e_pos, e_theta = row["e_pos"], row["e_theta"]
+        reward = -(e_pos**2 + self._theta_weight * e_theta**2) * self._dt - self._torque_cost * float(a @ a) * self._dt
+        terminated = diverged or not np.isfinite(e_pos) or e_pos > self._error_limit
+        truncated = self._sim.done and not terminated
+        obs = np.nan_to_num(observe(m.array(), self._sim.reference().array()))
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+
+class TrackingEnv(SkidpadEnv):
+    """``skidpad/Tracking-v0``: the diff-drive robot on the ellipse across the ice patch, with
+    onboard sensor noise (the built-in ``ellipse_ice_noisy``); any tracking scenario whose plant
+    takes torques through ``scenario=``."""
+
+    def __init__(self, scenario: Union[Scenario, str] = "ellipse_ice_noisy", **kwargs: Any) -> None:
+        super().__init__(scenario, **kwargs)
+
+
+class RegulationEnv(SkidpadEnv):
+    """``skidpad/Regulation-v0``: the four-wheel skid steer on the rapier plant, driven to its
+    target pose by side torques (the built-in ``ssmr_rapier_gamma8``, with onboard sensors)."""
+
+    def __init__(self, scenario: Union[Scenario, str, None] = None, **kwargs: Any) -> None:
+        if scenario is None:
+            scenario = Scenario("ssmr_rapier_gamma8", set={"sensors.kind": "onboard"})
+        super().__init__(scenario, **kwargs)
+
+
+class SkidpadVectorEnv(VectorEnv):
+    """``num_envs`` copies of an environment stepped together on Rust threads by
+    :class:`skidpad.Batch`; the same observation, action and reward as :class:`SkidpadEnv`.
+    Sub-environments that end are reset on the next step (autoreset ``NEXT_STEP``)."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self,
+        num_envs: int,
+        scenario: Union[Scenario, str] = "ellipse_ice_noisy",
+        threads: Optional[int] = None,
+        error_limit: float = 2.0,
+        theta_weight: float = 0.1,
+        torque_cost: float = 0.01,
+    ) -> None:
+        self._single = SkidpadEnv(scenario, error_limit, theta_weight, torque_cost)
+        self.num_envs = int(num_envs)
+        self.single_observation_space = self._single.observation_space
+        self.single_action_space = self._single.action_space
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
+        self._threads = threads
+        self._batch: Optional[Batch] = None
+        self._ended = np.zeros(self.num_envs, dtype=bool)
+
+    def _scenario_for(self) -> Scenario:
+        seed = int(self.np_random.integers(0, 2**31))
+        return self._single._base.with_set({"sensors.seed": seed})
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None:
+            self._np_random, self._np_random_seed = gym.utils.seeding.np_random(seed)
+        scenarios = [self._scenario_for() for _ in range(self.num_envs)]
+        self._batch = Batch(scenarios, controller="external", command="torque", threads=self._threads)
+        m = self._batch.reset()
+        self._ended[:] = False
+        return observe(m, self._batch.reference()), {}
+
+    def step(self, actions: Any):
+        if self._batch is None:
+            raise RuntimeError("step() before reset()")
+        a = np.clip(np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2), -1.0, 1.0)
+        for i in np.flatnonzero(self._ended):
+            self._batch.reset_one(i, self._scenario_for())
+        stepping = ~self._ended
+        m = self._batch.step(a * self._single._tau_max, active=stepping)
+        rows = self._batch.rows(["e_pos", "e_theta"])
+        dt = self._single._dt
+        reward = -(rows[:, 0] ** 2 + self._single._theta_weight * rows[:, 1] ** 2) * dt
+        reward -= self._single._torque_cost * np.einsum("ij,ij->i", a, a) * dt
+        diverged = np.array([d is not None for d in self._batch.diverged])
+        terminated = diverged | ~np.isfinite(rows[:, 0]) | (rows[:, 0] > self._single._error_limit)
+        truncated = self._batch.done & ~terminated
+        obs = np.nan_to_num(observe(m, self._batch.reference()))
+        reward = np.where(stepping, np.nan_to_num(reward), 0.0)
+        terminated &= stepping
+        truncated &= stepping
+        self._ended = terminated | truncated
+        return obs, reward, terminated, truncated, {}
+
+
+def register_envs() -> None:
+    """Registers ``skidpad/Tracking-v0`` and ``skidpad/Regulation-v0`` (once)."""
+    for env_id, entry in (
+        ("skidpad/Tracking-v0", "skidpad.gym:TrackingEnv"),
+        ("skidpad/Regulation-v0", "skidpad.gym:RegulationEnv"),
+    ):
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry)

@@ -1,0 +1,108 @@
+"""The Python front is the same simulation as the CLI, bit for bit (docs/model.md J)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import skidpad
+from conftest import assert_bit_identical, cli_csv
+
+# The columns a law writes about itself (its velocity command, observer estimates, flags): an
+# external law has none of them, so a replay through it reproduces every other column.
+LAW_INTERNALS = {"v_cmd", "omega_cmd", "f_v_hat", "f_omega_hat", "d1_hat", "d2_hat", "d3_hat", "traction_flag", "gamma_used"}
+
+SCENARIOS = [
+    # the ideal plant of seed 000 with its GESO, torques
+    ("seed000_s0", []),
+    # the rapier plant, ice and noisy onboard sensors
+    ("ellipse_ice_noisy", ["--duration", "8"]),
+    # the skid steer on rapier: its oscillator gives velocities, the servo makes torques
+    ("ssmr_rapier_gamma8", ["--duration", "6"]),
+]
+
+
+def scenario_of(name: str, args: list) -> skidpad.Scenario:
+    if args:
+        return skidpad.Scenario(name, set={"duration": float(args[1])})
+    return skidpad.Scenario(name)
+
+
+@pytest.mark.parametrize("name,args", SCENARIOS)
+def test_sim_and_run_give_every_column_of_the_cli_bit_for_bit(tmp_path, name, args):
+    expected = cli_csv(tmp_path, name, *args)
+    sc = scenario_of(name, args)
+    sim = skidpad.Sim(sc)
+    sim.reset()
+    while not sim.done:
+        sim.step()
+    log = sim.log()
+    result = skidpad.run(sc)
+    assert list(log) == list(skidpad.COLUMNS) == list(expected)
+    for column in skidpad.COLUMNS:
+        assert_bit_identical(log[column], expected[column], f"Sim {name} {column}")
+        assert_bit_identical(result[column], expected[column], f"run {name} {column}")
+
+
+@pytest.mark.parametrize("name,args", SCENARIOS)
+def test_the_commands_of_a_run_fed_back_reproduce_its_rows(tmp_path, name, args):
+    expected = cli_csv(tmp_path, name, *args)
+    sc = scenario_of(name, args)
+    own = skidpad.Sim(sc)
+    commands = []
+    while not own.done:
+        own.step()
+        commands.append(own.command)
+    replay = skidpad.Sim(sc, controller="external")
+    assert replay.command_kind == ("velocity" if name.startswith("ssmr") else "torque")
+    for command in commands:
+        replay.step(command)
+    assert replay.done
+    log = replay.log()
+    for column in skidpad.COLUMNS:
+        if column not in LAW_INTERNALS:
+            assert_bit_identical(log[column], expected[column], f"replay {name} {column}")
+
+
+def test_a_replay_that_changes_a_command_changes_the_rows():
+    """The replay is not a copy of the run's rows: one command off changes the plant."""
+    sc = skidpad.Scenario("seed000_s0", set={"duration": 2.0})
+    own = skidpad.Sim(sc)
+    commands = []
+    while not own.done:
+        own.step()
+        commands.append(own.command)
+    replay = skidpad.Sim(sc, controller="external")
+    for k, (a, b) in enumerate(commands):
+        replay.step((a + 1.0, b) if k == 500 else (a, b))
+    x_own, x_replay = own.log()["x"], replay.log()["x"]
+    assert np.array_equal(x_own[:501], x_replay[:501])
+    assert not np.array_equal(x_own[502:], x_replay[502:])
+
+
+def test_every_and_columns_thin_the_table_as_the_cli_does(tmp_path):
+    expected = cli_csv(tmp_path, "seed000_s0", "--every", "7", "--columns", "t,e_pos,tau_right")
+    result = skidpad.run("seed000_s0", columns=["t", "e_pos", "tau_right"], every=7)
+    assert list(result.columns) == ["t", "e_pos", "tau_right"]
+    for column in expected:
+        assert_bit_identical(result[column], expected[column], column)
+
+
+def test_the_summary_is_the_clis_json(tmp_path):
+    import json
+    import subprocess
+
+    from conftest import cli
+
+    printed = json.loads(subprocess.run([cli(), "run", "seed000_s0", "--json"], check=True, capture_output=True, text=True).stdout)
+    summary = skidpad.run("seed000_s0").summary
+    for key in ("rms_e_pos_m", "max_e_pos_m", "final_e_pos_m", "saturation_percent", "rows", "simulated_s"):
+        assert summary[key] == printed[key], key
+    assert set(summary) <= set(printed)
+
+
+def test_to_pandas_has_the_columns():
+    pd = pytest.importorskip("pandas")
+    frame = skidpad.run("seed000_s0", columns=["t", "e_pos"], every=100).to_pandas()
+    assert isinstance(frame, pd.DataFrame)
+    assert list(frame.columns) == ["t", "e_pos"] and frame["t"].iloc[-1] == 20.0
