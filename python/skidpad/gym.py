@@ -35,19 +35,26 @@ OBSERVATION_FIELDS = (
 
 def observe(m: np.ndarray, r: np.ndarray) -> np.ndarray:
     """The observation from measurements ``m`` (..., 10) and references ``r`` (..., 8): the
-    tracking errors of the *measured* pose, and what the robot measures (float32)."""
+    tracking errors of the *measured* pose, and what the robot measures (float32, within
+    ``OBSERVATION_HIGH``; NaN, after a divergence, reads 0)."""
     x, y, theta = m[..., 1], m[..., 2], m[..., 3]
     dx, dy = r[..., 1] - x, r[..., 2] - y
     c, s = np.cos(theta), np.sin(theta)
     e3 = np.remainder(r[..., 3] - theta + np.pi, 2 * np.pi) - np.pi
-    return np.stack(
+    obs = np.stack(
         [c * dx + s * dy, -s * dx + c * dy, e3, m[..., 4], m[..., 5], r[..., 4], r[..., 5], m[..., 6], m[..., 7]],
         axis=-1,
-    ).astype(np.float32)
+    )
+    return np.clip(np.nan_to_num(obs), -OBSERVATION_HIGH, OBSERVATION_HIGH).astype(np.float32)
+
+
+#: Bounds of the observation's entries: past ±1000 m, m/s or rad/s (±10⁴ rad/s for the wheels)
+#: the run has diverged (its bounds are those), and e_3 is wrapped.
+OBSERVATION_HIGH = np.array([1e3, 1e3, np.pi, 1e3, 1e3, 1e3, 1e3, 1e4, 1e4], dtype=np.float32)
 
 
 def _spaces() -> tuple:
-    observation = spaces.Box(-np.inf, np.inf, shape=(len(OBSERVATION_FIELDS),), dtype=np.float32)
+    observation = spaces.Box(-OBSERVATION_HIGH, OBSERVATION_HIGH, dtype=np.float32)
     action = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
     return observation, action
 
@@ -116,7 +123,7 @@ class SkidpadEnv(gym.Env):
         reward = -(e_pos**2 + self._theta_weight * e_theta**2) * self._dt - self._torque_cost * float(a @ a) * self._dt
         terminated = diverged or not np.isfinite(e_pos) or e_pos > self._error_limit
         truncated = self._sim.done and not terminated
-        obs = np.nan_to_num(observe(m.array(), self._sim.reference().array()))
+        obs = observe(m.array(), self._sim.reference().array())
         return obs, float(reward), bool(terminated), bool(truncated), info
 
 
@@ -129,13 +136,24 @@ class TrackingEnv(SkidpadEnv):
         super().__init__(scenario, **kwargs)
 
 
+#: The onboard sensors of ``Regulation-v0``: those of ``ellipse_ice_noisy`` (docs/model.md H).
+REGULATION_SENSORS = {
+    "sensors.kind": "onboard",
+    "sensors.encoder_cpr": 4096,
+    "sensors.gyro_noise": 0.005,
+    "sensors.pose_noise_xy": 0.005,
+    "sensors.pose_noise_theta": 0.005,
+}
+
+
 class RegulationEnv(SkidpadEnv):
     """``skidpad/Regulation-v0``: the four-wheel skid steer on the rapier plant, driven to its
-    target pose by side torques (the built-in ``ssmr_rapier_gamma8``, with onboard sensors)."""
+    target pose by side torques (the built-in ``ssmr_rapier_gamma8``, with the noisy onboard
+    sensors of ``REGULATION_SENSORS``)."""
 
     def __init__(self, scenario: Union[Scenario, str, None] = None, **kwargs: Any) -> None:
         if scenario is None:
-            scenario = Scenario("ssmr_rapier_gamma8", set={"sensors.kind": "onboard"})
+            scenario = Scenario("ssmr_rapier_gamma8", set=REGULATION_SENSORS)
         super().__init__(scenario, **kwargs)
 
 
@@ -193,7 +211,7 @@ class SkidpadVectorEnv(VectorEnv):
         diverged = np.array([d is not None for d in self._batch.diverged])
         terminated = diverged | ~np.isfinite(rows[:, 0]) | (rows[:, 0] > self._single._error_limit)
         truncated = self._batch.done & ~terminated
-        obs = np.nan_to_num(observe(m, self._batch.reference()))
+        obs = observe(m, self._batch.reference())
         reward = np.where(stepping, np.nan_to_num(reward), 0.0)
         terminated &= stepping
         truncated &= stepping
