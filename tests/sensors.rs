@@ -4,8 +4,7 @@
 
 mod common;
 
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 use common::run;
 use skidpad::control::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
@@ -173,11 +172,11 @@ fn a_slower_control_rate_holds_the_command_between_samples() {
 }
 
 /// A controller that records what it is given and asks for nothing.
-struct Spy(Rc<RefCell<Vec<Measurement>>>);
+struct Spy(Arc<Mutex<Vec<Measurement>>>);
 
 impl Controller for Spy {
     fn control(&mut self, m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
-        self.0.borrow_mut().push(*m);
+        self.0.lock().unwrap().push(*m);
         ControlOutput::command(Command::Torque([5.0, 4.0]))
     }
     fn retune(&mut self, _s: &Scenario) {}
@@ -188,13 +187,13 @@ fn the_controller_receives_the_measurement_not_the_truth() {
     let mut overrides: Vec<String> = NOISY.iter().map(|s| s.to_string()).collect();
     overrides.push("duration=2".into());
     let s = scenario::load("ellipse_ice", &overrides).unwrap();
-    let seen = Rc::new(RefCell::new(Vec::new()));
+    let seen = Arc::new(Mutex::new(Vec::new()));
     let spy = seen.clone();
     let mut rows = Vec::new();
     Sim::with_controller(&s, |_| Box::new(Spy(spy)))
         .run(|r| rows.push(*r))
         .unwrap();
-    let seen = seen.borrow();
+    let seen = seen.lock().unwrap();
     assert_eq!(seen.len(), rows.len());
     let mut differs = 0;
     for (m, row) in seen.iter().zip(&rows) {

@@ -78,6 +78,10 @@ pub fn signal_name(signal: Signal) -> &'static str {
 /// A command from Python: two finite-or-not floats (the run itself refuses non-finite ones as a
 /// divergence of the command, as it does for its own laws).
 pub fn command_of(value: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
+    // A tuple of two floats is the common case, and the fastest to read.
+    if let Ok((a, b)) = value.extract::<(f64, f64)>() {
+        return Ok([a, b]);
+    }
     let values: Vec<f64> = value.extract().map_err(|_| {
         PyTypeError::new_err(format!(
             "command: expected two numbers, got {}",

@@ -547,6 +547,16 @@ impl Variant {
     }
 }
 
+/// The run of `scenario`, with the user's law in place of its own where there is one.
+fn make_sim(scenario: &Scenario, user: Option<&dyn UserLaw>) -> Sim {
+    match user {
+        Some(user) => Sim::with_controller(scenario, |m| {
+            control::drive(scenario, user.build(scenario, m), m)
+        }),
+        None => Sim::new(scenario),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -757,15 +767,5 @@ mod tests {
             panic!()
         };
         assert_eq!(r.mc, 40.0);
-    }
-}
-
-/// The run of `scenario`, with the user's law in place of its own where there is one.
-fn make_sim(scenario: &Scenario, user: Option<&dyn UserLaw>) -> Sim {
-    match user {
-        Some(user) => Sim::with_controller(scenario, |m| {
-            control::drive(scenario, user.build(scenario, m), m)
-        }),
-        None => Sim::new(scenario),
     }
 }

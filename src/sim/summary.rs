@@ -116,32 +116,6 @@ impl Summary {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn metrics_of_three_rows() {
-        let mut s = Summary::new(true);
-        for (t, e, tau) in [(0.0, 3.0, 250.0), (0.1, 4.0, 10.0), (0.2, 0.0, -250.0)] {
-            s.add(&Row {
-                t,
-                e_pos: e,
-                v: 2.0,
-                omega: -t,
-                torque: Some([tau, 0.0]),
-                torque_limited: Some(f64::abs(tau) >= 250.0),
-                ..Default::default()
-            });
-        }
-        assert_eq!(s.final_position_error(), 0.0);
-        assert!((s.rms_position_error() - (25.0f64 / 3.0).sqrt()).abs() < 1e-12);
-        assert_eq!(s.max_position_error(), 4.0);
-        assert!((s.saturation_percent().unwrap() - 200.0 / 3.0).abs() < 1e-9);
-        assert!((s.max_velocity_product() - 0.4).abs() < 1e-12);
-    }
-}
-
 /// The fields of a run's summary that `run --json` prints and Python's `run` returns, in SI
 /// units: the metrics, the wall time, how the friction solve fared and any divergence.
 pub fn summary_json(
@@ -176,4 +150,30 @@ pub fn summary_json(
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_of_three_rows() {
+        let mut s = Summary::new(true);
+        for (t, e, tau) in [(0.0, 3.0, 250.0), (0.1, 4.0, 10.0), (0.2, 0.0, -250.0)] {
+            s.add(&Row {
+                t,
+                e_pos: e,
+                v: 2.0,
+                omega: -t,
+                torque: Some([tau, 0.0]),
+                torque_limited: Some(f64::abs(tau) >= 250.0),
+                ..Default::default()
+            });
+        }
+        assert_eq!(s.final_position_error(), 0.0);
+        assert!((s.rms_position_error() - (25.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert_eq!(s.max_position_error(), 4.0);
+        assert!((s.saturation_percent().unwrap() - 200.0 / 3.0).abs() < 1e-9);
+        assert!((s.max_velocity_product() - 0.4).abs() < 1e-12);
+    }
 }

@@ -1,0 +1,49 @@
+"""What a user reads: docstrings with units, the stubs, the parameter table from Rust."""
+
+from __future__ import annotations
+
+import pathlib
+import pydoc
+import subprocess
+import json
+
+import skidpad
+from conftest import cli
+
+PACKAGE = pathlib.Path(skidpad.__file__).parent
+
+
+def test_help_on_step_says_what_the_command_is_on_each_plant():
+    text = pydoc.render_doc(skidpad.Sim.step, renderer=pydoc.plaintext)
+    for words in ("torques", "N m", "ideal diff-drive", "rapier", "velocities", "m/s", "rad/s", "servo", "command_kind", "Diverged"):
+        assert words in text, words
+
+
+def test_the_stubs_and_the_typed_marker_ship_with_the_package():
+    assert (PACKAGE / "py.typed").is_file()
+    stub = (PACKAGE / "_skidpad.pyi").read_text()
+    for name in ("class Sim", "class Scenario", "class Measurement", "def keys", "def run", "class _Batch", "class Diverged"):
+        assert name in stub, name
+
+
+def test_keys_and_scenarios_come_from_the_cli_table():
+    printed = json.loads(subprocess.run([cli(), "keys", "--json", "--robot", "skid_steer"], check=True, capture_output=True, text=True).stdout)
+    assert skidpad.keys(robot="skid_steer") == printed
+    listed = subprocess.run([cli(), "scenarios"], check=True, capture_output=True, text=True).stdout
+    for name in skidpad.scenarios():
+        assert name in listed
+    assert len(skidpad.scenarios()) == 18
+
+
+def test_a_scenario_reads_its_values_and_writes_its_toml():
+    sc = skidpad.Scenario("ellipse_ice", set={"terrain.patches.0.mu": 0.08})
+    assert sc["terrain.patches.0.mu"] == 0.08 and sc["dt"] == 0.001
+    again = skidpad.Scenario(toml=sc.to_toml())
+    assert again["terrain.patches.0.mu"] == 0.08
+    assert skidpad.run(again).summary["rms_e_pos_m"] == skidpad.run(sc).summary["rms_e_pos_m"]
+    assert sc.kinds == {"robot": "diff_drive", "plant": "rapier", "controller": "geso", "reference": "ellipse"}
+
+
+def test_units_follow_the_columns():
+    assert len(skidpad.UNITS) == len(skidpad.COLUMNS)
+    assert dict(zip(skidpad.COLUMNS, skidpad.UNITS))["tau_right"] == "N m"

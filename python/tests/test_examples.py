@@ -1,0 +1,56 @@
+"""The examples in python/examples/ run, and say what they claim, so that they cannot rot."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
+
+
+def run_example(name: str, *args: str, cwd: pathlib.Path) -> str:
+    env = dict(os.environ, MPLBACKEND="Agg")
+    done = subprocess.run([sys.executable, str(EXAMPLES / name), *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_own_controller_draws_both_errors_and_the_geso_wins_on_ice(tmp_path):
+    out = run_example("own_controller.py", "--out", str(tmp_path), cwd=tmp_path)
+    found = re.search(r"PD \+ feedforward ([\d.]+) mm, GESO ([\d.]+) mm", out)
+    assert found, out
+    pd_mm, geso_mm = map(float, found.groups())
+    # The PD law has no integral action: it tracks to millimetres, the GESO to a tenth of that.
+    assert 1.0 < pd_mm < 10.0 and geso_mm < pd_mm / 5
+    png = tmp_path / "own_controller.png"
+    from PIL import Image
+
+    with Image.open(png) as image:
+        assert image.format == "PNG" and image.size == (1210, 462)
+        colours = image.convert("RGB").getcolors(maxcolors=1 << 20)
+    assert len(colours) > 200, "a drawn figure, not a blank page"
+
+
+def test_the_sweep_fills_a_dataframe_and_the_geso_beats_the_baseline_where_ice_allows(tmp_path):
+    out = run_example("sweep_pandas.py", "--csv", str(tmp_path / "sweep.csv"), cwd=tmp_path)
+    import pandas as pd
+
+    table = pd.read_csv(tmp_path / "sweep.csv")
+    assert len(table) == 10 and set(table["controller"]) == {"geso", "computed_torque"}
+    rms = table.pivot(index="patch_mu", columns="controller", values="rms_e_pos_mm")
+    assert (rms.loc[[0.15, 0.3, 1.0], "geso"] < rms.loc[[0.15, 0.3, 1.0], "computed_torque"] / 5).all()
+    # On the deepest ice neither holds the ellipse: grip, not the law, is the limit.
+    assert (rms.loc[0.05] > 50).all()
+    assert "patch_mu" in out
+
+
+def test_the_random_agent_runs_its_episodes(tmp_path):
+    out = run_example("random_agent.py", "--episodes", "2", cwd=tmp_path)
+    episodes = re.findall(r"episode (\d): return (-?[\d.]+) over (\d+) steps", out)
+    assert [e[0] for e in episodes] == ["0", "1"]
+    assert all(float(r) < 0 and int(n) > 0 for _, r, n in episodes)

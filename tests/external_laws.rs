@@ -1,0 +1,204 @@
+//! Laws from outside: an external law fed a run's own commands reproduces its rows, a user's law
+//! that fails stops the run with its words, and the window's session runs a user's law with its
+//! knobs (docs/model.md J).
+
+use std::sync::{Arc, Mutex};
+
+use skidpad::control::{
+    Command, ControlOutput, Controller, Knob, Measurement, ReferenceSample, UserLaw,
+};
+use skidpad::scenario::{self, Scenario, Signal};
+use skidpad::sim::{Session, Sim, Status};
+
+fn load(name: &str, overrides: &[&str]) -> Scenario {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    scenario::load(name, &overrides).expect("the scenario loads")
+}
+
+/// The commands the scenario's own law gave, one per control sample, and its rows.
+fn own_run(s: &Scenario) -> (Vec<[f64; 2]>, Vec<skidpad::sim::Row>) {
+    let mut sim = Sim::new(s);
+    let (mut commands, mut rows) = (Vec::new(), Vec::new());
+    while !sim.is_finished() {
+        let sample = sim.at_control_sample();
+        rows.push(sim.step().expect("no divergence"));
+        if sample {
+            let out = sim.latest_output();
+            commands.push(match (skidpad::control::signal_of(s), out.command) {
+                (Signal::Torque, Command::Torque(tau)) => tau,
+                _ => out
+                    .velocity_command
+                    .expect("a velocity law says its command"),
+            });
+        }
+    }
+    (commands, rows)
+}
+
+#[test]
+fn an_external_law_fed_the_runs_commands_reproduces_the_plant_rows() {
+    for (name, overrides) in [
+        ("seed000_s0", vec!["duration=3"]),
+        ("ellipse_ice_noisy", vec!["duration=3"]),
+        ("ssmr_rapier_gamma8", vec!["duration=2"]),
+    ] {
+        let s = load(name, &overrides);
+        let (commands, rows) = own_run(&s);
+        let (mut sim, slot) = Sim::with_external(&s, skidpad::control::signal_of(&s));
+        let mut replay = Vec::new();
+        let mut next = commands.iter();
+        while !sim.is_finished() {
+            if sim.at_control_sample() {
+                slot.set(*next.next().expect("one command per sample"));
+            }
+            replay.push(sim.step().expect("no divergence"));
+        }
+        assert_eq!(replay.len(), rows.len(), "{name}");
+        for (a, b) in rows.iter().zip(&replay) {
+            assert_eq!(
+                (a.pose, a.v, a.v_lat, a.omega, a.torque, a.wheel_rates),
+                (b.pose, b.v, b.v_lat, b.omega, b.torque, b.wheel_rates),
+                "{name} at t = {}",
+                a.t
+            );
+            assert_eq!(a.measured_pose, b.measured_pose, "{name}: the same noise");
+        }
+    }
+}
+
+#[test]
+fn a_velocity_law_is_refused_where_no_servo_turns_it_into_torques() {
+    assert!(!skidpad::control::accepts(
+        &load("seed000_s0", &[]),
+        Signal::Velocity
+    ));
+    assert!(skidpad::control::accepts(
+        &load("ellipse_ice", &[]),
+        Signal::Velocity
+    ));
+    assert!(!skidpad::control::accepts(
+        &load("seed001_gamma8", &[]),
+        Signal::Torque
+    ));
+}
+
+/// A user's law: constant torques of its gain [N m].
+struct Constant {
+    gain: Arc<Mutex<f64>>,
+}
+
+impl Controller for Constant {
+    fn control(&mut self, _m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
+        let g = *self.gain.lock().unwrap();
+        ControlOutput::command(Command::Torque([g, g]))
+    }
+    fn retune(&mut self, _s: &Scenario) {}
+}
+
+/// A law that fails from `fail_at` [s] on, as a Python controller that raises.
+struct Failing {
+    fail_at: f64,
+    now: f64,
+}
+
+impl Controller for Failing {
+    fn control(&mut self, m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
+        self.now = m.t;
+        ControlOutput::command(Command::Torque([1.0, 1.0]))
+    }
+    fn retune(&mut self, _s: &Scenario) {}
+    fn failure(&mut self) -> Option<String> {
+        (self.now >= self.fail_at).then(|| "ValueError: boom".to_string())
+    }
+}
+
+/// The user's law of the window: constant torques, or a failing law where `fail_at` is finite.
+struct Law {
+    gain: Arc<Mutex<f64>>,
+    fail_at: f64,
+}
+
+impl UserLaw for Law {
+    fn name(&self) -> String {
+        "Law".into()
+    }
+    fn build(&self, _s: &Scenario, _m: &Measurement) -> Box<dyn Controller> {
+        if self.fail_at.is_finite() {
+            Box::new(Failing {
+                fail_at: self.fail_at,
+                now: 0.0,
+            })
+        } else {
+            Box::new(Constant {
+                gain: self.gain.clone(),
+            })
+        }
+    }
+    fn knobs(&self) -> Vec<Knob> {
+        vec![Knob {
+            name: "gain".into(),
+            low: 0.0,
+            high: 10.0,
+            value: *self.gain.lock().unwrap(),
+        }]
+    }
+    fn set_knob(&self, name: &str, value: f64) -> Result<(), String> {
+        if name != "gain" {
+            return Err(format!("no knob {name}"));
+        }
+        *self.gain.lock().unwrap() = value;
+        Ok(())
+    }
+}
+
+#[test]
+fn a_failing_law_stops_the_run_with_its_words() {
+    let s = load("seed000_s0", &[]);
+    let mut sim = Sim::with_controller(&s, |_| {
+        Box::new(Failing {
+            fail_at: 0.5,
+            now: 0.0,
+        })
+    });
+    let err = loop {
+        if let Err(e) = sim.step() {
+            break e;
+        }
+    };
+    assert_eq!(err.quantity, "controller");
+    assert!((err.t - 0.5).abs() < 1e-9, "{}", err.t);
+    assert_eq!(
+        err.to_string(),
+        "stopped at t = 0.500 s: the controller failed: ValueError: boom"
+    );
+}
+
+#[test]
+fn the_session_runs_a_users_law_and_its_knobs_are_live() {
+    let s = load("seed000_s0", &["duration=2"]);
+    let gain = Arc::new(Mutex::new(2.0));
+    let law = Law {
+        gain: gain.clone(),
+        fail_at: f64::INFINITY,
+    };
+    let mut session = Session::with_user_law(s.clone(), Some(Arc::new(law)));
+    assert_eq!(session.knobs()[0].value, 2.0);
+    session.run_until(0.5);
+    let torque = |session: &Session| session.history().last().unwrap().torque.unwrap();
+    assert_eq!(torque(&session), [2.0, 2.0], "the user's law drives");
+    session.set_knob("gain", 7.5);
+    session.run_until(1.0);
+    assert_eq!(torque(&session), [7.5, 7.5], "the knob acts live");
+    assert_eq!(session.knobs()[0].value, 7.5);
+    session.set_knob("nope", 1.0);
+    assert_eq!(session.edit_error.as_deref(), Some("no knob nope"));
+
+    let failing = Law { gain, fail_at: 0.3 };
+    let mut session = Session::with_user_law(s, Some(Arc::new(failing)));
+    session.run_until(1.0);
+    match &session.status {
+        Status::Diverged(why) => assert!(why.contains("ValueError: boom"), "{why}"),
+        other => panic!("expected a stop, got {other:?}"),
+    }
+    assert!(session.time() < 0.31);
+}
