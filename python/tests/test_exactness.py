@@ -44,15 +44,21 @@ def test_sim_and_run_give_every_column_of_the_cli_bit_for_bit(tmp_path, name, ar
         assert_bit_identical(result[column], expected[column], f"run {name} {column}")
 
 
-@pytest.mark.parametrize("name,args", SCENARIOS)
-def test_the_commands_of_a_run_fed_back_reproduce_its_rows(tmp_path, name, args):
-    expected = cli_csv(tmp_path, name, *args)
-    sc = scenario_of(name, args)
+def own_run(sc: skidpad.Scenario):
+    """The scenario run by its own law, and the command the law gave at each control sample."""
     own = skidpad.Sim(sc)
     commands = []
     while not own.done:
         own.step()
         commands.append(own.command)
+    return own, commands
+
+
+@pytest.mark.parametrize("name,args", SCENARIOS)
+def test_the_commands_of_a_run_fed_back_reproduce_its_rows(tmp_path, name, args):
+    expected = cli_csv(tmp_path, name, *args)
+    sc = scenario_of(name, args)
+    _, commands = own_run(sc)
     replay = skidpad.Sim(sc, controller="external")
     assert replay.command_kind == ("velocity" if name.startswith("ssmr") else "torque")
     for command in commands:
@@ -67,11 +73,7 @@ def test_the_commands_of_a_run_fed_back_reproduce_its_rows(tmp_path, name, args)
 def test_a_replay_that_changes_a_command_changes_the_rows():
     """The replay is not a copy of the run's rows: one command off changes the plant."""
     sc = skidpad.Scenario("seed000_s0", set={"duration": 2.0})
-    own = skidpad.Sim(sc)
-    commands = []
-    while not own.done:
-        own.step()
-        commands.append(own.command)
+    own, commands = own_run(sc)
     replay = skidpad.Sim(sc, controller="external")
     for k, (a, b) in enumerate(commands):
         replay.step((a + 1.0, b) if k == 500 else (a, b))
