@@ -47,3 +47,19 @@ def test_a_scenario_reads_its_values_and_writes_its_toml():
 def test_units_follow_the_columns():
     assert len(skidpad.UNITS) == len(skidpad.COLUMNS)
     assert dict(zip(skidpad.COLUMNS, skidpad.UNITS))["tau_right"] == "N m"
+
+
+def test_run_and_batch_release_the_gil():
+    """While a whole run goes on in Rust, Python threads go on too: the GIL is released."""
+    import threading
+
+    for work in (lambda: skidpad.run("ellipse_ice"), lambda: skidpad.Batch(["ellipse_ice"] * 2, threads=1).run()):
+        done = threading.Event()
+        thread = threading.Thread(target=lambda: (work(), done.set()))
+        ticks = 0
+        thread.start()
+        while not done.is_set():
+            ticks += 1
+        thread.join()
+        # Holding the GIL for the whole run would leave this loop a few switch intervals at most.
+        assert ticks > 500_000, ticks

@@ -215,7 +215,10 @@ impl Running {
         );
         let device_lost = gpu.watch_device_lost();
         let renderer = Renderer::new(&gpu.device, format);
-        let builder = Composer::new(&scenario);
+        let mut builder = Composer::new(&scenario);
+        if user.is_some() && scenario.view.plots.is_none() {
+            builder.ui.plots = crate::ui::user_law_plots(&scenario);
+        }
         let egui_winit = egui_winit::State::new(
             builder.ctx.clone(),
             egui::ViewportId::ROOT,

@@ -156,6 +156,17 @@ pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
     }
 }
 
+/// The plots for a user's own law (`skidpad.open` with a controller), which has no estimates of
+/// its own to show: what the robot measured against the truth on the diff drive, the ICR story on
+/// the skid steer.
+pub fn user_law_plots(s: &Scenario) -> Vec<PlotKind> {
+    use PlotKind::{Torque, TrackingError, Velocity};
+    match &s.robot {
+        RobotConfig::DiffDrive(_) => vec![TrackingError, Velocity, Torque],
+        RobotConfig::SkidSteer(_) => default_plots(s),
+    }
+}
+
 /// The variant Compare offers first: another controller that fits the robot and plant (the
 /// computed-torque baseline where the scenario runs something else, the GESO where it runs the
 /// baseline), or, where none does, icy ground on a plant with friction and a coarser step on one
