@@ -57,10 +57,11 @@ def run(
     ``columns`` picks telemetry columns (default: all of ``skidpad.COLUMNS``), ``every`` keeps
     every N-th row (the last is always kept), ``metric_from`` [s] starts the RMS and max errors
     there, as ``skidpad run --metric-from`` does. A divergence raises ``skidpad.Diverged``
-    whose ``.result`` holds the rows up to it."""
+    whose ``.result`` holds the rows up to it; so does the ``KeyboardInterrupt`` of a Ctrl-C,
+    which stops the run within a few milliseconds."""
     try:
         summary, cols = _skidpad.run(_scenario(scenario), columns, every, metric_from)
-    except Diverged as e:
+    except (Diverged, KeyboardInterrupt) as e:
         partial = getattr(e, "partial", None)
         if partial is not None:
             e.result = RunResult(*partial)

@@ -272,7 +272,7 @@ impl Batch {
                 self.pool.install(|| {
                     runs_ref.par_iter_mut().for_each(|r| {
                         // A divergence is in the run's summary.
-                        let _ = r.run_to_end();
+                        let _ = r.run_to_end(|| true);
                     });
                 });
             });

@@ -7,6 +7,9 @@ use skidpad::control::CommandSlot;
 use skidpad::scenario::{Scenario, Signal};
 use skidpad::sim::{self, ColumnTable, Divergence, Row, Selection, Summary};
 
+/// Steps between two looks at whether a whole run should stop (a few ms of simulation).
+pub const CHECK_EVERY: u64 = 1024;
+
 /// A run, its log and its summary.
 pub struct Runner {
     sim: sim::Sim,
@@ -114,13 +117,19 @@ impl Runner {
         outcome
     }
 
-    /// Steps to the end (or a divergence).
-    pub fn run_to_end(&mut self) -> Result<(), Divergence> {
+    /// Steps to the end (or a divergence), asking `go_on` every [`CHECK_EVERY`] steps whether
+    /// to continue (a Ctrl-C waiting in Python says no); the rows so far stay.
+    pub fn run_to_end(&mut self, mut go_on: impl FnMut() -> bool) -> Result<(), Divergence> {
         let started = Instant::now();
         let mut outcome = Ok(());
+        let mut steps = 0u64;
         while !self.done() {
             if let Err(d) = self.step_once() {
                 outcome = Err(d);
+            }
+            steps += 1;
+            if steps.is_multiple_of(CHECK_EVERY) && !go_on() {
+                break;
             }
         }
         self.wall += started.elapsed().as_secs_f64();

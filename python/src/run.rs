@@ -32,7 +32,8 @@ pub fn result_of<'py>(py: Python<'py>, runner: Runner) -> PyResult<Bound<'py, Py
     Ok((summary, columns).into_pyobject(py)?.into_any())
 }
 
-/// Runs a scenario to its end in Rust; the `skidpad.run` wrapper makes the result.
+/// Runs a scenario to its end in Rust; the `skidpad.run` wrapper makes the result. A divergence
+/// or a signal (Ctrl-C) raises, with the rows so far in the exception's `partial`.
 #[pyfunction]
 #[pyo3(signature = (scenario, columns=None, every=1, metric_from=None))]
 pub fn run<'py>(
@@ -52,8 +53,21 @@ pub fn run<'py>(
             None => scenario.inner.clone(),
         };
         let mut runner = Runner::new(&scenario, None, Some(&selection));
-        let outcome = py.detach(|| runner.run_to_end());
-        let error = outcome.err().map(|d| diverged(py, &d));
+        // A Ctrl-C (or any signal Python handles) stops the run between steps.
+        let mut signal: Option<PyErr> = None;
+        let outcome = py.detach(|| {
+            runner.run_to_end(|| match Python::attach(|py| py.check_signals()) {
+                Ok(()) => true,
+                Err(e) => {
+                    signal = Some(e);
+                    false
+                }
+            })
+        });
+        let error = match signal {
+            Some(e) => Some(e),
+            None => outcome.err().map(|d| diverged(py, &d)),
+        };
         let result = result_of(py, runner)?;
         match error {
             None => Ok(result),

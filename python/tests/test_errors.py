@@ -178,3 +178,35 @@ def test_bad_keys_queries_and_batches_name_the_problem():
         skidpad.Batch("seed000_s0", threads=0)
     with pytest.raises(ValueError, match=r"shape \(2, 2\)"):
         skidpad.Batch(["seed000_s0", "seed000_s1"], controller="external").step(np.zeros((2, 3)))
+
+
+def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
+    """SIGINT during skidpad.run stops it within milliseconds, as a KeyboardInterrupt that
+    carries the rows so far, and never loses them."""
+    import signal
+    import sys
+    import time
+
+    child_code = (
+        "import skidpad, sys\n"
+        "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    skidpad.run(sc, columns=['t', 'e_pos'])\n"
+        "except KeyboardInterrupt as e:\n"
+        "    r = e.result\n"
+        "    print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=30)
+    waited = time.monotonic() - sent
+    words = out.split()
+    assert words[0] == "stopped", out
+    rows, last_t, summary_rows = int(words[1]), float(words[2]), int(words[3])
+    assert rows == summary_rows > 100, "the rows up to the signal are kept"
+    assert 0.0 < last_t < 600.0, "it stopped before its end"
+    assert waited < 5.0, f"it took {waited:.1f} s to stop"
