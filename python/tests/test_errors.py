@@ -188,7 +188,10 @@ def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
     import time
 
     child_code = (
-        "import skidpad, sys\n"
+        # A shell's background job inherits SIGINT ignored, and Python then installs no
+        # KeyboardInterrupt handler: put it back, as an interactive Python has it.
+        "import signal, skidpad, sys\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
         "print('ready', flush=True)\n"
         "try:\n"
