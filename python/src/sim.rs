@@ -36,13 +36,7 @@ pub fn external_signal(
     };
     let signal = match command {
         None => skidpad::control::signal_of(scenario),
-        Some("torque") => Signal::Torque,
-        Some("velocity") => Signal::Velocity,
-        Some(other) => {
-            return Err(scenario_error(format!(
-                "command={other:?}: allowed \"torque\" or \"velocity\""
-            )));
-        }
+        Some(name) => signal_named(name, "command=")?,
     };
     if !external {
         return match command {
@@ -65,6 +59,18 @@ pub fn external_signal(
         )));
     }
     Ok(Some(signal))
+}
+
+/// The signal a `command_kind` names ("torque" or "velocity"); `what` names the argument in the
+/// refusal.
+pub fn signal_named(name: &str, what: &str) -> PyResult<Signal> {
+    match name {
+        "torque" => Ok(Signal::Torque),
+        "velocity" => Ok(Signal::Velocity),
+        other => Err(scenario_error(format!(
+            "{what}{other:?}: allowed \"torque\" or \"velocity\""
+        ))),
+    }
 }
 
 /// The `command_kind` of a signal.

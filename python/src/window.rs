@@ -13,7 +13,7 @@ use skidpad::scenario::Signal;
 use crate::errors::{guard, scenario_error};
 use crate::measurement::{Measurement, ReferenceSample};
 use crate::scenario::Scenario;
-use crate::sim::{command_of, signal_name};
+use crate::sim::{command_of, signal_name, signal_named};
 
 /// The user's object as a law the window can build for each run.
 struct PythonLaw {
@@ -44,15 +44,7 @@ impl PythonLaw {
         }
         let signal = match obj.getattr("command").ok() {
             None => skidpad::control::signal_of(s),
-            Some(kind) => match kind.extract::<String>()?.as_str() {
-                "torque" => Signal::Torque,
-                "velocity" => Signal::Velocity,
-                other => {
-                    return Err(scenario_error(format!(
-                        "controller.command = {other:?}: allowed \"torque\" or \"velocity\""
-                    )));
-                }
-            },
+            Some(kind) => signal_named(&kind.extract::<String>()?, "controller.command = ")?,
         };
         if !skidpad::control::accepts(s, signal) {
             return Err(scenario_error(format!(

@@ -111,6 +111,8 @@ def test_step_refuses_what_it_cannot_take():
         skidpad.Sim(skidpad.Scenario("seed000_s0"), controller="external", command="velocity")
     with pytest.raises(skidpad.ScenarioError, match="allowed"):
         skidpad.Sim(skidpad.Scenario("seed000_s0"), controller="mine")
+    with pytest.raises(skidpad.ScenarioError, match='command="speed": allowed "torque" or "velocity"'):
+        skidpad.Sim(skidpad.Scenario("seed000_s0"), controller="external", command="speed")
 
 
 SCENARIO_NAMES = st.sampled_from(skidpad.scenarios() + ["", "nope", "/", "builtin:", "builtin:x"])
