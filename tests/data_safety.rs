@@ -160,7 +160,7 @@ fn interrupted_run(signal: &str, stem: &str) -> (Output, PathBuf, PathBuf) {
         .spawn()
         .expect("the binary starts");
     let deadline = Instant::now() + Duration::from_secs(60);
-    while std::fs::metadata(&csv).map_or(0, |m| m.len()) < 200_000 {
+    while std::fs::metadata(&csv).map_or(0, |m| m.len()) < 500_000 {
         assert!(Instant::now() < deadline, "the run wrote no rows");
         std::thread::sleep(Duration::from_millis(20));
     }
@@ -200,7 +200,7 @@ fn sigint_and_sigterm_close_the_csv_and_the_mcap_whole() {
         let rows = whole_rows(&csv);
         assert!(
             rows.len() >= 500,
-            "{name}: {} rows in 200 kB or more",
+            "{name}: {} rows in 500 kB or more",
             rows.len()
         );
         let last_t: f64 = rows.last().unwrap()[0].parse().unwrap();

@@ -3,16 +3,22 @@
 
 use glam::DVec2;
 use proptest::prelude::*;
+use skidpad::plant::rapier::law::SmoothCoulomb;
 use skidpad::plant::rapier::{Contact, FrictionStep};
 
-fn contact(offset: (f64, f64), heading: f64, spin: usize, capacity: f64, k: f64) -> Contact {
+fn contact(
+    offset: (f64, f64),
+    heading: f64,
+    spin: usize,
+    capacity: f64,
+    k: f64,
+) -> Contact<SmoothCoulomb> {
     Contact {
         offset: DVec2::new(offset.0, offset.1),
         forward: DVec2::from_angle(heading),
         radius: 0.15,
         spin,
-        capacity,
-        k,
+        law: SmoothCoulomb { capacity, k },
     }
 }
 

@@ -46,6 +46,8 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "brake_test" => ("lesson_brake_2s", 2.0),
         "circle_test" => ("lesson_circle_40s", 40.0),
         "lesson_turn_in_place" => ("lesson_turn_in_place_4s", 4.0),
+        "lesson_same_slip" => ("lesson_same_slip_5s", 5.0),
+        "lesson_soft_tyre" => ("lesson_soft_tyre_8s", 8.0),
         other => panic!("lesson {other} has no golden frame listed"),
     }
 }
@@ -185,8 +187,8 @@ fn cornering_loses_grip_near_the_yaw_balanced_limit() {
     let rows = run("circle_test", &[]);
     let onset = rows
         .iter()
-        .find(|r| r.v_lat.abs() > 0.05)
-        .expect("it skids");
+        .find(|r| r.e_pos > 0.5)
+        .expect("it loses the circle");
     let limit = 0.5 * 9.81 / (1.0 + (0.28125f64 / 0.15).powi(2)).sqrt();
     let a = onset.v * onset.v / 5.0;
     assert!((a / limit - 1.0).abs() < 0.10, "v²/R = {a} vs {limit}");
@@ -228,4 +230,85 @@ fn lessons_that_quote_an_rms_score_it_as_their_tests_do() {
         );
         assert!(whole != late, "{name}: the window makes a difference");
     }
+}
+
+/// ω / ω_kin of lesson_same_slip's skid steer after its 10 s, ω_kin = r (w_R − w_L) / 2c.
+fn share_of_the_kinematic_turn(overrides: &[&str]) -> f64 {
+    let rows = run("lesson_same_slip", overrides);
+    let s = scenario::load("lesson_same_slip", &strings(overrides)).unwrap();
+    let scenario::RobotConfig::SkidSteer(robot) = &s.robot else {
+        panic!("a skid steer")
+    };
+    let [right, left] = s.wheels.rates;
+    let kinematic = robot.r * (right - left) / (2.0 * robot.c);
+    rows.last().unwrap().omega / kinematic
+}
+
+fn strings(items: &[&str]) -> Vec<String> {
+    items.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn same_slip_any_speed_under_the_slip_law_and_not_under_tanh() {
+    let slow = ["wheels.rates=[0.4, 0.2]"];
+    let slip = share_of_the_kinematic_turn(&[]);
+    let slip_slow = share_of_the_kinematic_turn(&slow);
+    assert!((slip - 0.439).abs() < 5e-4, "slip law: {slip}");
+    assert!(
+        (slip_slow - 0.439).abs() < 5e-4,
+        "slip law, slow: {slip_slow}"
+    );
+    assert!((slip - slip_slow).abs() < 5e-4, "{slip} vs {slip_slow}");
+    // Without the cause (the slip law), the same two turns differ by 9 %.
+    let tanh = share_of_the_kinematic_turn(&["terrain.law=tanh"]);
+    let tanh_slow = share_of_the_kinematic_turn(&["terrain.law=tanh", slow[0]]);
+    assert!((tanh - 0.436).abs() < 5e-4, "tanh: {tanh}");
+    assert!((tanh_slow - 0.398).abs() < 5e-4, "tanh, slow: {tanh_slow}");
+    assert!(
+        (tanh / tanh_slow - 1.09).abs() < 0.01,
+        "{tanh} vs {tanh_slow}"
+    );
+}
+
+/// lesson_soft_tyre with `overrides`: (ω / (v/R) at the end, when ω first passed 1 rad/s).
+fn soft_tyre_turn(overrides: &[&str]) -> (f64, Option<f64>) {
+    let rows = run("lesson_soft_tyre", overrides);
+    let asked = rows[0].v / 100.0;
+    let spun = rows.iter().find(|r| r.omega.abs() > 1.0).map(|r| r.t);
+    (rows.last().unwrap().omega / asked, spun)
+}
+
+#[test]
+fn a_soft_tyre_spins_the_robot_out_above_b_sqrt_g_c_over_l() {
+    let (b, l, g) = (0.15f64, 0.3 * 30.0 / 32.0, 9.81);
+    let v_div = |c: f64| b * (g * c / l).sqrt();
+    assert!((v_div(10.0) - 2.80).abs() < 0.005 && (v_div(20.0) - 3.96).abs() < 0.005);
+    // At 3 m/s > v_div it spins out after 7 s.
+    let (_, spun) = soft_tyre_turn(&[]);
+    let t = spun.expect("it spins out at 3 m/s");
+    assert!((t - 7.1).abs() < 0.3, "spun out at {t} s");
+    // At 1.5 m/s it holds a turn 1 / (1 − v²/v_div²) = 1.40 times the asked rate.
+    let slow = [
+        "wheels.rates=[10.015, 9.985]",
+        "initial.v=1.5",
+        "initial.omega=0.015",
+    ];
+    let (share, spun) = soft_tyre_turn(&slow);
+    let expected = 1.0 / (1.0 - (1.5 / v_div(10.0)).powi(2));
+    assert!(
+        spun.is_none() && (share - expected).abs() < 0.005,
+        "{share} vs {expected}"
+    );
+    assert!((share - 1.40).abs() < 0.005);
+    // Without the cause: a stiffer tyre holds 3 m/s at 2.35×, and so does a centre of mass on
+    // the axle, at exactly the asked rate.
+    let (share, spun) = soft_tyre_turn(&["terrain.slip_stiffness=20"]);
+    let expected = 1.0 / (1.0 - (3.0 / v_div(20.0)).powi(2));
+    assert!(
+        spun.is_none() && (share - expected).abs() < 0.01,
+        "{share} vs {expected}"
+    );
+    assert!((share - 2.35).abs() < 0.01);
+    let (share, spun) = soft_tyre_turn(&["robot.d=0"]);
+    assert!(spun.is_none() && (share - 1.0).abs() < 1e-3, "{share}");
 }

@@ -81,13 +81,13 @@ fn a_robot_at_rest_with_zero_torque_does_not_creep() {
     }
 }
 
-/// v²/R at the first row where |lateral velocity of P0| > 0.05 m/s.
+/// v²/R at the first row where the robot has lost its circle, e_pos > 0.5 m.
 fn skid_onset(overrides: &[&str]) -> f64 {
     let rows = run("circle_test", overrides);
     let onset = rows
         .iter()
-        .find(|r| r.v_lat.abs() > 0.05)
-        .expect("the ramp reaches the skid");
+        .find(|r| r.e_pos > 0.5)
+        .expect("the ramp reaches the limit");
     assert!(onset.t > 10.0, "the ramp is slow: onset at {} s", onset.t);
     onset.v * onset.v / 5.0
 }

@@ -60,7 +60,7 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
         .map(|d| d.chars().count())
         .max()
         .unwrap_or(7);
-    let ranges: Vec<String> = rows.iter().map(|p| p.range.describe(p.unit)).collect();
+    let ranges: Vec<String> = rows.iter().map(|p| p.allowed()).collect();
     let pad = |text: &str, to: usize| {
         let n = text.chars().count();
         format!("{text}{}", " ".repeat(to.saturating_sub(n)))

@@ -112,7 +112,7 @@ impl IdealDiffDrive {
                 None,
             ],
             wheel_rates: [Some(rates[0]), Some(rates[1]), None, None],
-            mu: [None; 4],
+            ..PlantTruth::default()
         }
     }
 }

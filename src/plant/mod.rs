@@ -70,6 +70,10 @@ pub struct PlantTruth {
     pub wheel_rates: [Option<f64>; 4],
     /// Friction coefficient μ_i under each wheel (D2).
     pub mu: [Option<f64>; 4],
+    /// Slip ratio κ_i = −σ_x,i of each wheel (K2), (K8).
+    pub slip_ratio: [Option<f64>; 4],
+    /// tan α_i = σ_y,i of each wheel (K2), (K8).
+    pub tan_alpha: [Option<f64>; 4],
 }
 
 /// The first of `values`, each (name, value, bound), that is not finite or beyond its bound.
@@ -113,6 +117,12 @@ pub struct WheelState {
     pub force: Option<[f64; 2]>,
     /// Friction capacity μN [N] (rapier plant only).
     pub capacity: Option<f64>,
+    /// Slip velocity s⁺ at the end of the last step, world frame [m/s] (rapier plant only).
+    pub slip_velocity: Option<[f64; 2]>,
+    /// The reference speed V of (K1) at the start of the last step [m/s] (rapier plant only).
+    pub reference_speed: Option<f64>,
+    /// Friction coefficient μ_i under the wheel (D2) (rapier plant only).
+    pub mu: Option<f64>,
     /// The wheel runs at its motor's free speed (H1).
     pub at_free_speed: bool,
 }

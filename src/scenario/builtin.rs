@@ -26,6 +26,8 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "lesson_tracking",
     "lesson_observer",
     "lesson_turn_in_place",
+    "lesson_same_slip",
+    "lesson_soft_tyre",
 );
 
 /// The TOML text of the built-in scenario `name` (with or without `.toml`).

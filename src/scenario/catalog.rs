@@ -98,6 +98,17 @@ pub fn json(kinds: Option<Kinds>) -> serde_json::Value {
     });
     let items: Vec<serde_json::Value> = choice_items
         .chain(rows.iter().map(|p| {
+            if let Some(names) = p.names() {
+                return serde_json::json!({
+                    "key": p.key,
+                    "for": p.scope(),
+                    "default": default_text(p, kinds),
+                    "allowed": format!("one of {}", names.join(", ")),
+                    "unit": p.unit,
+                    "live": p.live,
+                    "meaning": p.meaning,
+                });
+            }
             serde_json::json!({
                 "key": p.key,
                 "for": p.scope(),

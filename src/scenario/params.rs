@@ -17,7 +17,7 @@
 use std::fmt::Write as _;
 
 use super::kinds::{Kinds, PlantUses, ReferenceKind, RobotKind};
-use super::schema::{ControllerKind, PlantKind};
+use super::schema::{ControllerKind, FrictionLawKind, PlantKind};
 
 /// A value of the table: a default, or what a slider edits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +28,8 @@ pub enum Value {
     List(&'static [f64]),
     /// A switch.
     Flag(bool),
+    /// One of a few names; the first is the default.
+    Choice(&'static [&'static str]),
     /// No fixed default: unset, the value is derived from another one (the text says how).
     Derived(&'static str),
 }
@@ -41,6 +43,7 @@ impl Value {
                 v.iter().map(|&x| toml::Value::Float(x)).collect(),
             )),
             Self::Flag(b) => Some(toml::Value::Boolean(b)),
+            Self::Choice(names) => names.first().map(|n| toml::Value::String(n.to_string())),
             Self::Derived(_) => None,
         }
     }
@@ -54,6 +57,7 @@ impl Value {
                 format!("[{}]", items.join(", "))
             }
             Self::Flag(b) => format!("{b}"),
+            Self::Choice(names) => names.first().map_or_else(String::new, |n| n.to_string()),
             Self::Derived(how) => format!("({how})"),
         }
     }
@@ -215,6 +219,8 @@ pub struct Param {
     pub controllers: &'static [ControllerKind],
     /// What the plant must model for it to matter.
     pub needs: Need,
+    /// The wheel law that reads it (`None`: either law).
+    pub law: Option<FrictionLawKind>,
 }
 
 /// Whether a row matters for a scenario.
@@ -249,6 +255,7 @@ const fn row(
         references: &[],
         controllers: &[],
         needs: Need::Nothing,
+        law: None,
     }
 }
 
@@ -284,11 +291,22 @@ impl Param {
     const fn needs(self, needs: Need) -> Self {
         Self { needs, ..self }
     }
+    const fn under(self, law: FrictionLawKind) -> Self {
+        Self {
+            law: Some(law),
+            ..self
+        }
+    }
     const fn per(self, f: fn(Kinds) -> Value) -> Self {
         Self {
             default: Default::Per(f),
             ..self
         }
+    }
+
+    /// True if the wheel law `law` reads it.
+    pub fn read_under(&self, law: FrictionLawKind) -> bool {
+        self.law.is_none_or(|l| l == law)
     }
 
     /// The section (`controller`) of the key.
@@ -352,6 +370,25 @@ impl Param {
         Applies::Used
     }
 
+    /// The names a choice row allows, or `None` for a number or a switch.
+    pub fn names(&self) -> Option<&'static [&'static str]> {
+        match self.default {
+            Default::Fixed(Value::Choice(names)) => Some(names),
+            _ => None,
+        }
+    }
+
+    /// The allowed values as a person reads them: `[0.5, 1000] 1/rad`, or `"tanh" or "slip"`.
+    pub fn allowed(&self) -> String {
+        match self.names() {
+            Some(names) => {
+                let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+                quoted.join(" or ")
+            }
+            None => self.range.describe(self.unit),
+        }
+    }
+
     /// The tooltip: meaning, unit, range and default.
     pub fn tooltip(&self, kinds: Kinds) -> String {
         let mut tip = self.meaning.to_string();
@@ -360,7 +397,7 @@ impl Param {
             "\n{} = {} by default; allowed {}; {}",
             self.key,
             self.default_for(kinds).describe(),
-            self.range.describe(self.unit),
+            self.allowed(),
             if self.live {
                 "acts at once"
             } else {
@@ -374,7 +411,7 @@ impl Param {
 use ControllerKind::{ComputedTorque, Geso, Kanayama, OpenLoop, Oscillator};
 use ReferenceKind::{Circle, Ellipse, Figure8, Line, Point};
 use RobotKind::{DiffDrive, SkidSteer};
-use Value::{Flag, List, Number};
+use Value::{Choice, Flag, List, Number};
 
 const TRACKING: &[ControllerKind] = &[Geso, ComputedTorque, Kanayama];
 const DYNAMIC: &[ControllerKind] = &[Geso, ComputedTorque];
@@ -499,8 +536,11 @@ pub static PARAMS: &[Param] = &[
     row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
-    row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s)", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction),
-    row("terrain.k_rest", &["k_rest"], "s/m", "(H3b) law stiffness of a contact at rest, so that loads below breakaway do not creep; k_f switches it off", Number(1e4), Range::closed(1e-3, 1e6)).log_slider(10.0, 1e5).live().needs(Need::WheelContacts),
+    row("terrain.law", &["friction law"], "", "(D4) tanh of the slip velocity, or (K3) the slip law in slip ratio and slip angle, for the wheel contacts", Choice(&["tanh", "slip"]), FLAG).live().needs(Need::WheelContacts),
+    row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s); not read under terrain.law = slip", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction).under(FrictionLawKind::Tanh),
+    row("terrain.slip_stiffness", &["C"], "1/rad", "(K3) slip stiffness under terrain.law = slip: force per unit load per unit slip; small rubber wheels 5–20, large C tends to Coulomb", Number(10.0), Range::closed(0.5, 1000.0)).log_slider(0.5, 1000.0).live().needs(Need::WheelContacts).under(FrictionLawKind::Slip),
+    row("terrain.v_eps", &["v_ε"], "m/s", "(K1) floor of a wheel's reference speed V under terrain.law = slip; keep it below the lowest rim speed of interest", Number(1e-4), Range::closed(1e-6, 1.0)).log_slider(1e-6, 0.1).live().needs(Need::WheelContacts).under(FrictionLawKind::Slip),
+    row("terrain.k_rest", &["k_rest"], "s/m", "(H3b) law stiffness of a contact at rest, so that loads below breakaway do not creep; k_f switches it off; the cap on the slip law's gain (K4)", Number(1e4), Range::closed(1e-3, 1e6)).log_slider(10.0, 1e5).live().needs(Need::WheelContacts),
     row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
     row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
     row("terrain.slope_direction", &["downhill ψ"], "rad", "(H5) downhill direction of the tilt, world frame", Number(0.0), Range::closed(-10.0, 10.0)).slider(-std::f64::consts::PI, std::f64::consts::PI).live().needs(Need::WheelContacts),
@@ -824,6 +864,7 @@ mod tests {
             "controller.time_scaling",
             "disturbance.enabled",
             "disturbance.model_error",
+            "terrain.law",
         ];
         for p in PARAMS {
             assert!(
@@ -841,7 +882,7 @@ mod tests {
                         assert_eq!(v.len(), p.labels.len(), "{} labels", p.key);
                         assert!(v.iter().all(|&x| p.range.contains(x)), "{}", p.key);
                     }
-                    Value::Flag(_) | Value::Derived(_) => {}
+                    Value::Flag(_) | Value::Choice(_) | Value::Derived(_) => {}
                 }
             }
             if let Some(s) = p.slider {

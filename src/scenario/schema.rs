@@ -219,16 +219,43 @@ impl PlantKind {
     }
 }
 
+/// The law of the rapier plant's wheel contacts (`terrain.law`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionLawKind {
+    /// (D4): tanh of the slip velocity, with the gain k_f and the rest stiffness of (H3b).
+    #[default]
+    Tanh,
+    /// (K1)–(K4): tanh of the slip ratio and slip angle, with the slip stiffness C.
+    Slip,
+}
+
+impl FrictionLawKind {
+    /// The name a scenario file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Tanh => "tanh",
+            Self::Slip => "slip",
+        }
+    }
+}
+
 /// Ground friction and gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainConfig {
     /// Friction coefficient of the ground outside every patch.
     pub mu: f64,
+    /// The wheel contacts' law on the rapier plant: (D4) or the slip law (K3).
+    pub law: FrictionLawKind,
     /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
     /// (ideal skid-steer 10, rapier 100).
     pub k_f: f64,
-    /// Law stiffness of a contact at rest, k_rest of (H3b) [s/m].
+    /// Slip stiffness C of the slip law (K3) [1/rad].
+    pub slip_stiffness: f64,
+    /// Floor v_eps of the slip law's reference speed (K1) [m/s].
+    pub v_eps: f64,
+    /// Law stiffness of a contact at rest, k_rest of (H3b) [s/m]; the slip law's cap (K4).
     pub k_rest: f64,
     /// Gravity [m/s²].
     pub g: f64,
@@ -507,7 +534,7 @@ pub enum OpenLoopSignal {
 }
 
 /// The plots a view may name, top to bottom as the window stacks them.
-pub const VIEW_PLOTS: [&str; 8] = [
+pub const VIEW_PLOTS: [&str; 9] = [
     "error",
     "x_icr",
     "disturbance",
@@ -516,6 +543,7 @@ pub const VIEW_PLOTS: [&str; 8] = [
     "slip",
     "velocity",
     "kinematic",
+    "friction_law",
 ];
 /// The scene layers a view may name.
 pub const VIEW_LAYERS: [&str; 3] = ["trail", "icr", "forces"];

@@ -446,5 +446,7 @@ fn make_row(
         mu: truth.mu,
         slips: truth.slips,
         gamma_used: out.gamma_used,
+        slip_ratio: truth.slip_ratio,
+        tan_alpha: truth.tan_alpha,
     }
 }

@@ -88,6 +88,14 @@ columns! {
     D3Hat => "d3_hat", "rad/s", "the kinematic ESO's estimate of the yaw slip d3 (I2)", "kinematic",
     TractionFlag => "traction_flag", "", "1 while the traction rule sees a wheel slide (I6)", "traction",
     GammaUsed => "gamma_used", "m/s²", "|v_x ω| after velocity scaling (B35)", "scaling",
+    SlipRatio1 => "slip_ratio_1", "", "slip ratio κ_1 = −σ_x (K2), (K8): + while driving, − while braking", "slip",
+    SlipRatio2 => "slip_ratio_2", "", "slip ratio κ_2 (K8)", "slip",
+    SlipRatio3 => "slip_ratio_3", "", "slip ratio κ_3 (K8)", "slip",
+    SlipRatio4 => "slip_ratio_4", "", "slip ratio κ_4 (K8)", "slip",
+    TanAlpha1 => "tan_alpha_1", "", "tangent of the slip angle, σ_y of wheel 1 (K2), (K8)", "slip",
+    TanAlpha2 => "tan_alpha_2", "", "tan α_2 (K8)", "slip",
+    TanAlpha3 => "tan_alpha_3", "", "tan α_3 (K8)", "slip",
+    TanAlpha4 => "tan_alpha_4", "", "tan α_4 (K8)", "slip",
 }
 
 impl Column {
@@ -152,6 +160,10 @@ pub struct Row {
     pub traction_flag: Option<bool>,
     /// |v_x ω| after velocity scaling (B35) [m/s²].
     pub gamma_used: Option<f64>,
+    /// Slip ratio κ_i = −σ_x,i of each wheel (K2), (K8).
+    pub slip_ratio: [Option<f64>; 4],
+    /// tan α_i = σ_y,i of each wheel (K2), (K8).
+    pub tan_alpha: [Option<f64>; 4],
 }
 
 /// Yaw rates below this leave the ICR undefined in the telemetry [rad/s] (docs/model.md F).
@@ -178,6 +190,8 @@ impl Row {
         let [xm, ym, thm] = self.measured_pose.map(Some);
         let [vm, wm] = self.measured_velocity.map(Some);
         let [d1, d2, d3] = self.kinematic_estimate.map_or([None; 3], |d| d.map(Some));
+        let [k1, k2, k3, k4] = self.slip_ratio;
+        let [a1, a2, a3, a4] = self.tan_alpha;
         [
             Some(self.t),
             p0,
@@ -227,6 +241,14 @@ impl Row {
             d3,
             self.traction_flag.map(f64::from),
             self.gamma_used,
+            k1,
+            k2,
+            k3,
+            k4,
+            a1,
+            a2,
+            a3,
+            a4,
         ]
     }
 
@@ -260,6 +282,8 @@ impl Row {
             },
             traction_flag: c[46].map(|flag| flag != 0.0),
             gamma_used: c[47],
+            slip_ratio: [c[48], c[49], c[50], c[51]],
+            tan_alpha: [c[52], c[53], c[54], c[55]],
         }
     }
 
@@ -282,7 +306,9 @@ mod tests {
              tau_right,tau_left,saturated,v_cmd,omega_cmd,f_v,f_omega,f_v_hat,f_omega_hat,\
              slip_1,slip_2,slip_3,slip_4,wheel_rate_1,wheel_rate_2,wheel_rate_3,wheel_rate_4,\
              mu_1,mu_2,mu_3,mu_4,x_meas,y_meas,theta_meas,v_meas,omega_meas,v_slip,\
-             d1_hat,d2_hat,d3_hat,traction_flag,gamma_used"
+             d1_hat,d2_hat,d3_hat,traction_flag,gamma_used,\
+             slip_ratio_1,slip_ratio_2,slip_ratio_3,slip_ratio_4,\
+             tan_alpha_1,tan_alpha_2,tan_alpha_3,tan_alpha_4"
         );
     }
 

@@ -40,15 +40,18 @@ fn slider(
     (response.changed() && v.is_finite() && v != value).then_some(v)
 }
 
-/// The rows of `section` that the window offers for `s`: read by its kinds, and with a slider or
-/// a switch. Rows that need a reset are offered too: their edit waits for R.
+/// The rows of `section` that the window offers for `s`: read by its kinds and its wheel law,
+/// and with a slider, a switch or a choice. Rows that need a reset are offered too: their edit
+/// waits for R.
 pub fn control_rows(s: &Scenario, section: &str) -> Vec<&'static Param> {
     let kinds = Kinds::of(s);
     params::PARAMS
         .iter()
         .filter(|p| p.section() == section && p.belongs(kinds))
-        .filter(|p| p.applies(kinds) == Applies::Used)
-        .filter(|p| p.slider.is_some() || matches!(p.default_for(kinds), Value::Flag(_)))
+        .filter(|p| p.applies(kinds) == Applies::Used && p.read_under(s.terrain.law))
+        .filter(|p| {
+            p.slider.is_some() || matches!(p.default_for(kinds), Value::Flag(_) | Value::Choice(_))
+        })
         .collect()
 }
 
@@ -89,6 +92,17 @@ fn table_controls(
             p.unit
         };
         match (params::lookup(values, p.key), p.slider) {
+            (Some(toml::Value::String(current)), _) => {
+                ui.horizontal(|ui| {
+                    ui.label(label).on_hover_text(&tip);
+                    for name in p.names().unwrap_or_default() {
+                        let response = ui.selectable_label(current == name, *name);
+                        if response.on_hover_text(&tip).clicked() && current != name {
+                            edits.push(format!("{}={name}", p.key));
+                        }
+                    }
+                });
+            }
             (Some(toml::Value::Boolean(on)), _) => {
                 let mut on = *on;
                 if ui.checkbox(&mut on, label).on_hover_text(tip).changed() {

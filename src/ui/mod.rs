@@ -4,6 +4,7 @@
 mod camera;
 mod controls;
 mod hud;
+mod law_plot;
 mod plots;
 mod top_bar;
 
@@ -318,7 +319,11 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
 
 fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
     ui.horizontal_wrapped(|ui| {
+        let rapier = session.scenario.plant.kind == PlantKind::Rapier;
         for kind in PlotKind::ALL {
+            if kind == PlotKind::FrictionLaw && !rapier {
+                continue;
+            }
             let mut on = state.plots.contains(&kind);
             if ui.toggle_value(&mut on, kind.short()).changed() {
                 if on {
@@ -347,12 +352,16 @@ fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
     }
     let variant = session.variant().map(|v| v.history());
     let scenario = session.sim().scenario();
+    let wheels = session.view().robot.wheels;
     plots::show(
         ui,
         &state.plots,
-        session.history(),
-        variant,
-        scenario,
+        plots::Sources {
+            history: session.history(),
+            variant,
+            scenario,
+            wheels: &wheels,
+        },
         from,
         to,
     );

@@ -28,11 +28,13 @@ pub enum PlotKind {
     Velocity,
     /// The kinematic ESO's d̂1, d̂2 against the true slip and skid, with the traction flag (I).
     Kinematic,
+    /// The wheels' friction law against slip, with each wheel's operating point (D4), (K3).
+    FrictionLaw,
 }
 
 impl PlotKind {
     /// Every plot, top to bottom.
-    pub const ALL: [PlotKind; 8] = [
+    pub const ALL: [PlotKind; 9] = [
         Self::TrackingError,
         Self::Icr,
         Self::Disturbance,
@@ -41,6 +43,7 @@ impl PlotKind {
         Self::Slip,
         Self::Velocity,
         Self::Kinematic,
+        Self::FrictionLaw,
     ];
 
     /// Its name in a scenario's `[view] plots` and in `shot --plots`.
@@ -64,6 +67,7 @@ impl PlotKind {
             Self::Slip => "slip",
             Self::Velocity => "v measured",
             Self::Kinematic => "kinematic",
+            Self::FrictionLaw => "law",
         }
     }
 
@@ -78,6 +82,7 @@ impl PlotKind {
             Self::Slip => "wheel slip ζ [rad/s]",
             Self::Velocity => "velocity: measured vs true [m/s, rad/s]",
             Self::Kinematic => "kinematic ESO: estimate vs truth [m/s]; shaded: traction flag",
+            Self::FrictionLaw => "friction law: force share |F| / μN against slip, wheels now",
         }
     }
 }
@@ -136,6 +141,7 @@ fn series(kind: PlotKind) -> Vec<(&'static str, Series, Color32)> {
             ),
             ("d1 estimate", Column(C::D1Hat), palette::GREEN),
         ],
+        PlotKind::FrictionLaw => Vec::new(),
     }
 }
 
@@ -343,22 +349,38 @@ fn legend_row(ui: &mut egui::Ui, traces: &[Trace], guides: &[Guide], notes: &[&s
 /// edge [px].
 const VALUE_AXIS_WIDTH: f32 = 52.0;
 
+/// What the plots draw from.
+pub struct Sources<'a> {
+    /// The run's telemetry.
+    pub history: &'a History,
+    /// A comparison's telemetry, drawn dashed.
+    pub variant: Option<&'a History>,
+    /// The scenario that runs.
+    pub scenario: &'a Scenario,
+    /// The wheels now, for the friction-law plot.
+    pub wheels: &'a [crate::plant::WheelState],
+}
+
 /// Draws the enabled plots over [from, to] seconds, sharing one linked time axis and cursor.
 /// A variant's series are drawn dashed in the same colours (the legend above each plot says so).
-pub fn show(
-    ui: &mut egui::Ui,
-    kinds: &[PlotKind],
-    history: &History,
-    variant: Option<&History>,
-    scenario: &Scenario,
-    from: f64,
-    to: f64,
-) {
+/// The friction-law plot has slip, not time, on its axis.
+pub fn show(ui: &mut egui::Ui, kinds: &[PlotKind], sources: Sources, from: f64, to: f64) {
+    let Sources {
+        history,
+        variant,
+        scenario,
+        wheels,
+    } = sources;
     let link = egui::Id::unique("skidpad time axis");
     let count = kinds.len().max(1) as f32;
     let height = ((ui.available_height() - 46.0 * count) / count).max(90.0);
     let columns = (ui.available_width() * ui.pixels_per_point()).max(50.0) as usize;
     for &kind in kinds {
+        if kind == PlotKind::FrictionLaw {
+            ui.label(egui::RichText::new(kind.title()).strong());
+            super::law_plot::show(ui, &scenario.terrain, wheels, height);
+            continue;
+        }
         let clamp = (kind == PlotKind::Icr).then(|| icr_range(scenario));
         let traces = traces(kind, history, variant, (from, to, columns), clamp);
         let extent = traces

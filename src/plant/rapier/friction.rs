@@ -1,6 +1,8 @@
-//! Implicit per-wheel Coulomb friction: one backward-Euler velocity step posed as a convex
-//! minimisation and solved by damped Newton ((D3)–(D4), (D9)–(D11) of docs/model.md), with the wheels'
-//! rolling resistance (H3) as one more convex term on the spins.
+//! Implicit per-wheel friction: one backward-Euler velocity step posed as a convex minimisation
+//! and solved by damped Newton ((D3), (D9)–(D11) of docs/model.md), with the wheels' rolling
+//! resistance (H3) as one more convex term on the spins. Each contact's law is a
+//! [`ContactLaw`]: the solve needs its dissipation, force and stiffness, nothing more
+//! ([`super::law`] has the laws).
 //!
 //! Unknowns u = [v_com,x, v_com,y, ω, w_0, w_1]: the chassis velocity (world frame) and the free
 //! wheel spin rates. A locked or prescribed spin is a constant, not an unknown.
@@ -8,7 +10,7 @@
 // Dense 5×5 linear algebra reads best with explicit row and column indices.
 #![allow(clippy::needless_range_loop)]
 
-use glam::DVec2;
+use glam::{DMat2, DVec2};
 
 /// Spin states: diff-drive has one per wheel, skid-steer one per side.
 pub const SPINS: usize = 2;
@@ -22,9 +24,19 @@ const MAX_ITERATIONS: usize = 30;
 /// Spin rate that regularises the rolling-resistance torque, tanh(w / 0.05) [rad/s] (H3).
 pub const ROLLING_SPIN: f64 = 0.05;
 
+/// A contact's friction over one step, as a function of its slip velocity s alone: convex
+/// dissipation, so that the step is the convex problem (D9).
+pub trait ContactLaw: Copy {
+    /// The dissipation potential D(s) [W], convex, whose gradient is the force's magnitude
+    /// and direction: the force on the chassis is −∇D.
+    fn dissipation(&self, s: DVec2) -> f64;
+    /// ∇D(s) [N] and its Jacobian ∂²D/∂s² [N s/m], symmetric and positive definite.
+    fn force(&self, s: DVec2) -> (DVec2, DMat2);
+}
+
 /// One wheel-ground contact at the start of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
+pub struct Contact<L> {
     /// Contact point relative to the centre of mass, world frame, r_i of (D9) [m].
     pub offset: DVec2,
     /// Rolling direction ê_x, world frame (unit).
@@ -33,15 +45,13 @@ pub struct Contact {
     pub radius: f64,
     /// Index of the spin state that turns this wheel (a caster has radius 0 and no spin).
     pub spin: usize,
-    /// Friction capacity μ_i N_i [N].
-    pub capacity: f64,
-    /// Smoothing gain k_i of this contact's law [s/m]: k_f while it moves, stiffer at rest (H3b).
-    pub k: f64,
+    /// Its law over the step.
+    pub law: L,
 }
 
 /// The data of one friction step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrictionStep<'a> {
+pub struct FrictionStep<'a, L> {
     /// Chassis mass [kg].
     pub mass: f64,
     /// Chassis yaw inertia about the centre of mass [kg m²].
@@ -55,7 +65,7 @@ pub struct FrictionStep<'a> {
     /// Step [s].
     pub dt: f64,
     /// The contacts (at most [`MAX_CONTACTS`]).
-    pub contacts: &'a [Contact],
+    pub contacts: &'a [Contact<L>],
 }
 
 /// Result of a friction step.
@@ -75,7 +85,7 @@ pub struct FrictionSolution {
     pub converged: bool,
 }
 
-impl FrictionStep<'_> {
+impl<L: ContactLaw> FrictionStep<'_, L> {
     fn mass_diagonal(&self) -> [f64; N] {
         [
             self.mass,
@@ -87,12 +97,12 @@ impl FrictionStep<'_> {
     }
 
     /// s_i(u) of (D9), linear in u.
-    fn slip(&self, c: &Contact, u: &[f64; N]) -> DVec2 {
+    fn slip(&self, c: &Contact<L>, u: &[f64; N]) -> DVec2 {
         DVec2::new(u[0], u[1]) + u[2] * c.offset.perp() - c.radius * u[3 + c.spin] * c.forward
     }
 
     /// s_i(Δu): how a change of u changes the slip.
-    fn slip_change(&self, c: &Contact, du: &[f64; N]) -> DVec2 {
+    fn slip_change(&self, c: &Contact<L>, du: &[f64; N]) -> DVec2 {
         let spin = if self.free[c.spin] {
             du[3 + c.spin]
         } else {
@@ -110,7 +120,7 @@ impl FrictionStep<'_> {
         let dissipation: f64 = self
             .contacts
             .iter()
-            .map(|c| c.capacity / c.k * log_cosh(c.k * self.slip(c, u).length()))
+            .map(|c| c.law.dissipation(self.slip(c, u)))
             .sum::<f64>()
             + (0..SPINS)
                 .filter(|&j| self.free[j])
@@ -185,7 +195,7 @@ impl FrictionStep<'_> {
         for (i, c) in self.contacts.iter().enumerate() {
             let s = self.slip(c, &u);
             slips[i] = s;
-            impulses[i] = -self.dt * friction_law(s, c.capacity, c.k).0; // (D11)
+            impulses[i] = -self.dt * c.law.force(s).0; // (D11)
         }
         let rolling_impulses = std::array::from_fn(|j| {
             if self.free[j] {
@@ -218,7 +228,7 @@ impl FrictionStep<'_> {
             row[k] = m[k];
         }
         for c in self.contacts {
-            let (force, weight) = friction_law(self.slip(c, u), c.capacity, c.k);
+            let (force, weight) = c.law.force(self.slip(c, u));
             let cols = self.jacobian_columns(c);
             let weighted = cols.map(|col| self.dt * weight.mul_vec2(col));
             for a in 0..N {
@@ -257,7 +267,7 @@ impl FrictionStep<'_> {
     }
 
     /// Column k of G_i = ∂s_i/∂u_k, as a vector.
-    fn jacobian_columns(&self, c: &Contact) -> [DVec2; N] {
+    fn jacobian_columns(&self, c: &Contact<L>) -> [DVec2; N] {
         let mut cols = [DVec2::ZERO; N];
         cols[0] = DVec2::X;
         cols[1] = DVec2::Y;
@@ -269,27 +279,8 @@ impl FrictionStep<'_> {
     }
 }
 
-/// The regularised friction law (D4): returns μN tanh(k|s|) ŝ (minus the force on the chassis)
-/// and its Jacobian with respect to s, which tends to μN k I as s → 0.
-fn friction_law(s: DVec2, capacity: f64, k_f: f64) -> (DVec2, glam::DMat2) {
-    let speed = s.length();
-    if speed * k_f < 1e-9 {
-        return (
-            capacity * k_f * s,
-            glam::DMat2::from_diagonal(DVec2::splat(capacity * k_f)),
-        );
-    }
-    let dir = s / speed;
-    let tanh = (k_f * speed).tanh();
-    let sech2 = 1.0 - tanh * tanh;
-    let outer = glam::DMat2::from_cols(dir * dir.x, dir * dir.y);
-    let weight = outer * (capacity * k_f * sech2)
-        + (glam::DMat2::IDENTITY - outer) * (capacity * tanh / speed);
-    (capacity * tanh * dir, weight)
-}
-
 /// ln cosh(x), without overflow for large |x|.
-fn log_cosh(x: f64) -> f64 {
+pub(super) fn log_cosh(x: f64) -> f64 {
     let a = x.abs();
     if a > 20.0 {
         // ln(1 + e^{-2a}) < 5e-18 here: below the round-off of a.
@@ -330,6 +321,7 @@ fn cholesky_solve(h: [[f64; N]; N], b: [f64; N]) -> Option<[f64; N]> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::law::SmoothCoulomb;
     use super::*;
 
     #[test]
@@ -364,8 +356,10 @@ mod tests {
             forward: DVec2::X,
             radius: 0.1,
             spin: 0,
-            capacity: 9.81,
-            k: 100.0,
+            law: SmoothCoulomb {
+                capacity: 9.81,
+                k: 100.0,
+            },
         }];
         let step = FrictionStep {
             mass: 1.0,
@@ -393,7 +387,7 @@ mod tests {
             free: [true, true],
             rolling: [0.0; SPINS],
             dt: 1e-3,
-            contacts: &[],
+            contacts: &[] as &[Contact<SmoothCoulomb>],
         };
         let out = step.solve([1.0, 0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0, 0.0]);
         assert!(!out.converged);

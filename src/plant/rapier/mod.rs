@@ -1,16 +1,20 @@
 //! The rapier plant (docs/model.md D): the chassis is a rapier2d rigid body (f64 build) in a top-down
 //! world, and every wheel-ground contact is an implicit regularised Coulomb friction impulse
-//! computed here. Skidding and slipping come out of the physics. The drive train of docs/model.md H.1–H.3
+//! computed here, under the law `terrain.law` names ((D4) or the slip law of K). Skidding and slipping come out of the physics. The drive train of docs/model.md H.1–H.3
 //! sits between the command and the wheels: the motor envelope and its lag, rolling resistance,
 //! a placed caster and a tilted ground.
 
 mod drive;
 mod friction;
+pub mod law;
 mod layout;
 
 use drive::Drive;
 pub use drive::Motors;
-pub use friction::{Contact, FrictionSolution, FrictionStep, MAX_CONTACTS, ROLLING_SPIN, SPINS};
+pub use friction::{
+    Contact, ContactLaw, FrictionSolution, FrictionStep, MAX_CONTACTS, ROLLING_SPIN, SPINS,
+};
+use law::{ContactMotion, FrictionLaw, SmoothCoulomb, TanhLaw};
 pub use layout::{Layout, Wheel};
 
 use glam::DVec2;
@@ -31,18 +35,6 @@ use crate::scenario::{
 
 /// Wheel spin rates beyond this count as diverged [rad/s].
 pub const SPIN_BOUND: f64 = 1e6;
-/// Ground speed over which a contact's law blends from k_rest to k_f, v_st of (H3b) [m/s].
-const REST_SPEED: f64 = 0.01;
-
-/// (H3b): the law's stiffness of a contact whose ground speed is `speed` [m/s]:
-/// `k_f + (k_rest − k_f) (1 − u / v_st)²` below v_st, exactly `k_f` from v_st on, so that a
-/// sliding contact keeps the law of (D4). (An exponential blend, tried first, left 3.7 k_f at
-/// 3.6 cm/s with the default k_rest / k_f = 100.)
-fn rest_blend(k_f: f64, k_rest: f64, speed: f64) -> f64 {
-    let share = (1.0 - speed / REST_SPEED).max(0.0);
-    k_f + (k_rest - k_f) * share * share
-}
-
 /// The friction force of one wheel during the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelForce {
@@ -56,6 +48,10 @@ pub struct WheelForce {
     pub slip: DVec2,
     /// Friction coefficient under the wheel μ_i (D2).
     pub mu: f64,
+    /// The reference speed V_i of (K1) at the start of the step [m/s].
+    pub reference_speed: f64,
+    /// σ_i = s_i⁺ / V_i (K2) in the wheel's axes of the solve: x = −κ, y = tan α.
+    pub slip_ratios: DVec2,
 }
 
 /// The ground plane's tilt (H5): the in-plane pull of gravity and the factor on normal loads.
@@ -77,11 +73,13 @@ impl Slope {
     }
 }
 
-/// The contacts of one step (the wheels, and a placed caster) with their world points and μ.
+/// The contacts of one step (the wheels, and a placed caster) with their world points and
+/// their motion at the step's start.
 #[derive(Debug, Clone, Copy)]
 struct Contacts {
-    list: [Contact; MAX_CONTACTS],
-    points: [(DVec2, f64); MAX_CONTACTS],
+    list: [Contact<SmoothCoulomb>; MAX_CONTACTS],
+    points: [DVec2; MAX_CONTACTS],
+    motions: [ContactMotion; MAX_CONTACTS],
     len: usize,
 }
 
@@ -92,27 +90,38 @@ impl Default for Contacts {
             forward: DVec2::X,
             radius: 0.0,
             spin: 0,
+            law: SmoothCoulomb {
+                capacity: 0.0,
+                k: 1.0,
+            },
+        };
+        let still = ContactMotion {
+            ground: DVec2::ZERO,
+            forward: DVec2::X,
+            rim: 0.0,
             capacity: 0.0,
-            k: 1.0,
+            mu: 0.0,
         };
         Self {
             list: [none; MAX_CONTACTS],
-            points: [(DVec2::ZERO, 0.0); MAX_CONTACTS],
+            points: [DVec2::ZERO; MAX_CONTACTS],
+            motions: [still; MAX_CONTACTS],
             len: 0,
         }
     }
 }
 
 impl Contacts {
-    /// Adds a contact at world `point` with friction coefficient `mu`; a layout has at most
+    /// Adds a contact at world `point` moving as `motion`; a layout has at most
     /// [`MAX_CONTACTS`] (four wheels, or two and a caster).
-    fn push(&mut self, contact: Contact, point: DVec2, mu: f64) {
+    fn push(&mut self, contact: Contact<SmoothCoulomb>, point: DVec2, motion: ContactMotion) {
         self.list[self.len] = contact;
-        self.points[self.len] = (point, mu);
+        self.points[self.len] = point;
+        self.motions[self.len] = motion;
         self.len += 1;
     }
 
-    fn contacts(&self) -> &[Contact] {
+    fn contacts(&self) -> &[Contact<SmoothCoulomb>] {
         &self.list[..self.len]
     }
 }
@@ -124,8 +133,12 @@ pub struct RapierPlant {
     layout: Layout,
     terrain: Terrain,
     slope: Slope,
-    k_f: f64,
-    k_rest: f64,
+    /// The wheels' law (`terrain.law`).
+    law: Box<dyn FrictionLaw>,
+    /// A placed caster's law: (D4) with (H3b) under either wheel law (H4).
+    caster_law: TanhLaw,
+    /// v_eps of (K1), for the slip ratios of the telemetry (K8) [m/s].
+    v_eps: f64,
     dt: f64,
     wheels_mode: WheelsConfig,
     motors: Motors,
@@ -210,8 +223,12 @@ impl RapierPlant {
         Self {
             world,
             body,
-            k_f: s.terrain.k_f,
-            k_rest: s.terrain.k_rest,
+            law: law::of(&s.terrain),
+            caster_law: TanhLaw {
+                k_f: s.terrain.k_f,
+                k_rest: s.terrain.k_rest,
+            },
+            v_eps: s.terrain.v_eps,
             terrain: Terrain::new(&s.terrain),
             slope: Slope::of(&s.terrain),
             dt: s.dt,
@@ -291,55 +308,53 @@ impl RapierPlant {
     }
 
     /// The wheel contacts (and a placed caster) at the start of a step at time `t`, with their
-    /// world points: capacity μ_i N_i cos α (D2), (H5) and the law's stiffness of (H3b).
-    /// On the stack: this runs every step.
+    /// world points: capacity μ_i N_i cos α (D2), (H5), and each one's law over the step,
+    /// frozen from its motion now (K5). On the stack: this runs every step.
     fn contacts(&self, t: f64) -> Contacts {
         let layout = &self.layout;
         let (origin, rotation) = self.pose();
         let body = &self.world.bodies[self.body];
         let com = body.center_of_mass();
-        // (H3b): k_i from the contact's ground speed u_i, k_rest at rest and k_f from v_st on.
-        let stiffness = |point: DVec2| {
-            rest_blend(
-                self.k_f,
-                self.k_rest,
-                body.velocity_at_point(point).length(),
-            )
-        };
         let load = self.slope.load_factor;
         let mut out = Contacts::default();
         for w in &layout.wheels {
             let point = origin + rotation.rotate(w.position);
             let mu = self.terrain.mu_at(point.to_array(), t) * w.mu_factor;
-            out.push(
-                Contact {
-                    offset: point - com,
-                    forward: rotation,
-                    radius: layout.radius,
-                    spin: w.spin,
-                    capacity: mu * w.normal * load,
-                    k: stiffness(point),
-                },
-                point,
+            let motion = ContactMotion {
+                ground: body.velocity_at_point(point),
+                forward: rotation,
+                rim: layout.radius * self.spins[w.spin],
+                capacity: mu * w.normal * load,
                 mu,
-            );
+            };
+            let contact = Contact {
+                offset: point - com,
+                forward: rotation,
+                radius: layout.radius,
+                spin: w.spin,
+                law: self.law.freeze(&motion),
+            };
+            out.push(contact, point, motion);
         }
         // (H4): the caster swivels, so its rolling resistance C_rr N_c opposes its point's motion
         // in any direction: a contact of that capacity with no spin.
         if let Some((at, normal)) = layout.caster {
             let point = origin + rotation.rotate(at);
-            out.push(
-                Contact {
-                    offset: point - com,
-                    forward: rotation,
-                    radius: 0.0,
-                    spin: 0,
-                    capacity: layout.drive.rolling_resistance * normal * load,
-                    k: stiffness(point),
-                },
-                point,
-                0.0,
-            );
+            let motion = ContactMotion {
+                ground: body.velocity_at_point(point),
+                forward: rotation,
+                rim: 0.0,
+                capacity: layout.drive.rolling_resistance * normal * load,
+                mu: 0.0,
+            };
+            let contact = Contact {
+                offset: point - com,
+                forward: rotation,
+                radius: 0.0,
+                spin: 0,
+                law: self.caster_law.freeze(&motion),
+            };
+            out.push(contact, point, motion);
         }
         out
     }
@@ -390,9 +405,21 @@ impl RapierPlant {
         };
         let mut wheel_rates = [None; 4];
         let mut mu = [None; 4];
+        let mut slip_ratio = [None; 4];
+        let mut tan_alpha = [None; 4];
         for (i, w) in self.layout.wheels.iter().enumerate() {
+            let motion = &contacts.motions[i];
             wheel_rates[i] = Some(self.spins[w.spin]);
-            mu[i] = Some(contacts.points[i].1);
+            mu[i] = Some(motion.mu);
+            // (K8): κ = −σ_x, tan α = σ_y. The slip now is the last solve's s⁺ in that solve's
+            // axes, the slip its law acted on (read in the axes a step later it would be off by
+            // ω dt, as v_lat would); before the first step, the state's own.
+            let sigma = self
+                .forces
+                .get(i)
+                .map_or_else(|| motion.slip_ratios(self.v_eps), |f| f.slip_ratios);
+            slip_ratio[i] = Some(-sigma.x);
+            tan_alpha[i] = Some(sigma.y);
         }
         PlantTruth {
             applied_torque: Some(drive.applied),
@@ -401,6 +428,8 @@ impl RapierPlant {
             slips: self.slips(),
             wheel_rates,
             mu,
+            slip_ratio,
+            tan_alpha,
         }
     }
 }
@@ -478,18 +507,23 @@ impl Plant for RapierPlant {
         self.forces.clear();
         for (i, c) in contacts.iter().enumerate() {
             let impulse = solution.impulses[i];
-            let (point, mu) = found.points[i];
+            let (point, motion) = (found.points[i], &found.motions[i]);
             impulses[i + 1] = (impulse, c.offset.perp_dot(impulse));
             if fixed.is_none() {
                 spins[c.spin] -= c.radius * c.forward.dot(impulse) / layout.spin_inertia[c.spin];
             }
             if i < layout.wheels.len() {
+                let slip = solution.slips[i];
+                let reference_speed = motion.reference_speed(self.v_eps);
                 self.forces.push(WheelForce {
                     point,
                     force: impulse / dt,
-                    capacity: c.capacity,
-                    slip: solution.slips[i],
-                    mu,
+                    capacity: motion.capacity,
+                    slip,
+                    mu: motion.mu,
+                    reference_speed,
+                    slip_ratios: DVec2::new(slip.dot(c.forward), slip.dot(c.forward.perp()))
+                        / reference_speed,
                 });
             }
         }
@@ -532,8 +566,12 @@ impl Plant for RapierPlant {
     fn set_terrain(&mut self, terrain: &TerrainConfig) {
         self.terrain = Terrain::new(terrain);
         self.slope = Slope::of(terrain);
-        self.k_f = terrain.k_f;
-        self.k_rest = terrain.k_rest;
+        self.law = law::of(terrain);
+        self.caster_law = TanhLaw {
+            k_f: terrain.k_f,
+            k_rest: terrain.k_rest,
+        };
+        self.v_eps = terrain.v_eps;
     }
 
     fn wheels(&self) -> Vec<WheelState> {
@@ -549,6 +587,9 @@ impl Plant for RapierPlant {
                     slip: slips[i].unwrap_or(0.0),
                     force: force.map(|f| f.force.to_array()),
                     capacity: force.map(|f| f.capacity),
+                    slip_velocity: force.map(|f| f.slip.to_array()),
+                    reference_speed: force.map(|f| f.reference_speed),
+                    mu: force.map(|f| f.mu),
                     at_free_speed: self.motors.at_free_speed(self.spins[w.spin]),
                 }
             })
@@ -557,25 +598,5 @@ impl Plant for RapierPlant {
 
     fn solver_report(&self) -> SolverReport {
         self.solver
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::rest_blend;
-
-    #[test]
-    fn a_contact_at_rest_is_stiff_and_a_sliding_one_keeps_k_f() {
-        assert_eq!(rest_blend(100.0, 1e4, 0.0), 1e4);
-        for speed in [0.01, 0.0101, 0.036, 0.046, 1.0] {
-            assert_eq!(rest_blend(100.0, 1e4, speed), 100.0, "{speed} m/s");
-        }
-        let half = rest_blend(100.0, 1e4, 0.005);
-        assert!((half - (100.0 + 9900.0 * 0.25)).abs() < 1e-9, "{half}");
-        // Monotone between.
-        let k: Vec<f64> = (0..=10)
-            .map(|i| rest_blend(100.0, 1e4, 0.001 * f64::from(i)))
-            .collect();
-        assert!(k.windows(2).all(|w| w[1] <= w[0]), "{k:?}");
     }
 }
