@@ -55,6 +55,14 @@ fn rapier_plant(c: &mut Criterion) {
         &["duration=20"],
         "ellipse_ice_geso_20s",
     );
+    // The slip law of docs/model.md K against the tanh law of the run above, side by side.
+    whole_run(
+        c,
+        group,
+        "ellipse_ice",
+        &["duration=20", "terrain.law=slip"],
+        "ellipse_ice_geso_20s_slip_law",
+    );
     // What the two-level GESO with the traction rule (docs/model.md I) costs: the seed GESO on the same run.
     whole_run(
         c,

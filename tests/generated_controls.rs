@@ -18,7 +18,7 @@ fn table_sliders(s: &scenario::Scenario) -> usize {
         .filter(|section| **section != "sensors" || sensors)
         .filter(|section| **section != "servo" || servo_runs(s))
         .flat_map(|section| control_rows(s, section))
-        .filter(|p| !matches!(p.default_for(kinds), Value::Flag(_)))
+        .filter(|p| !matches!(p.default_for(kinds), Value::Flag(_) | Value::Choice(_)))
         .map(|p| p.labels.len())
         .sum()
 }
@@ -128,4 +128,42 @@ fn a_status_message_fades_after_a_few_seconds() {
     assert!(state.borrow().message.is_some(), "still shown after 2 s");
     harness.run_steps(16);
     assert!(state.borrow().message.is_none(), "gone after 6 s");
+}
+
+#[test]
+fn the_friction_law_is_switched_from_the_terrain_controls_and_acts_at_once() {
+    let s = scenario::load("ssmr_rapier_gamma8", &[]).unwrap();
+    let session = std::rc::Rc::new(std::cell::RefCell::new(Session::new(s.clone())));
+    let mut state = UiState::new(&s);
+    let shared = session.clone();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 4000.0))
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            draw(ui, &mut state, &mut shared.borrow_mut());
+        });
+    harness.run();
+    // Under tanh the terrain offers k_f, not the slip law's C.
+    assert!(harness.query_all_by_label("k_f").count() > 0);
+    assert_eq!(harness.query_all_by_label("C").count(), 0);
+    // "slip" is also a plot's toggle, in the right panel: the law's is the one on the left.
+    let law_button = harness
+        .query_all_by_label("slip")
+        .min_by(|a, b| {
+            let x = |n: &egui_kittest::Node| n.accesskit_node().bounding_box().unwrap().x0;
+            x(a).total_cmp(&x(b))
+        })
+        .expect("a slip button");
+    law_button.click();
+    harness.run();
+    session.borrow_mut().step_once();
+    harness.run();
+    let law = session.borrow().sim().scenario().terrain.law;
+    assert_eq!(
+        law,
+        scenario::FrictionLawKind::Slip,
+        "a live edit, no reset"
+    );
+    assert!(harness.query_all_by_label("C").count() > 0);
+    assert_eq!(harness.query_all_by_label("k_f").count(), 0);
 }

@@ -463,3 +463,22 @@ fn every_loaded_wheel_sits_on_the_curve_of_its_law() {
         );
     }
 }
+
+#[test]
+fn switching_the_law_mid_run_acts_on_the_plant_at_once() {
+    // lesson_same_slip at the slow rate: 0.398 ω_kin under tanh, 0.439 under the slip law.
+    let overrides = strings(&["terrain.law=tanh", "wheels.rates=[0.4, 0.2]"]);
+    let scenario = scenario::load("lesson_same_slip", &overrides).unwrap();
+    let kinematic = SS_R * (0.4 - 0.2) / (2.0 * SS_C);
+    let mut session = skidpad::sim::Session::new(scenario);
+    session.run_until(5.0);
+    let before = session.history().row(session.history().len() - 1).omega / kinematic;
+    session.edit("terrain.law=slip".into());
+    session.run_until(10.0);
+    let after = session.history().row(session.history().len() - 1).omega / kinematic;
+    assert!((before - 0.398).abs() < 5e-4, "tanh: {before}");
+    assert!(
+        (after - 0.439).abs() < 5e-4,
+        "slip, without a reset: {after}"
+    );
+}

@@ -138,6 +138,7 @@ fn mcap_round_trips_against_the_csv() {
         "/torque",
         "/disturbance",
         "/wheels",
+        "/slip",
     ] {
         assert!(
             topics.contains_key(topic),

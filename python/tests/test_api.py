@@ -32,7 +32,7 @@ def test_keys_and_scenarios_come_from_the_cli_table():
     listed = subprocess.run([cli(), "scenarios"], check=True, capture_output=True, text=True).stdout
     for name in skidpad.scenarios():
         assert name in listed
-    assert len(skidpad.scenarios()) == 18
+    assert len(skidpad.scenarios()) == len(listed.strip().splitlines()) - 1  # less the header
 
 
 def test_a_scenario_reads_its_values_and_writes_its_toml():

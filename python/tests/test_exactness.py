@@ -19,6 +19,8 @@ SCENARIOS = [
     ("ellipse_ice_noisy", ["--duration", "8"]),
     # the skid steer on rapier: its oscillator gives velocities, the servo makes torques
     ("ssmr_rapier_gamma8", ["--duration", "6"]),
+    # the slip law (docs/model.md K), with its slip ratios and slip angles
+    ("lesson_same_slip", ["--duration", "3"]),
 ]
 
 
@@ -39,6 +41,7 @@ def test_sim_and_run_give_every_column_of_the_cli_bit_for_bit(tmp_path, name, ar
     log = sim.log()
     result = skidpad.run(sc)
     assert list(log) == list(skidpad.COLUMNS) == list(expected)
+    assert {"slip_ratio_1", "tan_alpha_4"} <= set(skidpad.COLUMNS)
     for column in skidpad.COLUMNS:
         assert_bit_identical(log[column], expected[column], f"Sim {name} {column}")
         assert_bit_identical(result[column], expected[column], f"run {name} {column}")
