@@ -3,31 +3,13 @@
 
 mod common;
 
-use common::{icr_reach_after, peak, run};
+use common::{deceleration, icr_reach_after, peak, run};
 use skidpad::control::Command;
 use skidpad::plant::Plant;
 use skidpad::plant::rapier::RapierPlant;
 use skidpad::scenario;
-use skidpad::sim::Row;
 
 const G: f64 = 9.81;
-
-/// Least-squares slope of v(t) over the rows where 0.2 v0 < v < 0.9 v0.
-fn deceleration(rows: &[Row], v0: f64) -> f64 {
-    let sel: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.v > 0.2 * v0 && r.v < 0.9 * v0)
-        .map(|r| (r.t, r.v))
-        .collect();
-    let n = sel.len() as f64;
-    let (mt, mv) = (
-        sel.iter().map(|p| p.0).sum::<f64>() / n,
-        sel.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = sel.iter().map(|(t, v)| (t - mt) * (v - mv)).sum();
-    let sxx: f64 = sel.iter().map(|(t, _)| (t - mt).powi(2)).sum();
-    -sxy / sxx
-}
 
 #[test]
 fn locked_wheels_brake_at_mu_g_and_stop_after_v0_squared_over_2_mu_g() {

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::run;
+use common::{deceleration, run};
 use glam::DVec2;
 use skidpad::plant::rapier::ContactLaw;
 use skidpad::plant::rapier::law::{ContactMotion, FrictionLaw, SlipLaw, TanhLaw};
@@ -274,23 +274,6 @@ fn k_t5_without_the_cause_a_rigid_tyre_has_no_yaw_amplification() {
 }
 
 // ---------------------------------------------------------------- K-T6, K-T7: braking and holding
-
-/// Least-squares slope of v(t) over the rows where 0.2 v0 < v < 0.9 v0.
-fn deceleration(rows: &[Row], v0: f64) -> f64 {
-    let sel: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.v > 0.2 * v0 && r.v < 0.9 * v0)
-        .map(|r| (r.t, r.v))
-        .collect();
-    let n = sel.len() as f64;
-    let (mt, mv) = (
-        sel.iter().map(|p| p.0).sum::<f64>() / n,
-        sel.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = sel.iter().map(|(t, v)| (t - mt) * (v - mv)).sum();
-    let sxx: f64 = sel.iter().map(|(t, _)| (t - mt).powi(2)).sum();
-    -sxy / sxx
-}
 
 #[test]
 fn k_t6_locked_wheels_brake_at_mu_g_tanh_c_over_mu() {

@@ -109,21 +109,15 @@ pub fn show(ui: &mut egui::Ui, terrain: &TerrainConfig, wheels: &[WheelState], h
         }
     });
     let x_labels = ticks::X.hide_below;
-    Plot::new("friction law")
+    let plot = Plot::new("friction law")
         .height(height)
         .custom_x_axes(vec![
             AxisHints::new_x()
                 .label(x_label)
                 .label_spacing(x_labels..=x_labels + 8.0),
         ])
-        .custom_y_axes(vec![AxisHints::new_y().label("|F| / μN")])
-        .x_grid_spacer(ticks::spacer(ticks::X))
-        .y_grid_spacer(ticks::spacer(ticks::Y))
-        .x_axis_formatter(|mark, _| ticks::label(mark))
-        .y_axis_formatter(|mark, _| ticks::label(mark))
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
+        .custom_y_axes(vec![AxisHints::new_y().label("|F| / μN")]);
+    super::plots::fixed_axes(plot)
         .include_x(0.0)
         .include_x(x_max)
         .include_y(0.0)

@@ -345,6 +345,18 @@ fn legend_row(ui: &mut egui::Ui, traces: &[Trace], guides: &[Guide], notes: &[&s
     });
 }
 
+/// The project's ticks and labels on both axes, and no dragging, zooming or scrolling: the
+/// plots follow the run, not the mouse.
+pub(super) fn fixed_axes(plot: Plot<'_>) -> Plot<'_> {
+    plot.x_grid_spacer(ticks::spacer(ticks::X))
+        .y_grid_spacer(ticks::spacer(ticks::Y))
+        .x_axis_formatter(|mark, _| ticks::label(mark))
+        .y_axis_formatter(|mark, _| ticks::label(mark))
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+}
+
 /// Width reserved for the value labels, so that every plot of a stack starts at the same left
 /// edge [px].
 const VALUE_AXIS_WIDTH: f32 = 52.0;
@@ -399,7 +411,7 @@ pub fn show(ui: &mut egui::Ui, kinds: &[PlotKind], sources: Sources, from: f64, 
         legend_row(ui, &traces, &guides, &notes);
         let x_labels = ticks::X.hide_below;
         let y_labels = ticks::Y.hide_below;
-        Plot::new(kind.title())
+        let plot = Plot::new(kind.title())
             .height(height)
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
@@ -411,14 +423,8 @@ pub fn show(ui: &mut egui::Ui, kinds: &[PlotKind], sources: Sources, from: f64, 
             .custom_y_axes(vec![
                 AxisHints::new_y().label_spacing(y_labels..=y_labels + 4.0),
             ])
-            .y_axis_min_width(VALUE_AXIS_WIDTH)
-            .x_grid_spacer(ticks::spacer(ticks::X))
-            .y_grid_spacer(ticks::spacer(ticks::Y))
-            .x_axis_formatter(|mark, _| ticks::label(mark))
-            .y_axis_formatter(|mark, _| ticks::label(mark))
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
+            .y_axis_min_width(VALUE_AXIS_WIDTH);
+        fixed_axes(plot)
             .include_x(from)
             .include_x(to)
             .show(ui, |plot| {

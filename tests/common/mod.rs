@@ -65,3 +65,20 @@ pub fn correlation(a: &[f64], b: &[f64]) -> f64 {
     let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
     cov / (va * vb).sqrt()
 }
+
+/// Least-squares slope of v(t) over the rows where 0.2 v0 < v < 0.9 v0.
+pub fn deceleration(rows: &[Row], v0: f64) -> f64 {
+    let sel: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.v > 0.2 * v0 && r.v < 0.9 * v0)
+        .map(|r| (r.t, r.v))
+        .collect();
+    let n = sel.len() as f64;
+    let (mt, mv) = (
+        sel.iter().map(|p| p.0).sum::<f64>() / n,
+        sel.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = sel.iter().map(|(t, v)| (t - mt) * (v - mv)).sum();
+    let sxx: f64 = sel.iter().map(|(t, _)| (t - mt).powi(2)).sum();
+    -sxy / sxx
+}
