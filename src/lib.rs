@@ -13,4 +13,5 @@ pub mod robot;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
+pub mod tune;
 pub mod ui;

@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 
 use cli::{
     CheckArgs, CliError, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs,
-    SnapshotsArgs, SweepArgs,
+    SnapshotsArgs, SweepArgs, TuneArgs,
 };
 
 /// skidpad: a simulator for wheeled robots that skid and slip.
@@ -38,6 +38,9 @@ enum Command {
     Sweep(SweepArgs),
     /// Overlay sweep tables on one chart (PNG).
     Plot(PlotArgs),
+    /// Find gains that hold across conditions (friction, noise seeds), and write them as a
+    /// scenario.
+    Tune(TuneArgs),
     /// Replay a saved session (scenario and edits) bit for bit, optionally writing CSV.
     Replay(ReplayArgs),
     /// Validate a scenario (and its --set overrides) without simulating.
@@ -117,6 +120,7 @@ fn main() -> ExitCode {
         Some(Command::Replay(args)) => cli::replay(&args),
         Some(Command::Sweep(args)) => cli::sweep(&args),
         Some(Command::Plot(args)) => cli::plot(&args),
+        Some(Command::Tune(args)) => cli::tune(&args),
         Some(Command::Check(args)) => cli::check(&args),
         Some(Command::Scenarios) => {
             cli::list_scenarios();

@@ -4,8 +4,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-const ROOMS: [&str; 10] = [
-    "app", "cli", "control", "plant", "render", "robot", "scenario", "sim", "sweep", "ui",
+const ROOMS: [&str; 11] = [
+    "app", "cli", "control", "plant", "render", "robot", "scenario", "sim", "sweep", "tune", "ui",
 ];
 
 /// For every room, the other rooms its source files name as `crate::room`.

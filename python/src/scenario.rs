@@ -4,7 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use skidpad::scenario::{self, BUILTIN, Kinds, catalog};
+use skidpad::scenario::{self, BUILTIN, Kinds, catalog, params};
 
 use crate::errors::{guard, scenario_error};
 use crate::values::{self, json_to_python, overrides_of};
@@ -53,7 +53,7 @@ impl Scenario {
     fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let table = self.inner.saved_table().map_err(scenario_error)?;
-            let value = lookup(&table, key).ok_or_else(|| {
+            let value = params::lookup(&table, key).ok_or_else(|| {
                 scenario_error(format!(
                     "{key}: the scenario {} has no such key (skidpad.keys() lists them)",
                     self.inner.name
@@ -141,20 +141,6 @@ fn kinds_map(k: Kinds) -> std::collections::BTreeMap<&'static str, &'static str>
     ]
     .into_iter()
     .collect()
-}
-
-/// A dotted key (list items by index) in a TOML tree.
-fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let mut parts = key.split('.');
-    let mut node = table.get(parts.next()?)?;
-    for part in parts {
-        node = match node {
-            toml::Value::Table(t) => t.get(part)?,
-            toml::Value::Array(items) => items.get(part.parse::<usize>().ok()?)?,
-            _ => return None,
-        };
-    }
-    Some(node)
 }
 
 /// The names of the built-in scenarios, in the order `skidpad scenarios` lists them.

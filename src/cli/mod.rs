@@ -21,6 +21,7 @@ mod shot;
 mod size;
 mod snapshots;
 mod sweep;
+mod tune;
 
 use clap::Args;
 
@@ -30,6 +31,7 @@ pub use run::{RunArgs, run};
 pub use shot::{ShotArgs, shot};
 pub use snapshots::{SnapshotsArgs, snapshots};
 pub use sweep::{PlotArgs, SweepArgs, plot, sweep};
+pub use tune::{TuneArgs, tune};
 
 use skidpad::scenario::{self, BUILTIN, Scenario};
 use skidpad::sim::Divergence;

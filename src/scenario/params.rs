@@ -684,17 +684,20 @@ pub fn kinds_of(table: &toml::Table) -> Kinds {
     }
 }
 
-/// Looks up a dotted key in a TOML tree.
+/// Looks up a dotted key in a TOML tree; a list item or vector element goes by its index,
+/// spelled either way (`terrain.patches.0.mu`, `controller.k[1]`).
 pub fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let (head, rest) = match key.split_once('.') {
-        Some((h, r)) => (h, Some(r)),
-        None => (key, None),
-    };
-    let value = table.get(head)?;
-    match rest {
-        None => Some(value),
-        Some(rest) => lookup(value.as_table()?, rest),
+    let key = key.replace('[', ".").replace(']', "");
+    let mut parts = key.split('.');
+    let mut node = table.get(parts.next()?)?;
+    for part in parts {
+        node = match node {
+            toml::Value::Table(t) => t.get(part)?,
+            toml::Value::Array(items) => items.get(part.parse::<usize>().ok()?)?,
+            _ => return None,
+        };
     }
+    Some(node)
 }
 
 fn section_mut<'a>(table: &'a mut toml::Table, section: &str) -> Option<&'a mut toml::Table> {

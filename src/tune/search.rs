@@ -1,0 +1,197 @@
+//! The search of `skidpad tune` (docs/model.md L): argmin's Nelder–Mead with restarts, or its
+//! particle swarm, in the box's normalised coordinates, spending a budget of candidates. Every
+//! candidate is kept, so that the least aggressive one near the best can be chosen afterwards.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use argmin::core::{CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+use super::objective::{Candidate, Objective};
+
+/// The optimisers on offer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Optimiser {
+    /// Nelder–Mead from the scenario's own gains, restarted from seeded random points.
+    #[value(name = "nelder-mead")]
+    NelderMead,
+    /// A particle swarm over the whole box, seeded.
+    #[value(name = "particle-swarm")]
+    ParticleSwarm,
+}
+
+impl Optimiser {
+    /// The name `--optimiser` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::NelderMead => "nelder-mead",
+            Self::ParticleSwarm => "particle-swarm",
+        }
+    }
+}
+
+/// Where a search stands, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Candidates scored so far.
+    pub evaluations: usize,
+    /// The budget.
+    pub budget: usize,
+    /// The best score so far.
+    pub best: f64,
+}
+
+/// Why a search stops early: the cost function returns this as its error.
+#[derive(Debug, thiserror::Error)]
+#[error("the budget is spent")]
+struct Spent;
+
+/// Scores above this count as this for the optimisers, so that a diverged candidate (+∞) leaves
+/// their arithmetic finite.
+const CEILING: f64 = 1e100;
+
+/// Nelder–Mead's first simplex: this far from its start along each coordinate.
+const SIMPLEX_STEP: f64 = 0.25;
+
+/// The log of a search: every candidate in order, and a memo of the coordinates seen.
+#[derive(Debug, Default)]
+struct Log {
+    candidates: Vec<Candidate>,
+    seen: HashMap<Vec<u64>, usize>,
+}
+
+/// The cost function argmin calls: clamps into the box, answers a repeat from the memo, and
+/// scores a new candidate while the budget lasts.
+struct Tracker<'a> {
+    objective: &'a Objective,
+    budget: usize,
+    log: Mutex<Log>,
+    on_progress: &'a (dyn Fn(Progress) + Sync),
+    stop: &'a (dyn Fn() -> bool + Sync),
+}
+
+impl Tracker<'_> {
+    fn score(&self, y: &[f64]) -> Result<f64, Error> {
+        let y: Vec<f64> = y.iter().map(|v| v.clamp(0.0, 1.0)).collect();
+        let key: Vec<u64> = y.iter().map(|v| v.to_bits()).collect();
+        {
+            let log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(&i) = log.seen.get(&key) {
+                return Ok(log.candidates[i].score.min(CEILING));
+            }
+            if log.candidates.len() >= self.budget || (self.stop)() {
+                return Err(Spent.into());
+            }
+        }
+        let candidate = self.objective.evaluate(&y);
+        let score = candidate.score;
+        let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+        let index = log.candidates.len();
+        log.candidates.push(candidate);
+        log.seen.insert(key, index);
+        let best = log
+            .candidates
+            .iter()
+            .map(|c| c.score)
+            .fold(f64::INFINITY, f64::min);
+        (self.on_progress)(Progress {
+            evaluations: log.candidates.len(),
+            budget: self.budget,
+            best,
+        });
+        Ok(score.min(CEILING))
+    }
+
+    fn spent(&self) -> bool {
+        let log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+        log.candidates.len() >= self.budget || (self.stop)()
+    }
+}
+
+/// argmin's view of the tracker.
+struct Problem<'a, 'b>(&'a Tracker<'b>);
+
+impl CostFunction for Problem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, y: &Vec<f64>) -> Result<f64, Error> {
+        self.0.score(y)
+    }
+}
+
+/// Runs `optimiser` on `objective` for at most `budget` candidates, the first of them the
+/// scenario's own gains; `stop` ends it early. Returns every candidate in the order scored.
+pub fn search(
+    objective: &Objective,
+    optimiser: Optimiser,
+    budget: usize,
+    seed: u64,
+    on_progress: &(dyn Fn(Progress) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Vec<Candidate> {
+    let tracker = Tracker {
+        objective,
+        budget,
+        log: Mutex::new(Log::default()),
+        on_progress,
+        stop,
+    };
+    let start = objective.space.start();
+    // The start gains are always scored first: the report compares against them.
+    let _ = tracker.score(&start);
+    let mut rng = StdRng::seed_from_u64(seed);
+    match optimiser {
+        Optimiser::NelderMead => nelder_mead(&tracker, start, &mut rng),
+        Optimiser::ParticleSwarm => particle_swarm(&tracker, &mut rng),
+    }
+    tracker
+        .log
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .candidates
+}
+
+/// Nelder–Mead from `start`, then from seeded random points, until the budget is spent.
+fn nelder_mead(tracker: &Tracker, start: Vec<f64>, rng: &mut StdRng) {
+    let dim = start.len();
+    let mut from = start;
+    while !tracker.spent() {
+        let simplex: Vec<Vec<f64>> = std::iter::once(from.clone())
+            .chain((0..dim).map(|i| {
+                let mut corner = from.clone();
+                corner[i] = if corner[i] + SIMPLEX_STEP <= 1.0 {
+                    corner[i] + SIMPLEX_STEP
+                } else {
+                    corner[i] - SIMPLEX_STEP
+                };
+                corner
+            }))
+            .collect();
+        // Converged when the simplex's scores agree to a thousandth of a per cent of the start.
+        let scale = tracker.score(&from).unwrap_or(CEILING).min(1.0);
+        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-5 * scale.max(1e-12))
+        else {
+            return;
+        };
+        let iterations = 30 * (dim as u64 + 1);
+        let _ = Executor::new(Problem(tracker), solver)
+            .configure(|state| state.max_iters(iterations))
+            .run();
+        from = (0..dim).map(|_| rng.random::<f64>()).collect();
+    }
+}
+
+/// A particle swarm over the box until the budget is spent.
+fn particle_swarm(tracker: &Tracker, rng: &mut StdRng) {
+    let dim = tracker.objective.space.dim();
+    let particles = 4 + 2 * dim;
+    let solver = ParticleSwarm::new((vec![0.0; dim], vec![1.0; dim]), particles)
+        .with_rng_generator(StdRng::seed_from_u64(rng.random()));
+    let _ = Executor::new(Problem(tracker), solver)
+        .configure(|state| state.max_iters(u64::MAX))
+        .run();
+}
