@@ -161,7 +161,11 @@ fn refuse_twice(args: &TuneArgs) -> Result<(), CliError> {
         .collect();
     for knob in &args.params {
         let base = skidpad::scenario::params::base_key(&knob.key);
-        if let Some(over) = args.over.iter().find(|o| o.key == knob.key || o.key == base) {
+        if let Some(over) = args
+            .over
+            .iter()
+            .find(|o| o.key == knob.key || o.key == base)
+        {
             return Err(anyhow!(
                 "--param {}: {} is also a condition (--over {}); give it one of the two",
                 knob.spec,
@@ -277,7 +281,9 @@ fn print_summary(
     } else {
         emit!("  tuned  the best: no candidate within 2 % of it is less aggressive");
     }
-    let threads = rayon::current_num_threads().min(objective.conditions.len()).max(1);
+    let threads = rayon::current_num_threads()
+        .min(objective.conditions.len())
+        .max(1);
     let threads_text = if threads == 1 {
         "1 thread".to_string()
     } else {

@@ -120,7 +120,10 @@ mod tests {
         let all = c.overrides();
         assert_eq!(all[0], ["terrain.patches.0.mu=0.08", "sensors.seed=0"]);
         assert_eq!(all[5], ["terrain.patches.0.mu=0.15", "sensors.seed=2"]);
-        assert_eq!(Conditions::default().overrides(), vec![Vec::<String>::new()]);
+        assert_eq!(
+            Conditions::default().overrides(),
+            vec![Vec::<String>::new()]
+        );
     }
 
     #[test]

@@ -173,8 +173,7 @@ fn nelder_mead(tracker: &Tracker, start: Vec<f64>, rng: &mut StdRng) {
             .collect();
         // Converged when the simplex's scores agree to a thousandth of a per cent of the start.
         let scale = tracker.score(&from).unwrap_or(CEILING).min(1.0);
-        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-5 * scale.max(1e-12))
-        else {
+        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-5 * scale.max(1e-12)) else {
             return;
         };
         let iterations = 30 * (dim as u64 + 1);

@@ -112,7 +112,9 @@ impl Space {
         for (i, knob) in knobs.iter().enumerate() {
             let fail = |why: String| ScenarioError::single(&scenario.name, &knob.key, why);
             if knobs[..i].iter().any(|k| k.key == knob.key) {
-                return Err(fail("is given twice with --param: search each key once".into()));
+                return Err(fail(
+                    "is given twice with --param: search each key once".into(),
+                ));
             }
             let (length, own) = match params::lookup(&table, &knob.key) {
                 Some(toml::Value::Float(v)) => (None, *v),
@@ -251,8 +253,11 @@ mod tests {
     #[test]
     fn a_box_outside_the_table_names_the_key() {
         let s = crate::scenario::load("ellipse_ice", &[]).unwrap();
-        let e = Space::new(vec![Knob::parse("controller.omega_o=5:50000:log").unwrap()], &s)
-            .unwrap_err();
+        let e = Space::new(
+            vec![Knob::parse("controller.omega_o=5:50000:log").unwrap()],
+            &s,
+        )
+        .unwrap_err();
         assert_eq!(e.problems[0].key, "controller.omega_o", "{e}");
         let e = Space::new(vec![Knob::parse("controller.nope=1:2").unwrap()], &s).unwrap_err();
         assert_eq!(e.problems[0].key, "controller.nope", "{e}");

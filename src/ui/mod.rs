@@ -7,12 +7,14 @@ mod hud;
 mod law_plot;
 mod plots;
 mod top_bar;
+mod tune_panel;
 
 pub use camera::SceneCamera;
 pub use controls::{
     control_rows, export_csv, export_mcap, patches_edit, save_scenario, save_session, servo_runs,
 };
 pub use plots::PlotKind;
+pub use tune_panel::TunePanel;
 
 use egui::{Key, Rect, Sense};
 use glam::DVec2;
@@ -83,6 +85,8 @@ pub struct UiState {
     pub camera: SceneCamera,
     /// What the comparison's second robot changes, `key=value[; key=value]`.
     pub compare: String,
+    /// The Tune panel and its search.
+    pub tune: TunePanel,
 }
 
 impl UiState {
@@ -127,6 +131,7 @@ impl UiState {
             ui_scale: 1.0,
             camera: SceneCamera::default(),
             compare: default_compare(scenario),
+            tune: TunePanel::default(),
         }
     }
 }

@@ -1,0 +1,441 @@
+//! `skidpad tune` (docs/model.md L) finds what it claims: the optimum of a dense grid sweep,
+//! within the budget, deterministic, with outputs that reproduce the reported objective.
+
+mod common;
+
+use common::skidpad;
+use skidpad::scenario;
+use skidpad::sweep::Metric;
+use skidpad::tune::{
+    Aggregate, Conditions, Knob, Objective, Optimiser, Outcome, Over, Space, best_so_far, search,
+};
+
+/// The mean RMS error of the best ω_o on a dense grid, the reference of problem 1:
+/// `skidpad sweep ellipse_ice_noisy --vary controller.omega_o=5:300:296
+///  --vary sensors.seed=0:2:3` (every 1 rad/s), the mean over the three seeds at each ω_o.
+const GRID_1: f64 = 0.01414992952781935;
+
+/// The worst-case RMS error of the best (ω_o, λ) on a grid, the reference of problem 2: for
+/// each μ in 0.08, 0.15, 0.3, `skidpad sweep ellipse_ice --set terrain.patches.0.mu=μ
+/// --vary controller.omega_o=10:300:30 --vary controller.lambda=2:100:50`, the largest of the
+/// three at each pair.
+const GRID_2: f64 = 0.05814093198540226;
+
+/// Problem 1: ω_o of the two-level GESO on the noisy ice, over noise seeds 0–2, mean RMS error.
+fn problem_1() -> Objective {
+    let base = scenario::load("ellipse_ice_noisy", &[]).unwrap();
+    let space = Space::new(
+        vec![Knob::parse("controller.omega_o=5:300:log").unwrap()],
+        &base,
+    )
+    .unwrap();
+    let conditions = Conditions::new(vec![Over::parse("sensors.seed=0,1,2").unwrap()]).unwrap();
+    Objective::new(
+        base,
+        space,
+        conditions.overrides(),
+        Metric::RmsEPos,
+        Aggregate::Mean,
+    )
+    .unwrap()
+}
+
+/// Problem 2: ω_o and λ of the GESO on `ellipse_ice`, over ice μ ∈ {0.08, 0.15, 0.3}, the
+/// worst-case RMS error.
+fn problem_2() -> Objective {
+    let base = scenario::load("ellipse_ice", &[]).unwrap();
+    let space = Space::new(
+        vec![
+            Knob::parse("controller.omega_o=5:300:log").unwrap(),
+            Knob::parse("controller.lambda=2:100:log").unwrap(),
+        ],
+        &base,
+    )
+    .unwrap();
+    let conditions = Conditions::new(vec![
+        Over::parse("terrain.patches.0.mu=0.08,0.15,0.3").unwrap(),
+    ])
+    .unwrap();
+    Objective::new(
+        base,
+        space,
+        conditions.overrides(),
+        Metric::RmsEPos,
+        Aggregate::Max,
+    )
+    .unwrap()
+}
+
+/// A search of `budget` candidates, and the candidates it scored before its best so far first
+/// came within 2 % of `reference` (`None`: never).
+fn search_against(
+    objective: &Objective,
+    optimiser: Optimiser,
+    budget: usize,
+    reference: f64,
+) -> (Outcome, Option<usize>) {
+    let candidates = search(objective, optimiser, budget, 0, &|_| {}, &|| false);
+    let reached = best_so_far(&candidates)
+        .iter()
+        .position(|&b| b <= reference * 1.02)
+        .map(|i| i + 1);
+    (
+        Outcome::of(candidates).expect("a finite candidate"),
+        reached,
+    )
+}
+
+#[test]
+fn problem_1_one_gain_within_two_per_cent_of_the_grid_in_40_runs_per_condition() {
+    let objective = problem_1();
+    let (outcome, reached) = search_against(&objective, Optimiser::NelderMead, 40, GRID_1);
+    assert!(outcome.candidates.len() <= 40);
+    let tuned = outcome.tuned().score;
+    assert!(
+        tuned <= 1.02 * GRID_1,
+        "tuned {tuned} against the grid's {GRID_1}"
+    );
+    // The default optimiser gets there first (README): Nelder–Mead after 2 candidates, the
+    // swarm after 31.
+    let (_, swarm) = search_against(&objective, Optimiser::ParticleSwarm, 40, GRID_1);
+    assert_eq!((reached, swarm), (Some(2), Some(31)));
+}
+
+#[test]
+fn problem_2_the_worst_case_beats_the_start_and_matches_the_grid() {
+    let objective = problem_2();
+    let (outcome, reached) = search_against(&objective, Optimiser::NelderMead, 60, GRID_2);
+    let worst = |c: &skidpad::tune::Candidate| c.values.iter().copied().fold(0.0, f64::max);
+    let (start, tuned) = (worst(outcome.start()), worst(outcome.tuned()));
+    assert!(
+        tuned < start,
+        "worst condition: tuned {tuned} against the start's {start}"
+    );
+    assert_eq!(outcome.tuned().score, tuned, "max is the worst condition");
+    assert!(
+        tuned <= 1.05 * GRID_2,
+        "tuned {tuned} against the grid's {GRID_2}"
+    );
+    // Nelder–Mead reaches 2 % of the grid after 15 candidates; the swarm not in 60.
+    let (_, swarm) = search_against(&objective, Optimiser::ParticleSwarm, 60, GRID_2);
+    assert_eq!((reached, swarm), (Some(15), None));
+}
+
+#[test]
+fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains() {
+    use egui::accesskit::Role;
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+    use skidpad::sim::Session;
+    use skidpad::ui::{UiState, draw};
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    let s = scenario::load("ellipse_ice_noisy", &["duration=6".to_string()]).unwrap();
+    let session = Rc::new(RefCell::new(Session::new(s.clone())));
+    let state = Rc::new(RefCell::new(UiState::new(&s)));
+    let (shared_session, shared_state) = (session.clone(), state.clone());
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 4000.0))
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            draw(
+                ui,
+                &mut shared_state.borrow_mut(),
+                &mut shared_session.borrow_mut(),
+            );
+        });
+    harness.run();
+    harness.get_by_label("Tune").click();
+    harness.run();
+    harness.get_by_role_and_label(Role::CheckBox, "ω_o").click();
+    harness.run();
+    // 8 candidates, three noise seeds each: the default conditions of the noisy scenario.
+    // The slider's value box: click to edit, select its text, type, Enter.
+    let budget = harness.get_by_role_and_label(Role::SpinButton, "budget (candidates)");
+    budget.click();
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness
+        .get_by_role_and_label(Role::SpinButton, "budget (candidates)")
+        .type_text("8");
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    harness.get_by_label("Start").click();
+    harness.run();
+    assert!(
+        state.borrow().tune.running(),
+        "the search runs in the background"
+    );
+    // The window keeps drawing frames while it runs.
+    let started = std::time::Instant::now();
+    let mut frames = 0;
+    while state.borrow().tune.running() {
+        harness.step();
+        frames += 1;
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "the search did not finish"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(frames > 5, "only {frames} frames while it ran");
+    harness.run();
+    assert!(
+        harness
+            .query_by_label_contains("after 8 candidates")
+            .is_some(),
+        "the panel reports the search it ran"
+    );
+    let edits = state.borrow().tune.tuned_edits().expect("a tuned result");
+    let tuned: f64 = edits[0]
+        .strip_prefix("controller.omega_o=")
+        .unwrap()
+        .parse()
+        .unwrap();
+    harness.get_by_label("Apply").click();
+    harness.run();
+    session.borrow_mut().step_once();
+    assert_eq!(session.borrow().sim().scenario().controller.omega_o, tuned);
+    // The same search from the command line reports the same gain.
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let out = dir.join("tune_panel_same.toml");
+    let cli = skidpad(&[
+        "tune",
+        "ellipse_ice_noisy",
+        "--set",
+        "duration=6",
+        "--param",
+        "controller.omega_o=1:1000:log",
+        "--over",
+        "sensors.seed=0,1,2",
+        "--budget",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        cli.status.success(),
+        "{}",
+        String::from_utf8_lossy(&cli.stderr)
+    );
+    let written = scenario::load(out.to_str().unwrap(), &[]).unwrap();
+    assert_eq!(written.controller.omega_o, tuned);
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+/// A short tune of ellipse_ice over two ice patches, 4 s a run.
+fn short_tune(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "tune",
+        "ellipse_ice",
+        "--duration",
+        "4",
+        "--metric-from",
+        "1",
+        "--param",
+        "controller.omega_o=10:300:log",
+        "--over",
+        "terrain.patches.0.mu=0.1,0.3",
+        "--aggregate",
+        "cvar:0.5",
+        "--budget",
+        "6",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    skidpad(&args)
+}
+
+#[test]
+fn the_tuned_file_reruns_to_the_reported_objective_exactly() {
+    let (out, report) = (temp("tune_rerun.toml"), temp("tune_rerun.csv"));
+    let chart = temp("tune_rerun.png");
+    let run = short_tune(
+        &out,
+        &[
+            "--report",
+            report.to_str().unwrap(),
+            "--chart",
+            chart.to_str().unwrap(),
+        ],
+    );
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let toml = std::fs::read_to_string(&out).unwrap();
+    // The header: objective, conditions, aggregate, budget, seed and version.
+    let header: Vec<&str> = toml.lines().take_while(|l| l.starts_with('#')).collect();
+    let joined = header.join("\n");
+    for part in [
+        "skidpad 0.1.0",
+        "cvar:0.5 over 2 conditions of rms_e_pos",
+        "terrain.patches.0.mu=0.1,0.3",
+        "controller.omega_o=10:300:log",
+        "budget 6 candidates",
+        "seed 0",
+    ] {
+        assert!(joined.contains(part), "{part} not in\n{joined}");
+    }
+    let objective: f64 = header[1].rsplit("= ").next().unwrap().parse().unwrap();
+    // Each condition of the tuned file, run again, and the same aggregate.
+    let mut values = Vec::new();
+    for mu in ["0.1", "0.3"] {
+        let set = format!("terrain.patches.0.mu={mu}");
+        let again = skidpad(&["run", out.to_str().unwrap(), "--set", &set, "--json"]);
+        assert!(again.status.success(), "{}", text(&again.stderr));
+        let summary: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+        values.push(summary["rms_e_pos_m"].as_f64().unwrap());
+    }
+    assert_eq!(Aggregate::Cvar(0.5).of(&values), objective, "{values:?}");
+    // The report: a row per condition, the start's and the tuned gains' metric.
+    let table = std::fs::read_to_string(&report).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 3, "{table}");
+    assert!(lines[0].starts_with("condition,overrides,start_rms_e_pos"));
+    let tuned: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(tuned, values);
+    let png = image::open(&chart).expect("a PNG chart").to_rgb8();
+    assert_eq!(png.dimensions(), (1200, 700));
+}
+
+#[test]
+fn a_tune_is_deterministic_for_its_seed() {
+    let (a, b) = (temp("tune_det_a.toml"), temp("tune_det_b.toml"));
+    for (out, extra) in [
+        (&a, ["--optimiser", "particle-swarm", "--seed", "7"]),
+        (&b, ["--optimiser", "particle-swarm", "--seed", "7"]),
+    ] {
+        let run = short_tune(out, &extra);
+        assert!(run.status.success(), "{}", text(&run.stderr));
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let c = temp("tune_det_c.toml");
+    let run = short_tune(&c, &["--optimiser", "particle-swarm", "--seed", "8"]);
+    assert!(run.status.success());
+    assert_ne!(
+        std::fs::read(&a).unwrap(),
+        std::fs::read(&c).unwrap(),
+        "another seed, another swarm"
+    );
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_key_and_the_allowed_values() {
+    let out = temp("tune_bad.toml");
+    let out_arg = out.to_str().unwrap();
+    for (args, says) in [
+        (vec!["--param", "controller.nope=1:2"], "controller.nope"),
+        (
+            vec!["--param", "controller.omega_o=1:50000:log"],
+            "controller.omega_o",
+        ),
+        (
+            vec!["--param", "controller.omega_o=5:1"],
+            "LO must be below HI",
+        ),
+        (
+            vec![
+                "--param",
+                "controller.omega_o=5:50",
+                "--over",
+                "terrain.patches.0.mu=0.1,x",
+            ],
+            "terrain.patches[0]",
+        ),
+        (
+            vec![
+                "--param",
+                "controller.omega_o=5:50",
+                "--over",
+                "terrain.patches.4.mu=0.1",
+            ],
+            "terrain.patches",
+        ),
+        (
+            vec![
+                "--param",
+                "controller.omega_o=5:50",
+                "--aggregate",
+                "cvar:2",
+            ],
+            "mean, max or cvar:F",
+        ),
+        (
+            vec![
+                "--param",
+                "controller.omega_o=5:50",
+                "--metric",
+                "icr_in_band",
+            ],
+            "allowed rms_e_pos",
+        ),
+        (
+            vec![
+                "--param",
+                "controller.omega_o=5:50",
+                "--over",
+                "controller.omega_o=5,6",
+            ],
+            "also a condition",
+        ),
+    ] {
+        let mut full = vec!["tune", "ellipse_ice", "--out", out_arg];
+        full.extend(args.iter());
+        let run = skidpad(&full);
+        let err = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: nothing is written");
+    }
+}
+
+#[test]
+fn a_diverged_run_counts_as_infinite_and_is_reported() {
+    // Open-loop torques: beyond a few thousand N m the ideal plant runs away.
+    let out = temp("tune_diverged.toml");
+    let report = temp("tune_diverged.csv");
+    let run = skidpad(&[
+        "tune",
+        "seed000_s1",
+        "--set",
+        "controller.kind=open_loop",
+        "--set",
+        "robot.tau_max=100000",
+        "--duration",
+        "2",
+        "--param",
+        "controller.value=1:100000:log",
+        "--metric",
+        "final_e_pos",
+        "--budget",
+        "12",
+        "--out",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let said = text(&run.stdout);
+    assert!(run.status.success(), "{said}{}", text(&run.stderr));
+    let diverged: usize = said
+        .split(" diverged)")
+        .next()
+        .and_then(|s| s.rsplit('(').next())
+        .and_then(|n| n.trim().parse().ok())
+        .expect("the summary counts the diverged runs");
+    assert!(diverged > 0, "{said}");
+    let tuned = scenario::load(out.to_str().unwrap(), &[]).unwrap();
+    assert!(
+        tuned.controller.value[0] < 100_000.0,
+        "a diverging gain is never chosen"
+    );
+}
