@@ -48,6 +48,7 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "lesson_turn_in_place" => ("lesson_turn_in_place_4s", 4.0),
         "lesson_same_slip" => ("lesson_same_slip_5s", 5.0),
         "lesson_soft_tyre" => ("lesson_soft_tyre_8s", 8.0),
+        "lesson_tune_worst_case" => ("lesson_tune_worst_case_6s", 6.0),
         other => panic!("lesson {other} has no golden frame listed"),
     }
 }
@@ -311,4 +312,69 @@ fn a_soft_tyre_spins_the_robot_out_above_b_sqrt_g_c_over_l() {
     assert!((share - 2.35).abs() < 0.01);
     let (share, spun) = soft_tyre_turn(&["robot.d=0"]);
     assert!(spun.is_none() && (share - 1.0).abs() < 1e-3, "{share}");
+}
+
+/// The tuned ω_o of lesson_tune_worst_case over `over` (none: one condition) with `aggregate`,
+/// on the scenario with `set`, searching 5–300 rad/s (log) with 40 candidates.
+fn tuned_omega_o(set: &[&str], over: Option<&str>, aggregate: skidpad::tune::Aggregate) -> f64 {
+    use skidpad::tune::{Conditions, Knob, Objective, Optimiser, Outcome, Over, Space, search};
+    let base = scenario::load("lesson_tune_worst_case", &strings(set)).unwrap();
+    let space = Space::new(
+        vec![Knob::parse("controller.omega_o=5:300:log").unwrap()],
+        &base,
+    )
+    .unwrap();
+    let axes = over
+        .map(|o| vec![Over::parse(o).unwrap()])
+        .unwrap_or_default();
+    let conditions = Conditions::new(axes).unwrap().overrides();
+    let metric = skidpad::sweep::Metric::RmsEPos;
+    let objective = Objective::new(base, space, conditions, metric, aggregate).unwrap();
+    let candidates = search(&objective, Optimiser::NelderMead, 40, 0, &|_| {}, &|| false);
+    let outcome = Outcome::of(candidates).unwrap();
+    objective.space.values(&outcome.tuned().y)[0]
+}
+
+/// RMS e_pos of lesson_tune_worst_case at ω_o under each of `seeds` (noise on), and clean.
+fn noisy_and_clean(omega_o: f64, seeds: &[u32]) -> (Vec<f64>, f64) {
+    let gain = format!("controller.omega_o={omega_o}");
+    let noisy = seeds
+        .iter()
+        .map(|seed| {
+            let seed = format!("sensors.seed={seed}");
+            let rows = run("lesson_tune_worst_case", &[&gain, &seed]);
+            rms(&rows, 5.0, 25.0, |r| r.e_pos)
+        })
+        .collect();
+    let rows = run("lesson_tune_worst_case", &[&gain, "sensors.kind=ideal"]);
+    (noisy, rms(&rows, 5.0, 25.0, |r| r.e_pos))
+}
+
+#[test]
+fn tuning_across_the_noise_beats_tuning_on_clean_sensors_in_the_worst_case() {
+    use skidpad::tune::Aggregate;
+    let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    // On clean sensors the tuner picks 128.9 rad/s, 0.28 mm.
+    let clean = tuned_omega_o(&["sensors.kind=ideal"], None, Aggregate::Max);
+    assert!((clean - 128.9).abs() < 0.05, "clean: ω_o = {clean}");
+    let (clean_noisy, clean_clean) = noisy_and_clean(clean, &[0, 1, 2]);
+    assert!((clean_clean - 0.28e-3).abs() < 0.005e-3, "{clean_clean}");
+    assert!(
+        (worst(&clean_noisy) - 43.4e-3).abs() < 0.05e-3,
+        "{clean_noisy:?}"
+    );
+    // Tuned for the worst noise seed: 98.8 rad/s, 40.1 mm at worst.
+    let robust = tuned_omega_o(&[], Some("sensors.seed=0,1,2"), Aggregate::Max);
+    assert!((robust - 98.8).abs() < 0.05, "worst case: ω_o = {robust}");
+    let (robust_noisy, robust_clean) = noisy_and_clean(robust, &[0, 1, 2]);
+    assert!(
+        (worst(&robust_noisy) - 40.1e-3).abs() < 0.05e-3,
+        "{robust_noisy:?}"
+    );
+    // The scenario's own 30 rad/s: 47.9 mm at worst.
+    let (own, _) = noisy_and_clean(30.0, &[0, 1, 2]);
+    assert!((worst(&own) - 47.9e-3).abs() < 0.05e-3, "{own:?}");
+    // Without the cause, the noise, the two gains are nearly alike: 0.29 against 0.28 mm, 5 %.
+    assert!((robust_clean - 0.29e-3).abs() < 0.005e-3, "{robust_clean}");
+    assert!(robust_clean / clean_clean < 1.06 && robust_clean > clean_clean);
 }

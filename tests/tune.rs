@@ -146,7 +146,7 @@ fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains()
             );
         });
     harness.run();
-    harness.get_by_label("Tune").click();
+    harness.get_by_role_and_label(Role::Button, "Tune").click();
     harness.run();
     harness.get_by_role_and_label(Role::CheckBox, "ω_o").click();
     harness.run();
@@ -438,4 +438,34 @@ fn a_diverged_run_counts_as_infinite_and_is_reported() {
         tuned.controller.value[0] < 100_000.0,
         "a diverging gain is never chosen"
     );
+}
+
+#[test]
+fn any_budget_is_spent_whole_and_never_overrun() {
+    // Budgets that run out inside Nelder–Mead's first simplex, or mid-swarm.
+    let base = scenario::load("seed000_s0", &["duration=0.5".to_string()]).unwrap();
+    let space = Space::new(
+        vec![
+            Knob::parse("controller.omega_o=5:300:log").unwrap(),
+            Knob::parse("controller.lambda=2:100:log").unwrap(),
+        ],
+        &base,
+    )
+    .unwrap();
+    let objective = Objective::new(
+        base,
+        space,
+        vec![Vec::new()],
+        Metric::RmsEPos,
+        Aggregate::Mean,
+    )
+    .unwrap();
+    for optimiser in [Optimiser::NelderMead, Optimiser::ParticleSwarm] {
+        for budget in [1, 2, 3, 4, 7, 9] {
+            let candidates = search(&objective, optimiser, budget, 0, &|_| {}, &|| false);
+            assert_eq!(candidates.len(), budget, "{optimiser:?}, budget {budget}");
+        }
+        let stopped = search(&objective, optimiser, 50, 0, &|_| {}, &|| true);
+        assert_eq!(stopped.len(), 1, "{optimiser:?}: stopped after the start");
+    }
 }

@@ -394,3 +394,147 @@ fn without_a_display_open_says_what_to_use_instead() {
         "no source paths: {err}"
     );
 }
+
+/// Clicks at `at` (screen pixels) with the left button, through XTEST.
+fn click(conn: &impl Connection, root: Window, at: (f64, f64)) {
+    let (x, y) = (at.0.round() as i16, at.1.round() as i16);
+    // Event types of XTEST's FakeInput: 4 button press, 5 button release, 6 motion.
+    conn.xtest_fake_input(6, 0, 0, root, x, y, 0).unwrap();
+    conn.flush().unwrap();
+    std::thread::sleep(Duration::from_millis(150));
+    conn.xtest_fake_input(4, 1, 0, root, 0, 0, 0).unwrap();
+    conn.flush().unwrap();
+    std::thread::sleep(Duration::from_millis(80));
+    conn.xtest_fake_input(5, 1, 0, root, 0, 0, 0).unwrap();
+    conn.flush().unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+}
+
+/// Where the widgets the tune test clicks sit in a 1600 × 900 window of `scenario`: the same
+/// overlay code laid out by egui's test harness, at one pixel per point as under Xvfb.
+fn tune_widgets(scenario: &skidpad::scenario::Scenario) -> [(f64, f64); 5] {
+    use egui::accesskit::Role;
+    use egui_kittest::kittest::{NodeT as _, Queryable};
+    let mut session = skidpad::sim::Session::new(scenario.clone());
+    let mut state = skidpad::ui::UiState::new(scenario);
+    state.tune.open = true;
+    let mut harness = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1600.0, 900.0))
+        .with_pixels_per_point(1.0)
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            skidpad::ui::draw(ui, &mut state, &mut session);
+        });
+    harness.run();
+    let centre = |node: egui_kittest::Node<'_>| {
+        let b = node
+            .accesskit_node()
+            .bounding_box()
+            .expect("a laid-out widget");
+        ((b.x0 + b.x1) / 2.0, (b.y0 + b.y1) / 2.0)
+    };
+    [
+        centre(harness.get_by_role_and_label(Role::Button, "Tune")),
+        centre(harness.get_by_role_and_label(Role::CheckBox, "ω_o")),
+        centre(harness.get_by_role_and_label(Role::Button, "Start")),
+        centre(harness.get_by_role_and_label(Role::Button, "Apply")),
+        centre(harness.get_by_role_and_label(Role::Button, "Save TOML")),
+    ]
+}
+
+/// The Tune panel in the real window: Start, wait, Apply, and the saved scenario holds the
+/// gain that `skidpad tune` reports for the same search.
+#[test]
+fn the_tune_panel_finds_applies_and_saves_the_reported_gain() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_tune");
+    let _ = std::fs::remove_dir_all(&workdir);
+    std::fs::create_dir_all(&workdir).unwrap();
+    // The lesson's scenario, 6 s a run, so that a 40-candidate search takes seconds.
+    let text = skidpad::scenario::builtin_source("lesson_tune_worst_case")
+        .unwrap()
+        .replace("duration = 25.0", "duration = 6.0");
+    let file = workdir.join("tune_me.toml");
+    std::fs::write(&file, text).unwrap();
+    let scenario = skidpad::scenario::load(file.to_str().unwrap(), &[]).unwrap();
+    let [tune, omega_o, start, apply, save] = tune_widgets(&scenario);
+    // The CLI's answer for the panel's defaults: the slider's box, seeds 0, 1, 2, the mean,
+    // 40 candidates.
+    let cli_out = workdir.join("cli.toml");
+    let cli = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args([
+            "tune",
+            file.to_str().unwrap(),
+            "--param",
+            "controller.omega_o=1:1000:log",
+        ])
+        .args(["--over", "sensors.seed=0,1,2", "--budget", "40", "--out"])
+        .arg(&cli_out)
+        .output()
+        .unwrap();
+    assert!(
+        cli.status.success(),
+        "{}",
+        String::from_utf8_lossy(&cli.stderr)
+    );
+    let reported = skidpad::scenario::load(cli_out.to_str().unwrap(), &[])
+        .unwrap()
+        .controller
+        .omega_o;
+
+    let (_xvfb, display) = start_xvfb();
+    let Launched {
+        mut app,
+        conn,
+        screen,
+        ..
+    } = launch(display, &["open", "tune_me.toml"], &workdir);
+    std::thread::sleep(Duration::from_secs(3));
+    let root = screen.root;
+    click(&conn, root, tune);
+    click(&conn, root, omega_o);
+    click(&conn, root, start);
+    // 40 candidates × 3 runs of 6 s: a few seconds on two cores; the window draws on.
+    std::thread::sleep(Duration::from_secs(20));
+    let (w, h) = (screen.width_in_pixels, screen.height_in_pixels);
+    let image = conn
+        .get_image(ImageFormat::Z_PIXMAP, root, 0, 0, w, h, !0)
+        .unwrap()
+        .reply()
+        .unwrap();
+    let rgb: Vec<u8> = image
+        .data
+        .chunks_exact(4)
+        .flat_map(|p| [p[2], p[1], p[0]])
+        .collect();
+    let grab = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_tune.png");
+    image::RgbImage::from_raw(u32::from(w), u32::from(h), rgb)
+        .unwrap()
+        .save(&grab)
+        .unwrap();
+    click(&conn, root, apply);
+    click(&conn, root, save);
+    let saved = workdir.join("lesson_tune_worst_case_edited.toml");
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while !saved.exists() {
+        assert!(
+            Instant::now() < deadline,
+            "Save TOML wrote nothing (see {})",
+            grab.display()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let applied = skidpad::scenario::load(saved.to_str().unwrap(), &[])
+        .unwrap()
+        .controller
+        .omega_o;
+    assert_eq!(
+        applied,
+        reported,
+        "the window applied what the CLI reports ({})",
+        grab.display()
+    );
+    assert_ne!(applied, scenario.controller.omega_o, "the gain changed");
+    drop(app.0.kill());
+}

@@ -254,11 +254,14 @@ fn print_summary(
         outcome.tuned(),
         &outcome.candidates[outcome.best],
     );
+    let conditions = match objective.conditions.len() {
+        1 => "1 condition".to_string(),
+        n => format!("{n} conditions"),
+    };
     emit!(
-        "{}: {} candidates × {} conditions = {runs} runs in {wall:.1} s ({diverged} diverged)",
+        "{}: {} candidates × {conditions} = {runs} runs in {wall:.1} s ({diverged} diverged)",
         objective.base.name,
         outcome.candidates.len(),
-        objective.conditions.len()
     );
     emit!(
         "  start  {}: {} {} {unit}",

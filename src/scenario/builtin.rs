@@ -28,6 +28,7 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "lesson_turn_in_place",
     "lesson_same_slip",
     "lesson_soft_tyre",
+    "lesson_tune_worst_case",
 );
 
 /// The TOML text of the built-in scenario `name` (with or without `.toml`).

@@ -44,11 +44,6 @@ pub struct Progress {
     pub best: f64,
 }
 
-/// Why a search stops early: the cost function returns this as its error.
-#[derive(Debug, thiserror::Error)]
-#[error("the budget is spent")]
-struct Spent;
-
 /// Scores above this count as this for the optimisers, so that a diverged candidate (+∞) leaves
 /// their arithmetic finite.
 const CEILING: f64 = 1e100;
@@ -82,8 +77,11 @@ impl Tracker<'_> {
             if let Some(&i) = log.seen.get(&key) {
                 return Ok(log.candidates[i].score.min(CEILING));
             }
-            if log.candidates.len() >= self.budget || (self.stop)() {
-                return Err(Spent.into());
+            // Spent or stopped: the optimiser sees a wall and runs out its few iterations
+            // (argmin unwraps the cost of its first points, so this is no error).
+            if log.candidates.len() >= self.budget || (!log.candidates.is_empty() && (self.stop)())
+            {
+                return Ok(CEILING);
             }
         }
         let candidate = self.objective.evaluate(&y);
@@ -105,9 +103,10 @@ impl Tracker<'_> {
         Ok(score.min(CEILING))
     }
 
+    /// The budget is spent, or a stop was asked for (the start is always scored).
     fn spent(&self) -> bool {
         let log = self.log.lock().unwrap_or_else(|e| e.into_inner());
-        log.candidates.len() >= self.budget || (self.stop)()
+        log.candidates.len() >= self.budget || (!log.candidates.is_empty() && (self.stop)())
     }
 }
 
@@ -190,7 +189,9 @@ fn particle_swarm(tracker: &Tracker, rng: &mut StdRng) {
     let particles = 4 + 2 * dim;
     let solver = ParticleSwarm::new((vec![0.0; dim], vec![1.0; dim]), particles)
         .with_rng_generator(StdRng::seed_from_u64(rng.random()));
+    // Each iteration moves every particle once: enough iterations to spend the budget.
+    let iterations = (tracker.budget / particles + 1) as u64;
     let _ = Executor::new(Problem(tracker), solver)
-        .configure(|state| state.max_iters(u64::MAX))
+        .configure(|state| state.max_iters(iterations))
         .run();
 }

@@ -162,8 +162,6 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         ui.separator();
         robot_section(ui, session, &values);
         ui.separator();
-        super::tune_panel::show(ui, &mut state.tune, session);
-        ui.separator();
         view_section(ui, state);
     });
 }

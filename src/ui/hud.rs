@@ -156,12 +156,13 @@ fn gradient(painter: &egui::Painter, rect: Rect, color: impl Fn(f64) -> Color32)
 }
 
 /// The keyboard shortcuts.
-pub const SHORTCUTS: [(&str, &str); 10] = [
+pub const SHORTCUTS: [(&str, &str); 11] = [
     ("space", "play / pause"),
     ("Right arrow", "one step"),
     ("R", "reset (keeps the edits)"),
     ("F", "follow the robot"),
     ("H", "hide / show the panels"),
+    ("T", "the Tune panel"),
     ("F1", "this help"),
     ("F12", "screenshot (PNG)"),
     ("drag / wheel", "pan / zoom about the cursor"),

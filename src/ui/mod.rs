@@ -199,7 +199,7 @@ const PANELS_MIN_WIDTH: [f32; 2] = [760.0, 1000.0];
 pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Viewport {
     let ctx = ui.ctx().clone();
     shortcuts(&ctx, state, session);
-    egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session));
+    egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session, &mut state.tune.open));
     // In a small window the panels give way first, so that the scene stays visible: the plots
     // below 1000 points of width, the controls below 760.
     let width = ctx.content_rect().width();
@@ -226,6 +226,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
             rect
         })
         .inner;
+    tune_panel::show(&ctx, &mut state.tune, session);
     hud::help(&ctx, &mut state.help);
     viewport_of(rect, ctx.pixels_per_point())
 }
@@ -307,6 +308,9 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
         }
         if i.key_pressed(Key::F1) {
             state.help = !state.help;
+        }
+        if i.key_pressed(Key::T) {
+            state.tune.open = !state.tune.open;
         }
         if i.key_pressed(Key::Escape) {
             state.help = false;

@@ -5,8 +5,8 @@ use egui::{RichText, Ui};
 use crate::render::palette;
 use crate::sim::{SPEED_FACTORS, Session, Speed, Status};
 
-/// Draws the bar.
-pub fn show(ui: &mut Ui, session: &mut Session) {
+/// Draws the bar; `tune` is whether the Tune panel is open.
+pub fn show(ui: &mut Ui, session: &mut Session, tune: &mut bool) {
     ui.horizontal_centered(|ui| {
         ui.label(RichText::new("skidpad").strong());
         ui.label(format!("· {}", session.scenario.name));
@@ -21,6 +21,8 @@ pub fn show(ui: &mut Ui, session: &mut Session) {
         if ui.button("Reset").on_hover_text("R").clicked() {
             session.reset();
         }
+        ui.toggle_value(tune, "Tune")
+            .on_hover_text("T: find gains that hold across friction and noise (model.md L)");
         ui.separator();
         let label = match session.speed {
             Speed::Factor(f) => format!("{f}×"),

@@ -46,6 +46,8 @@ struct Found {
 
 /// The panel's state between frames.
 pub struct TunePanel {
+    /// The panel is shown (the top bar's "Tune", or T).
+    pub open: bool,
     /// The gains of the controller the boxes were made for.
     for_scenario: Option<(String, &'static str)>,
     gains: Vec<GainBox>,
@@ -64,6 +66,7 @@ pub struct TunePanel {
 impl Default for TunePanel {
     fn default() -> Self {
         Self {
+            open: false,
             for_scenario: None,
             gains: Vec::new(),
             patch_mu: Vec::new(),
@@ -234,17 +237,31 @@ impl TunePanel {
     }
 }
 
-/// Draws the panel.
-pub fn show(ui: &mut Ui, panel: &mut TunePanel, session: &mut Session) {
+/// Where the panel sits: beside the controls, over the scene's top left corner [points].
+const PLACE: [f32; 2] = [310.0, 40.0];
+/// The panel's width [points].
+const WIDTH: f32 = 400.0;
+
+/// Draws the panel as a window of its own while it is open; a search runs on whether it is
+/// shown or not.
+pub fn show(ctx: &egui::Context, panel: &mut TunePanel, session: &mut Session) {
     panel.follow(&session.scenario);
     panel.poll();
     if panel.running() {
-        ui.ctx()
-            .request_repaint_after(std::time::Duration::from_millis(100));
+        ctx.request_repaint_after(std::time::Duration::from_millis(100));
     }
-    egui::CollapsingHeader::new(egui::RichText::new("Tune").heading())
-        .id_salt("tune panel")
-        .show(ui, |ui| body(ui, panel, session));
+    let mut open = panel.open;
+    egui::Window::new("Tune")
+        .open(&mut open)
+        .anchor(egui::Align2::LEFT_TOP, PLACE)
+        .auto_sized()
+        .collapsible(false)
+        .show(ctx, |ui| {
+            // Text wraps at the panel's width; the height follows the contents.
+            ui.set_max_width(WIDTH);
+            body(ui, panel, session);
+        });
+    panel.open = open;
 }
 
 fn body(ui: &mut Ui, panel: &mut TunePanel, session: &mut Session) {
