@@ -8,7 +8,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use skidpad::scenario::{self, Scenario};
 use skidpad::sim::Sim;
 use skidpad::sweep::Metric;
-use skidpad::tune::{Aggregate, Conditions, Knob, Objective, Optimiser, Over, Space, search};
+use skidpad::tune::{
+    Aggregate, Candidate, Conditions, Knob, Objective, Optimiser, Over, Space, search,
+};
 
 const BUDGET: usize = 12;
 
@@ -25,6 +27,20 @@ fn objective() -> Objective {
     Objective::new(base, space, conditions, Metric::RmsEPos, Aggregate::Max).unwrap()
 }
 
+/// The search on `pool`.
+fn searched(objective: &Objective, pool: &rayon::ThreadPool) -> Vec<Candidate> {
+    pool.install(|| {
+        search(
+            objective,
+            Optimiser::NelderMead,
+            BUDGET,
+            0,
+            &|_| {},
+            &|| false,
+        )
+    })
+}
+
 fn overhead(c: &mut Criterion) {
     let objective = objective();
     let one = rayon::ThreadPoolBuilder::new()
@@ -32,16 +48,7 @@ fn overhead(c: &mut Criterion) {
         .build()
         .unwrap();
     // The scenarios the search runs, built once: the runs alone are only Sim::new and its steps.
-    let candidates = one.install(|| {
-        search(
-            &objective,
-            Optimiser::NelderMead,
-            BUDGET,
-            0,
-            &|_| {},
-            &|| false,
-        )
-    });
+    let candidates = searched(&objective, &one);
     let scenarios: Vec<Scenario> = candidates
         .iter()
         .flat_map(|cand| {
@@ -51,18 +58,7 @@ fn overhead(c: &mut Criterion) {
     let mut group = c.benchmark_group("tune_overhead");
     group.sample_size(10);
     group.bench_function("search_12_candidates_2_conditions_1_thread", |b| {
-        b.iter(|| {
-            one.install(|| {
-                search(
-                    &objective,
-                    Optimiser::NelderMead,
-                    BUDGET,
-                    0,
-                    &|_| {},
-                    &|| false,
-                )
-            })
-        })
+        b.iter(|| searched(&objective, &one))
     });
     group.bench_function("the_same_24_runs_alone", |b| {
         b.iter(|| {

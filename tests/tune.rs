@@ -21,49 +21,47 @@ const GRID_1: f64 = 0.01414992952781935;
 /// three at each pair.
 const GRID_2: f64 = 0.05814093198540226;
 
+/// The objective of `name` (with `set`) searching `knobs` over the product of `over`.
+fn objective(
+    name: &str,
+    set: &[&str],
+    knobs: &[&str],
+    over: &[&str],
+    aggregate: Aggregate,
+) -> Objective {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let base = scenario::load(name, &set).unwrap();
+    let knobs = knobs.iter().map(|k| Knob::parse(k).unwrap()).collect();
+    let space = Space::new(knobs, &base).unwrap();
+    let axes = over.iter().map(|o| Over::parse(o).unwrap()).collect();
+    let conditions = Conditions::new(axes).unwrap().overrides();
+    Objective::new(base, space, conditions, Metric::RmsEPos, aggregate).unwrap()
+}
+
 /// Problem 1: ω_o of the two-level GESO on the noisy ice, over noise seeds 0–2, mean RMS error.
 fn problem_1() -> Objective {
-    let base = scenario::load("ellipse_ice_noisy", &[]).unwrap();
-    let space = Space::new(
-        vec![Knob::parse("controller.omega_o=5:300:log").unwrap()],
-        &base,
-    )
-    .unwrap();
-    let conditions = Conditions::new(vec![Over::parse("sensors.seed=0,1,2").unwrap()]).unwrap();
-    Objective::new(
-        base,
-        space,
-        conditions.overrides(),
-        Metric::RmsEPos,
+    objective(
+        "ellipse_ice_noisy",
+        &[],
+        &["controller.omega_o=5:300:log"],
+        &["sensors.seed=0,1,2"],
         Aggregate::Mean,
     )
-    .unwrap()
 }
 
 /// Problem 2: ω_o and λ of the GESO on `ellipse_ice`, over ice μ ∈ {0.08, 0.15, 0.3}, the
 /// worst-case RMS error.
 fn problem_2() -> Objective {
-    let base = scenario::load("ellipse_ice", &[]).unwrap();
-    let space = Space::new(
-        vec![
-            Knob::parse("controller.omega_o=5:300:log").unwrap(),
-            Knob::parse("controller.lambda=2:100:log").unwrap(),
+    objective(
+        "ellipse_ice",
+        &[],
+        &[
+            "controller.omega_o=5:300:log",
+            "controller.lambda=2:100:log",
         ],
-        &base,
-    )
-    .unwrap();
-    let conditions = Conditions::new(vec![
-        Over::parse("terrain.patches.0.mu=0.08,0.15,0.3").unwrap(),
-    ])
-    .unwrap();
-    Objective::new(
-        base,
-        space,
-        conditions.overrides(),
-        Metric::RmsEPos,
+        &["terrain.patches.0.mu=0.08,0.15,0.3"],
         Aggregate::Max,
     )
-    .unwrap()
 }
 
 /// A search of `budget` candidates, and the candidates it scored before its best so far first
@@ -443,23 +441,16 @@ fn a_diverged_run_counts_as_infinite_and_is_reported() {
 #[test]
 fn any_budget_is_spent_whole_and_never_overrun() {
     // Budgets that run out inside Nelder–Mead's first simplex, or mid-swarm.
-    let base = scenario::load("seed000_s0", &["duration=0.5".to_string()]).unwrap();
-    let space = Space::new(
-        vec![
-            Knob::parse("controller.omega_o=5:300:log").unwrap(),
-            Knob::parse("controller.lambda=2:100:log").unwrap(),
+    let objective = objective(
+        "seed000_s0",
+        &["duration=0.5"],
+        &[
+            "controller.omega_o=5:300:log",
+            "controller.lambda=2:100:log",
         ],
-        &base,
-    )
-    .unwrap();
-    let objective = Objective::new(
-        base,
-        space,
-        vec![Vec::new()],
-        Metric::RmsEPos,
+        &[],
         Aggregate::Mean,
-    )
-    .unwrap();
+    );
     for optimiser in [Optimiser::NelderMead, Optimiser::ParticleSwarm] {
         for budget in [1, 2, 3, 4, 7, 9] {
             let candidates = search(&objective, optimiser, budget, 0, &|_| {}, &|| false);
@@ -468,4 +459,37 @@ fn any_budget_is_spent_whole_and_never_overrun() {
         let stopped = search(&objective, optimiser, 50, 0, &|_| {}, &|| true);
         assert_eq!(stopped.len(), 1, "{optimiser:?}: stopped after the start");
     }
+}
+
+#[test]
+fn ctrl_c_stops_a_tune_and_keeps_the_best_so_far() {
+    let out = temp("tune_sigint.toml");
+    let _ = std::fs::remove_file(&out);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_skidpad"))
+        .args([
+            "tune",
+            "ellipse_ice",
+            "--param",
+            "controller.omega_o=10:300:log",
+            "--budget",
+            "100000",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let done = child.wait_with_output().unwrap();
+    let err = text(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("stopped by SIGINT after"), "{err}");
+    let kept = scenario::load(out.to_str().unwrap(), &[]).expect("the best so far, whole");
+    assert!((10.0..=300.0).contains(&kept.controller.omega_o));
 }

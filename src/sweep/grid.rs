@@ -67,6 +67,28 @@ fn tidy(v: f64) -> f64 {
     format!("{v:.11e}").parse().unwrap_or(v)
 }
 
+/// The position on each axis of combination `index` of a product of axes with `sizes` values,
+/// the last axis varying fastest.
+pub fn positions(index: usize, sizes: &[usize]) -> Vec<usize> {
+    let mut rest = index;
+    let mut out = vec![0; sizes.len()];
+    for (slot, &n) in out.iter_mut().zip(sizes).rev() {
+        *slot = rest % n;
+        rest /= n;
+    }
+    out
+}
+
+/// The first key that `keys` holds twice.
+pub fn first_repeated<'a>(keys: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut seen = Vec::new();
+    keys.into_iter().find(|key| {
+        let again = seen.contains(key);
+        seen.push(*key);
+        again
+    })
+}
+
 /// The axes of a sweep; the first varies slowest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -77,15 +99,10 @@ pub struct Grid {
 impl Grid {
     /// A grid of `axes`; a key varied twice is refused (the later values would silently win).
     pub fn new(axes: Vec<Vary>) -> Result<Self, String> {
-        for (i, axis) in axes.iter().enumerate() {
-            if axes[..i].iter().any(|a| a.key == axis.key) {
-                return Err(format!(
-                    "--vary {} is given twice: vary each key once",
-                    axis.key
-                ));
-            }
+        match first_repeated(axes.iter().map(|a| a.key.as_str())) {
+            Some(key) => Err(format!("--vary {key} is given twice: vary each key once")),
+            None => Ok(Self { axes }),
         }
-        Ok(Self { axes })
     }
 
     /// Number of combinations.
@@ -100,14 +117,13 @@ impl Grid {
 
     /// Every combination with its index, in a fixed order (the last axis varies fastest).
     pub fn combinations(&self) -> impl Iterator<Item = (usize, Vec<f64>)> + '_ {
+        let sizes: Vec<usize> = self.axes.iter().map(|a| a.values.len()).collect();
         (0..self.len()).map(move |index| {
-            let mut rest = index;
-            let mut values = vec![0.0; self.axes.len()];
-            for (slot, axis) in values.iter_mut().zip(&self.axes).rev() {
-                let n = axis.values.len();
-                *slot = axis.values[rest % n];
-                rest /= n;
-            }
+            let values = positions(index, &sizes)
+                .iter()
+                .zip(&self.axes)
+                .map(|(&i, axis)| axis.values[i])
+                .collect();
             (index, values)
         })
     }

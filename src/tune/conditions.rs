@@ -67,15 +67,12 @@ pub struct Conditions {
 impl Conditions {
     /// The product of `axes`; a key given twice is refused.
     pub fn new(axes: Vec<Over>) -> Result<Self, String> {
-        for (i, axis) in axes.iter().enumerate() {
-            if axes[..i].iter().any(|a| a.key == axis.key) {
-                return Err(format!(
-                    "--over {} is given twice: give each key one list",
-                    axis.key
-                ));
-            }
+        match crate::sweep::first_repeated(axes.iter().map(|a| a.key.as_str())) {
+            Some(key) => Err(format!(
+                "--over {key} is given twice: give each key one list"
+            )),
+            None => Ok(Self { axes }),
         }
-        Ok(Self { axes })
     }
 
     /// Number of conditions.
@@ -90,16 +87,14 @@ impl Conditions {
 
     /// The `--set` overrides of each condition, the last axis varying fastest.
     pub fn overrides(&self) -> Vec<Vec<String>> {
+        let sizes: Vec<usize> = self.axes.iter().map(|a| a.values.len()).collect();
         (0..self.len())
             .map(|index| {
-                let mut rest = index;
-                let mut out = vec![String::new(); self.axes.len()];
-                for (slot, axis) in out.iter_mut().zip(&self.axes).rev() {
-                    let n = axis.values.len();
-                    *slot = format!("{}={}", axis.key, axis.values[rest % n]);
-                    rest /= n;
-                }
-                out
+                crate::sweep::positions(index, &sizes)
+                    .iter()
+                    .zip(&self.axes)
+                    .map(|(&i, axis)| format!("{}={}", axis.key, axis.values[i]))
+                    .collect()
             })
             .collect()
     }
