@@ -493,3 +493,54 @@ fn ctrl_c_stops_a_tune_and_keeps_the_best_so_far() {
     let kept = scenario::load(out.to_str().unwrap(), &[]).expect("the best so far, whole");
     assert!((10.0..=300.0).contains(&kept.controller.omega_o));
 }
+
+/// The tuned values of `objective` with another aggregate, after `budget` candidates.
+fn tuned_with(objective: &Objective, aggregate: Aggregate, budget: usize) -> Vec<f64> {
+    let mut objective = objective.clone();
+    objective.aggregate = aggregate;
+    let candidates = search(
+        &objective,
+        Optimiser::NelderMead,
+        budget,
+        0,
+        &|_| {},
+        &|| false,
+    );
+    let outcome = Outcome::of(candidates).unwrap();
+    objective.space.values(&outcome.tuned().y)
+}
+
+/// Within 0.1 % of each other, one by one.
+fn near(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x / y - 1.0).abs() < 1e-3)
+}
+
+#[test]
+fn what_each_aggregate_picks_on_the_two_problems() {
+    let (one, two) = (problem_1(), problem_2());
+    // The six searches side by side: each has only three conditions for the cores.
+    let picks: Vec<Vec<f64>> = std::thread::scope(|scope| {
+        let runs = [
+            (&one, Aggregate::Mean, 40),
+            (&one, Aggregate::Max, 40),
+            (&one, Aggregate::Cvar(0.5), 40),
+            (&two, Aggregate::Mean, 60),
+            (&two, Aggregate::Cvar(0.5), 60),
+            (&two, Aggregate::Max, 60),
+        ];
+        let handles: Vec<_> = runs
+            .into_iter()
+            .map(|(o, a, budget)| scope.spawn(move || tuned_with(o, a, budget)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    // Problem 1 (README): the three agree, 68.9, 73.3 and 68.9 rad/s.
+    assert!(near(&picks[0], &[68.9141]), "{:?}", picks[0]);
+    assert!(near(&picks[1], &[73.3202]), "{:?}", picks[1]);
+    assert!(near(&picks[2], &[68.9141]), "{:?}", picks[2]);
+    // Problem 2: mean and CVaR agree on (131, 15.1); the worst case, flat in ω_o on the
+    // μ = 0.08 ice, takes (35.8, 15.5).
+    assert!(near(&picks[3], &[131.244, 15.0748]), "{:?}", picks[3]);
+    assert!(near(&picks[4], &[131.244, 15.0748]), "{:?}", picks[4]);
+    assert!(near(&picks[5], &[35.8478, 15.5015]), "{:?}", picks[5]);
+}
