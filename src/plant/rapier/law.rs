@@ -153,6 +153,15 @@ impl FrictionLaw for SlipLaw {
     }
 }
 
+/// A placed caster's law under either wheel law: (D4) with (H3b), so that its rolling
+/// resistance (H4) is the same whatever `terrain.law` says.
+pub fn caster(terrain: &TerrainConfig) -> TanhLaw {
+    TanhLaw {
+        k_f: terrain.k_f,
+        k_rest: terrain.k_rest,
+    }
+}
+
 /// The wheel law a terrain names (`terrain.law`).
 pub fn of(terrain: &TerrainConfig) -> Box<dyn FrictionLaw> {
     match terrain.law {

@@ -1,8 +1,9 @@
-//! The rapier plant (docs/model.md D): the chassis is a rapier2d rigid body (f64 build) in a top-down
-//! world, and every wheel-ground contact is an implicit regularised Coulomb friction impulse
-//! computed here, under the law `terrain.law` names ((D4) or the slip law of K). Skidding and slipping come out of the physics. The drive train of docs/model.md H.1–H.3
-//! sits between the command and the wheels: the motor envelope and its lag, rolling resistance,
-//! a placed caster and a tilted ground.
+//! The rapier plant (docs/model.md D): the chassis is a rapier2d rigid body (f64 build) in a
+//! top-down world, and every wheel-ground contact is an implicit regularised Coulomb friction
+//! impulse computed here, under the law `terrain.law` names ((D4) or the slip law of K).
+//! Skidding and slipping come out of the physics. The drive train of docs/model.md H.1–H.3 sits
+//! between the command and the wheels: the motor envelope and its lag, rolling resistance, a
+//! placed caster and a tilted ground.
 
 mod drive;
 mod friction;
@@ -224,10 +225,7 @@ impl RapierPlant {
             world,
             body,
             law: law::of(&s.terrain),
-            caster_law: TanhLaw {
-                k_f: s.terrain.k_f,
-                k_rest: s.terrain.k_rest,
-            },
+            caster_law: law::caster(&s.terrain),
             v_eps: s.terrain.v_eps,
             terrain: Terrain::new(&s.terrain),
             slope: Slope::of(&s.terrain),
@@ -567,10 +565,7 @@ impl Plant for RapierPlant {
         self.terrain = Terrain::new(terrain);
         self.slope = Slope::of(terrain);
         self.law = law::of(terrain);
-        self.caster_law = TanhLaw {
-            k_f: terrain.k_f,
-            k_rest: terrain.k_rest,
-        };
+        self.caster_law = law::caster(terrain);
         self.v_eps = terrain.v_eps;
     }
 
