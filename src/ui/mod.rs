@@ -361,7 +361,12 @@ fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
     }
     let variant = session.variant().map(|v| v.history());
     let scenario = session.sim().scenario();
-    let wheels = session.view().robot.wheels;
+    // The wheels now, for the friction-law plot alone: a view is built only when it is shown.
+    let wheels = if state.plots.contains(&PlotKind::FrictionLaw) {
+        session.view().robot.wheels
+    } else {
+        Vec::new()
+    };
     plots::show(
         ui,
         &state.plots,
