@@ -544,3 +544,55 @@ fn what_each_aggregate_picks_on_the_two_problems() {
     assert!(near(&picks[4], &[131.244, 15.0748]), "{:?}", picks[4]);
     assert!(near(&picks[5], &[35.8478, 15.5015]), "{:?}", picks[5]);
 }
+
+#[test]
+fn the_tune_panel_follows_patches_that_come_and_go() {
+    use egui::accesskit::Role;
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+    use skidpad::sim::Session;
+    use skidpad::ui::{UiState, draw};
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    let s = scenario::load("ellipse_ice", &["duration=1".to_string()]).unwrap();
+    let session = Rc::new(RefCell::new(Session::new(s.clone())));
+    let state = Rc::new(RefCell::new(UiState::new(&s)));
+    state.borrow_mut().tune.open = true;
+    let (shared_session, shared_state) = (session.clone(), state.clone());
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 4000.0))
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            draw(
+                ui,
+                &mut shared_state.borrow_mut(),
+                &mut shared_session.borrow_mut(),
+            );
+        });
+    harness.run();
+    // The patch's slider in the terrain controls, and its μ list in the panel.
+    assert!(harness.query_all_by_label("μ patch 1").count() > 0);
+    harness.get_by_role_and_label(Role::CheckBox, "ω_o").click();
+    harness.run();
+    // The patch is deleted while the panel is open: its μ list goes, the tick stays.
+    session.borrow_mut().edit("terrain.patches=[]".into());
+    harness.run();
+    assert_eq!(harness.query_all_by_label("μ patch 1").count(), 0);
+    harness.get_by_label("Start").click();
+    harness.run();
+    let started = std::time::Instant::now();
+    while state.borrow().tune.running() {
+        harness.step();
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "the search did not finish"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    harness.run();
+    assert!(
+        state.borrow().tune.tuned_edits().is_some(),
+        "a search without the patch"
+    );
+}

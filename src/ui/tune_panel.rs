@@ -48,7 +48,7 @@ struct Found {
 pub struct TunePanel {
     /// The panel is shown (the top bar's "Tune", or T).
     pub open: bool,
-    /// The gains of the controller the boxes were made for.
+    /// The scenario and controller the boxes were made for.
     for_scenario: Option<(String, &'static str)>,
     gains: Vec<GainBox>,
     /// Per patch, its μ values as text ("0.08, 0.15, 0.3").
@@ -93,8 +93,17 @@ fn searchable(s: &Scenario) -> Vec<&'static Param> {
 }
 
 impl TunePanel {
-    /// Remakes the boxes and conditions when another scenario or controller is shown.
+    /// Remakes the boxes when another scenario or controller is shown, and the μ lists when
+    /// the patches come or go.
     fn follow(&mut self, s: &Scenario) {
+        if self.patch_mu.len() != s.terrain.patches.len() {
+            self.patch_mu = s
+                .terrain
+                .patches
+                .iter()
+                .map(|p| format!("{}", p.mu()))
+                .collect();
+        }
         let now = (s.name.clone(), s.controller.kind.name());
         if self.for_scenario.as_ref() == Some(&now) {
             return;
@@ -115,12 +124,6 @@ impl TunePanel {
                 })
             })
             .collect();
-        self.patch_mu = s
-            .terrain
-            .patches
-            .iter()
-            .map(|p| format!("{}", p.mu()))
-            .collect();
         self.found = None;
     }
 
@@ -133,9 +136,9 @@ impl TunePanel {
     /// seeds where the robot has onboard sensors.
     fn conditions(&self, s: &Scenario) -> Result<Vec<Over>, String> {
         let mut axes = Vec::new();
-        for (i, text) in self.patch_mu.iter().enumerate() {
+        for (i, (patch, text)) in s.terrain.patches.iter().zip(&self.patch_mu).enumerate() {
             let over = Over::parse(&format!("terrain.patches.{i}.mu={}", text.trim()))?;
-            if over.values.len() > 1 || over.values[0] != format!("{}", s.terrain.patches[i].mu()) {
+            if over.values.len() > 1 || over.values[0] != format!("{}", patch.mu()) {
                 axes.push(over);
             }
         }
