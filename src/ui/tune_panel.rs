@@ -35,6 +35,8 @@ struct Job {
     progress: Arc<Mutex<Option<Progress>>>,
     stop: Arc<AtomicBool>,
     handle: JoinHandle<Option<(Outcome, Objective)>>,
+    /// The scenario and controller it searches for.
+    of: Option<(String, &'static str)>,
 }
 
 /// What the last search found.
@@ -109,6 +111,10 @@ impl TunePanel {
             return;
         }
         self.for_scenario = Some(now);
+        // A search for the scenario before has nothing to apply here.
+        if let Some(job) = &self.job {
+            job.stop.store(true, Ordering::Relaxed);
+        }
         self.gains = searchable(s)
             .into_iter()
             .filter_map(|p| {
@@ -204,6 +210,7 @@ impl TunePanel {
             progress,
             stop,
             handle,
+            of: self.for_scenario.clone(),
         });
         self.found = None;
         self.message = None;
@@ -218,6 +225,10 @@ impl TunePanel {
         }
         let Some(job) = self.job.take() else { return };
         let stopped = job.stop.load(Ordering::Relaxed);
+        if job.of != self.for_scenario {
+            self.message = Some("another scenario or controller: the search was dropped".into());
+            return;
+        }
         match job.handle.join() {
             Ok(Some((outcome, objective))) => {
                 self.found = Some(Found {
