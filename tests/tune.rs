@@ -4,6 +4,8 @@
 mod common;
 
 use common::skidpad;
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
 use skidpad::scenario;
 use skidpad::sweep::Metric;
 use skidpad::tune::{
@@ -119,31 +121,59 @@ fn problem_2_the_worst_case_beats_the_start_and_matches_the_grid() {
     assert_eq!((reached, swarm), (Some(15), None));
 }
 
-#[test]
-fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains() {
-    use egui::accesskit::Role;
-    use egui_kittest::Harness;
-    use egui_kittest::kittest::Queryable;
-    use skidpad::sim::Session;
-    use skidpad::ui::{UiState, draw};
-    use std::cell::RefCell;
-    use std::rc::Rc;
+type Shared<T> = std::rc::Rc<std::cell::RefCell<T>>;
 
-    let s = scenario::load("ellipse_ice_noisy", &["duration=6".to_string()]).unwrap();
-    let session = Rc::new(RefCell::new(Session::new(s.clone())));
-    let state = Rc::new(RefCell::new(UiState::new(&s)));
+/// The window's overlay of built-in `name` (with the override `set`) in egui's test harness,
+/// drawn once, with the session and the overlay's state it draws.
+fn overlay(
+    name: &str,
+    set: &str,
+) -> (
+    egui_kittest::Harness<'static>,
+    Shared<skidpad::sim::Session>,
+    Shared<skidpad::ui::UiState>,
+) {
+    let s = scenario::load(name, &[set.to_string()]).unwrap();
+    let session = Shared::new(skidpad::sim::Session::new(s.clone()).into());
+    let state = Shared::new(skidpad::ui::UiState::new(&s).into());
     let (shared_session, shared_state) = (session.clone(), state.clone());
-    let mut harness = Harness::builder()
+    let mut harness = egui_kittest::Harness::builder()
         .with_size(egui::vec2(1280.0, 4000.0))
         .with_accessibility_check(false)
         .build_ui(move |ui| {
-            draw(
+            skidpad::ui::draw(
                 ui,
                 &mut shared_state.borrow_mut(),
                 &mut shared_session.borrow_mut(),
             );
         });
     harness.run();
+    (harness, session, state)
+}
+
+/// Draws frames until the panel's search has finished (at most two minutes); returns how many.
+fn wait_for_search(
+    harness: &mut egui_kittest::Harness<'static>,
+    state: &Shared<skidpad::ui::UiState>,
+) -> usize {
+    let started = std::time::Instant::now();
+    let mut frames = 0;
+    while state.borrow().tune.running() {
+        harness.step();
+        frames += 1;
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "the search did not finish"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    harness.run();
+    frames
+}
+
+#[test]
+fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains() {
+    let (mut harness, session, state) = overlay("ellipse_ice_noisy", "duration=6");
     harness.get_by_role_and_label(Role::Button, "Tune").click();
     harness.run();
     harness.get_by_role_and_label(Role::CheckBox, "ω_o").click();
@@ -166,19 +196,8 @@ fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains()
         "the search runs in the background"
     );
     // The window keeps drawing frames while it runs.
-    let started = std::time::Instant::now();
-    let mut frames = 0;
-    while state.borrow().tune.running() {
-        harness.step();
-        frames += 1;
-        assert!(
-            started.elapsed().as_secs() < 120,
-            "the search did not finish"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let frames = wait_for_search(&mut harness, &state);
     assert!(frames > 5, "only {frames} frames while it ran");
-    harness.run();
     assert!(
         harness
             .query_by_label_contains("after 8 candidates")
@@ -547,29 +566,8 @@ fn what_each_aggregate_picks_on_the_two_problems() {
 
 #[test]
 fn the_tune_panel_follows_patches_that_come_and_go() {
-    use egui::accesskit::Role;
-    use egui_kittest::Harness;
-    use egui_kittest::kittest::Queryable;
-    use skidpad::sim::Session;
-    use skidpad::ui::{UiState, draw};
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    let s = scenario::load("ellipse_ice", &["duration=1".to_string()]).unwrap();
-    let session = Rc::new(RefCell::new(Session::new(s.clone())));
-    let state = Rc::new(RefCell::new(UiState::new(&s)));
+    let (mut harness, session, state) = overlay("ellipse_ice", "duration=1");
     state.borrow_mut().tune.open = true;
-    let (shared_session, shared_state) = (session.clone(), state.clone());
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1280.0, 4000.0))
-        .with_accessibility_check(false)
-        .build_ui(move |ui| {
-            draw(
-                ui,
-                &mut shared_state.borrow_mut(),
-                &mut shared_session.borrow_mut(),
-            );
-        });
     harness.run();
     // The patch's slider in the terrain controls, and its μ list in the panel.
     assert!(harness.query_all_by_label("μ patch 1").count() > 0);
@@ -581,16 +579,7 @@ fn the_tune_panel_follows_patches_that_come_and_go() {
     assert_eq!(harness.query_all_by_label("μ patch 1").count(), 0);
     harness.get_by_label("Start").click();
     harness.run();
-    let started = std::time::Instant::now();
-    while state.borrow().tune.running() {
-        harness.step();
-        assert!(
-            started.elapsed().as_secs() < 60,
-            "the search did not finish"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    harness.run();
+    wait_for_search(&mut harness, &state);
     assert!(
         state.borrow().tune.tuned_edits().is_some(),
         "a search without the patch"
