@@ -50,6 +50,9 @@ fn start_xvfb() -> (Guard, u32) {
                 "1600x900x24",
                 "-nolisten",
                 "tcp",
+                // Without it the server resets when its last client leaves, and a connection
+                // made during that reset is dropped: the probe below is such a last client.
+                "-noreset",
             ])
             .stdout(Stdio::null())
             .stderr(Stdio::null())

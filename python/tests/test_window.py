@@ -33,7 +33,9 @@ def xvfb():
     for number in range(80, 120):
         if not pathlib.Path(f"/tmp/.X{number}-lock").exists():
             break
-    server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1600x900x24", "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # -noreset: otherwise the server resets each time its last client leaves, and drops a
+    # connection made during the reset.
+    server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1600x900x24", "-nolisten", "tcp", "-noreset"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 10
     while not pathlib.Path(f"/tmp/.X11-unix/X{number}").exists():
         assert time.time() < deadline, "Xvfb did not start"
