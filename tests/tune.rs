@@ -458,6 +458,42 @@ fn a_diverged_run_counts_as_infinite_and_is_reported() {
 }
 
 #[test]
+fn candidates_scored_together_score_as_each_does_alone_in_the_order_asked() {
+    // Two gains over three conditions: the runs of all the candidates share one rayon pool, and
+    // each must come back under its own candidate and condition.
+    let objective = objective(
+        "ellipse_ice_noisy",
+        &["duration=2"],
+        &[
+            "controller.omega_o=5:300:log",
+            "controller.lambda=2:100:log",
+        ],
+        &["terrain.mu=0.05,1", "sensors.seed=0,1"],
+        Aggregate::Max,
+    );
+    let ys = [
+        vec![0.2, 0.9],
+        vec![0.7, 0.1],
+        vec![0.2, 0.9],
+        vec![1.0, 0.0],
+    ];
+    let together = objective.evaluate_all(&ys);
+    assert_eq!(together.len(), ys.len());
+    for (y, scored) in ys.iter().zip(&together) {
+        let alone = objective.evaluate(y);
+        assert_eq!(scored.y, alone.y);
+        assert_eq!(scored.values, alone.values, "at {y:?}");
+        assert_eq!(scored.score, alone.score);
+    }
+    // Every condition and every candidate scores differently: a mix-up could not pass unseen.
+    let mut values = together[0].values.clone();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    assert_eq!(values.len(), 4, "{:?}", together[0].values);
+    assert_ne!(together[0].values, together[1].values);
+}
+
+#[test]
 fn any_budget_is_spent_whole_and_never_overrun() {
     // Budgets that run out inside Nelder–Mead's first simplex, or mid-swarm.
     let objective = objective(

@@ -75,8 +75,17 @@ class Batch:
 
     def run(self) -> List[RunResult]:
         """Runs every scenario from t = 0 to its end on the pool: one RunResult per run, as
-        :func:`skidpad.run` gives (a diverged run has ``summary["diverged"]`` set)."""
-        return [RunResult(summary, cols) for summary, cols in self._inner.run()]
+        :func:`skidpad.run` gives (a diverged run has ``summary["diverged"]`` set). A Ctrl-C
+        stops every run within a few milliseconds and raises ``KeyboardInterrupt``, whose
+        ``.results`` holds each run's rows up to it."""
+        try:
+            runs = self._inner.run()
+        except KeyboardInterrupt as e:
+            partial = getattr(e, "partial", None)
+            if partial is not None:
+                e.results = [RunResult(summary, cols) for summary, cols in partial]
+            raise
+        return [RunResult(summary, cols) for summary, cols in runs]
 
     @property
     def done(self) -> np.ndarray:

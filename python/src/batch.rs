@@ -1,6 +1,7 @@
 //! `skidpad.Batch`'s engine: N runs stepped together on Rust threads, each exactly the run it
 //! would be alone (the runs share nothing, so the thread count cannot change a bit).
 
+use std::sync::atomic::Ordering;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use numpy::ndarray::Array2;
@@ -17,6 +18,7 @@ use crate::errors::guard;
 use crate::measurement::{MEASUREMENT_FIELDS, Measurement, REFERENCE_FIELDS, ReferenceSample};
 use crate::run::result_of;
 use crate::scenario::Scenario;
+use crate::signals::interruptible;
 use crate::sim::{external_signal, signal_name};
 use skidpad::scenario::Signal;
 
@@ -253,7 +255,8 @@ impl Batch {
     }
 
     /// Runs every scenario from t = 0 to its end on the pool, logging every row, apart from
-    /// the runs that `step` advances; one (summary, columns) per run, as `run`'s.
+    /// the runs that `step` advances; one (summary, columns) per run, as `run`'s. A Ctrl-C
+    /// raises `KeyboardInterrupt` with those of the rows so far in its `partial`.
     fn run<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         guard(|| {
             if self.external.is_some() {
@@ -268,11 +271,12 @@ impl Batch {
                 .map(|s| Runner::new(s, None, Some(&selection)))
                 .collect();
             let runs_ref = &mut runs;
-            py.detach(|| {
+            // A Ctrl-C stops every run between steps; each keeps its rows so far.
+            let ((), signal) = interruptible(py, |stop| {
                 self.pool.install(|| {
                     runs_ref.par_iter_mut().for_each(|r| {
                         // A divergence is in the run's summary.
-                        let _ = r.run_to_end(|| true);
+                        let _ = r.run_to_end(|| !stop.load(Ordering::Relaxed));
                     });
                 });
             });
@@ -280,7 +284,13 @@ impl Batch {
             for runner in runs {
                 list.append(result_of(py, runner)?)?;
             }
-            Ok(list)
+            match signal {
+                None => Ok(list),
+                Some(e) => {
+                    e.value(py).setattr("partial", list)?;
+                    Err(e)
+                }
+            }
         })
     }
 

@@ -8,6 +8,7 @@ mod errors;
 mod measurement;
 mod run;
 mod scenario;
+mod signals;
 mod sim;
 mod values;
 mod window;

@@ -1,6 +1,8 @@
 //! `skidpad.run`: a whole run in Rust with the GIL released, returned as the summary of
 //! `skidpad run --json` and the CSV's columns as float64 arrays.
 
+use std::sync::atomic::Ordering;
+
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -10,6 +12,7 @@ use skidpad::sim::Selection;
 use crate::engine::Runner;
 use crate::errors::{diverged, guard, scenario_error};
 use crate::scenario::Scenario;
+use crate::signals::interruptible;
 use crate::values::json_to_python;
 
 /// The selection of `columns` and `every`, refused with the CLI's words.
@@ -54,15 +57,8 @@ pub fn run<'py>(
         };
         let mut runner = Runner::new(&scenario, None, Some(&selection));
         // A Ctrl-C (or any signal Python handles) stops the run between steps.
-        let mut signal: Option<PyErr> = None;
-        let outcome = py.detach(|| {
-            runner.run_to_end(|| match Python::attach(|py| py.check_signals()) {
-                Ok(()) => true,
-                Err(e) => {
-                    signal = Some(e);
-                    false
-                }
-            })
+        let (outcome, signal) = interruptible(py, |stop| {
+            runner.run_to_end(|| !stop.load(Ordering::Relaxed))
         });
         let error = match signal {
             Some(e) => Some(e),

@@ -215,3 +215,40 @@ def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
     assert rows == summary_rows > 100, "the rows up to the signal are kept"
     assert 0.0 < last_t < 600.0, "it stopped before its end"
     assert waited < 5.0, f"it took {waited:.1f} s to stop"
+
+
+def test_ctrl_c_stops_a_batch_run_and_keeps_every_runs_rows():
+    """SIGINT during Batch.run (its runs on Rust threads, not Python's main thread) stops every
+    run within milliseconds, as a KeyboardInterrupt whose .results keeps each run's rows."""
+    import signal
+    import sys
+    import time
+
+    child_code = (
+        "import signal, skidpad\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
+        "batch = skidpad.Batch(sc, vary=[{'sensors.seed': 1}, {'sensors.seed': 2}], threads=2)\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    batch.run()\n"
+        "except KeyboardInterrupt as e:\n"
+        "    for r in e.results:\n"
+        "        print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=30)
+    waited = time.monotonic() - sent
+    lines = out.splitlines()
+    assert len(lines) == 2, out
+    for line in lines:
+        words = line.split()
+        assert words[0] == "stopped", out
+        rows, last_t, summary_rows = int(words[1]), float(words[2]), int(words[3])
+        assert rows == summary_rows > 100, "each run keeps its rows up to the signal"
+        assert 0.0 < last_t < 600.0, "it stopped before its end"
+    assert waited < 5.0, f"it took {waited:.1f} s to stop"

@@ -284,9 +284,7 @@ fn print_summary(
     } else {
         emit!("  tuned  the best: no candidate within 2 % of it is less aggressive");
     }
-    let threads = rayon::current_num_threads()
-        .min(objective.conditions.len())
-        .max(1);
+    let threads = rayon::current_num_threads().max(1);
     let threads_text = if threads == 1 {
         "1 thread".to_string()
     } else {

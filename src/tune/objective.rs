@@ -76,21 +76,38 @@ impl Objective {
     /// Runs coordinates `y` under every condition and scores them. A value the scenario
     /// refuses inside the box (a limit that couples two keys) scores +∞, as a divergence does.
     pub fn evaluate(&self, y: &[f64]) -> Candidate {
-        let runs: Vec<(f64, bool, f64)> = (0..self.conditions.len())
+        let mut scored = self.evaluate_all(&[y.to_vec()]);
+        scored.remove(0)
+    }
+
+    /// [`Self::evaluate`] for several candidates at once: every (candidate, condition) run is
+    /// one task on rayon, so that the cores stay busy when the conditions are fewer than they.
+    /// The candidates come back in the order given, each exactly as it scores alone.
+    pub fn evaluate_all(&self, ys: &[Vec<f64>]) -> Vec<Candidate> {
+        let conditions = self.conditions.len();
+        let runs: Vec<(f64, bool, f64)> = (0..ys.len() * conditions)
             .into_par_iter()
-            .map(|c| match self.scenario(y, c) {
-                Ok(s) => self.run(&s),
-                Err(_) => (f64::INFINITY, true, 0.0),
-            })
+            .map(
+                |task| match self.scenario(&ys[task / conditions], task % conditions) {
+                    Ok(s) => self.run(&s),
+                    Err(_) => (f64::INFINITY, true, 0.0),
+                },
+            )
             .collect();
-        let values: Vec<f64> = runs.iter().map(|r| r.0).collect();
-        Candidate {
-            y: y.to_vec(),
-            score: self.aggregate.of(&values),
-            diverged: runs.iter().filter(|r| r.1).count(),
-            sim_seconds: runs.iter().map(|r| r.2).sum(),
-            values,
-        }
+        ys.iter()
+            .enumerate()
+            .map(|(i, y)| {
+                let runs = &runs[i * conditions..(i + 1) * conditions];
+                let values: Vec<f64> = runs.iter().map(|r| r.0).collect();
+                Candidate {
+                    y: y.clone(),
+                    score: self.aggregate.of(&values),
+                    diverged: runs.iter().filter(|r| r.1).count(),
+                    sim_seconds: runs.iter().map(|r| r.2).sum(),
+                    values,
+                }
+            })
+            .collect()
     }
 
     /// One run: (its metric or +∞, whether it diverged, the seconds it took).

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use argmin::core::{CostFunction, Error, Executor};
+use argmin::core::{CostFunction, Error, Executor, SendAlias, SyncAlias};
 use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -59,7 +59,7 @@ struct Log {
 }
 
 /// The cost function argmin calls: clamps into the box, answers a repeat from the memo, and
-/// scores a new candidate while the budget lasts.
+/// scores new candidates while the budget lasts.
 struct Tracker<'a> {
     objective: &'a Objective,
     budget: usize,
@@ -69,48 +69,83 @@ struct Tracker<'a> {
 }
 
 impl Tracker<'_> {
-    fn score(&self, y: &[f64]) -> Result<f64, Error> {
-        let y: Vec<f64> = y.iter().map(|v| v.clamp(0.0, 1.0)).collect();
-        let key: Vec<u64> = y.iter().map(|v| v.to_bits()).collect();
-        {
-            let log = self.log.lock().unwrap_or_else(|e| e.into_inner());
-            if let Some(&i) = log.seen.get(&key) {
-                return Ok(log.candidates[i].score.min(CEILING));
-            }
-            // Spent or stopped: the optimiser sees a wall and runs out its few iterations
-            // (argmin unwraps the cost of its first points, so this is no error).
-            if log.candidates.len() >= self.budget || (!log.candidates.is_empty() && (self.stop)())
-            {
-                return Ok(CEILING);
-            }
-        }
-        let candidate = self.objective.evaluate(&y);
-        let score = candidate.score;
-        let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
-        let index = log.candidates.len();
-        log.candidates.push(candidate);
-        log.seen.insert(key, index);
-        let best = log
-            .candidates
+    fn log(&self) -> std::sync::MutexGuard<'_, Log> {
+        self.log.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The score of `y`.
+    fn score(&self, y: &[f64]) -> f64 {
+        self.score_all(&[y.to_vec()])[0]
+    }
+
+    /// The scores of `ys`, in order. A point seen before is answered from the memo; the new
+    /// ones, as many as the budget leaves, are scored together, all their runs in parallel, and
+    /// logged in the order given, so that the log is the one scoring them one by one makes.
+    /// Spent or stopped, a new point scores [`CEILING`]: the optimiser sees a wall and runs out
+    /// its few iterations (argmin unwraps the cost of its first points, so this is no error).
+    fn score_all(&self, ys: &[Vec<f64>]) -> Vec<f64> {
+        let ys: Vec<Vec<f64>> = ys
             .iter()
-            .map(|c| c.score)
-            .fold(f64::INFINITY, f64::min);
-        (self.on_progress)(Progress {
-            evaluations: log.candidates.len(),
-            budget: self.budget,
-            best,
-        });
-        Ok(score.min(CEILING))
+            .map(|y| y.iter().map(|v| v.clamp(0.0, 1.0)).collect())
+            .collect();
+        let keys: Vec<Vec<u64>> = ys
+            .iter()
+            .map(|y| y.iter().map(|v| v.to_bits()).collect())
+            .collect();
+        let fresh: Vec<usize> = {
+            let log = self.log();
+            // The start is always scored.
+            let stopped = !log.candidates.is_empty() && (self.stop)();
+            let left = if stopped {
+                0
+            } else {
+                self.budget.saturating_sub(log.candidates.len())
+            };
+            let mut fresh: Vec<usize> = Vec::new();
+            for (i, key) in keys.iter().enumerate() {
+                let known = log.seen.contains_key(key) || fresh.iter().any(|&j| keys[j] == *key);
+                if !known && fresh.len() < left {
+                    fresh.push(i);
+                }
+            }
+            fresh
+        };
+        let points: Vec<Vec<f64>> = fresh.iter().map(|&i| ys[i].clone()).collect();
+        let scored = self.objective.evaluate_all(&points);
+        let mut log = self.log();
+        for (candidate, &i) in scored.into_iter().zip(&fresh) {
+            let index = log.candidates.len();
+            log.candidates.push(candidate);
+            log.seen.insert(keys[i].clone(), index);
+            let best = log
+                .candidates
+                .iter()
+                .map(|c| c.score)
+                .fold(f64::INFINITY, f64::min);
+            (self.on_progress)(Progress {
+                evaluations: log.candidates.len(),
+                budget: self.budget,
+                best,
+            });
+        }
+        keys.iter()
+            .map(|key| {
+                log.seen
+                    .get(key)
+                    .map_or(CEILING, |&i| log.candidates[i].score.min(CEILING))
+            })
+            .collect()
     }
 
     /// The budget is spent, or a stop was asked for (the start is always scored).
     fn spent(&self) -> bool {
-        let log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+        let log = self.log();
         log.candidates.len() >= self.budget || (!log.candidates.is_empty() && (self.stop)())
     }
 }
 
-/// argmin's view of the tracker.
+/// argmin's view of the tracker. Its bulk cost (a swarm's particles) scores the points
+/// together, so that their runs share the cores.
 struct Problem<'a, 'b>(&'a Tracker<'b>);
 
 impl CostFunction for Problem<'_, '_> {
@@ -118,7 +153,17 @@ impl CostFunction for Problem<'_, '_> {
     type Output = f64;
 
     fn cost(&self, y: &Vec<f64>) -> Result<f64, Error> {
-        self.0.score(y)
+        Ok(self.0.score(y))
+    }
+
+    fn bulk_cost<P>(&self, ys: &[P]) -> Result<Vec<f64>, Error>
+    where
+        P: std::borrow::Borrow<Vec<f64>> + SyncAlias,
+        f64: SendAlias,
+        Self: SyncAlias,
+    {
+        let ys: Vec<Vec<f64>> = ys.iter().map(|y| y.borrow().clone()).collect();
+        Ok(self.0.score_all(&ys))
     }
 }
 
@@ -141,7 +186,7 @@ pub fn search(
     };
     let start = objective.space.start();
     // The start gains are always scored first: the report compares against them.
-    let _ = tracker.score(&start);
+    tracker.score(&start);
     let mut rng = StdRng::seed_from_u64(seed);
     match optimiser {
         Optimiser::NelderMead => nelder_mead(&tracker, start, &mut rng),
@@ -170,8 +215,10 @@ fn nelder_mead(tracker: &Tracker, start: Vec<f64>, rng: &mut StdRng) {
                 corner
             }))
             .collect();
+        // Its corners are scored together (argmin then finds them in the memo).
+        tracker.score_all(&simplex);
         // Converged when the simplex's scores agree to a thousandth of a per cent of the start.
-        let scale = tracker.score(&from).unwrap_or(CEILING).min(1.0);
+        let scale = tracker.score(&from).min(1.0);
         let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-5 * scale.max(1e-12)) else {
             return;
         };
