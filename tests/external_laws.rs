@@ -202,3 +202,51 @@ fn the_session_runs_a_users_law_and_its_knobs_are_live() {
     }
     assert!(session.time() < 0.31);
 }
+
+#[test]
+fn a_seek_back_replays_the_users_knob_edits_at_their_steps() {
+    let s = load("seed000_s0", &["duration=2"]);
+    let gain = Arc::new(Mutex::new(2.0));
+    let law = Law {
+        gain: gain.clone(),
+        fail_at: f64::INFINITY,
+    };
+    let mut session = Session::with_user_law(s, Some(Arc::new(law)));
+    session.run_until(0.5);
+    session.set_knob("gain", 7.5);
+    session.run_until(1.0);
+    let before: Vec<_> = session.history().rows().collect();
+    let torque_at = |rows: &[skidpad::sim::Row], t: f64| {
+        rows.iter()
+            .find(|r| r.t >= t)
+            .and_then(|r| r.torque)
+            .unwrap()
+    };
+    assert_eq!(torque_at(&before, 0.4), [2.0, 2.0]);
+    assert_eq!(torque_at(&before, 0.9), [7.5, 7.5]);
+
+    // Back before the edit: the knob has its value of then, and playing on passes the edit.
+    session.seek(0.25);
+    assert_eq!(
+        session.knobs()[0].value,
+        2.0,
+        "the knob as it was at 0.25 s"
+    );
+    session.run_until(1.0);
+    let replayed: Vec<_> = session.history().rows().collect();
+    assert_eq!(replayed, before, "the same run again, bit for bit");
+    assert_eq!(session.knobs()[0].value, 7.5);
+
+    // A new knob edit after a seek back rewrites the future, as a scenario edit does.
+    session.seek(0.25);
+    session.set_knob("gain", 4.0);
+    session.run_until(1.0);
+    let rewritten: Vec<_> = session.history().rows().collect();
+    assert_eq!(torque_at(&rewritten, 0.9), [4.0, 4.0]);
+    session.seek(0.6);
+    assert_eq!(
+        *gain.lock().unwrap(),
+        4.0,
+        "the 7.5 of the old future is gone"
+    );
+}

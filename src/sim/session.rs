@@ -42,6 +42,15 @@ pub enum Status {
     Diverged(String),
 }
 
+/// One entry of a session's timeline.
+#[derive(Debug, Clone, PartialEq)]
+enum TimedEdit {
+    /// A `key=value` edit of the scenario.
+    Key(String),
+    /// A knob of the user's law set to a value.
+    Knob(String, f64),
+}
+
 /// The model behind the window.
 pub struct Session {
     /// The scenario with every edit so far (what a save writes and a reset runs).
@@ -51,7 +60,9 @@ pub struct Session {
     /// Every live edit since `start`, with the step it applies before. After a seek back the
     /// simulation has applied only a prefix of it, and replays the rest as it passes their
     /// steps, until a new edit rewrites the future.
-    timeline: Vec<(u64, String)>,
+    timeline: Vec<(u64, TimedEdit)>,
+    /// The user's law's knob values at `start`, which a seek back puts back.
+    knobs_at_start: Vec<(String, f64)>,
     /// How many entries of `timeline` the simulation has passed.
     replayed: usize,
     sim: Sim,
@@ -91,6 +102,7 @@ impl Session {
         let track = RunLog::new(&scenario);
         let mut session = Self {
             sim: make_sim(&scenario, user.as_deref()),
+            knobs_at_start: knob_values(user.as_deref()),
             user,
             start: scenario.clone(),
             timeline: Vec::new(),
@@ -131,6 +143,7 @@ impl Session {
     pub fn reset(&mut self) {
         self.start = self.scenario.clone();
         self.timeline.clear();
+        self.knobs_at_start = knob_values(self.user.as_deref());
         self.replayed = 0;
         self.horizon = 0.0;
         self.sim = make_sim(&self.scenario, self.user.as_deref());
@@ -213,6 +226,12 @@ impl Session {
     fn rebuild_from_start(&mut self) {
         self.scenario = self.start.clone();
         self.replayed = 0;
+        if let Some(user) = &self.user {
+            for (name, value) in &self.knobs_at_start {
+                // The knob took this value before, so it takes it again.
+                let _ = user.set_knob(name, *value);
+            }
+        }
         self.sim = make_sim(&self.start, self.user.as_deref());
         self.track = RunLog::new(&self.start);
         self.rebuild_variant();
@@ -242,12 +261,16 @@ impl Session {
         SessionRecord {
             until: self.horizon(),
             scenario: self.start.clone(),
+            // A user's law lives in the user's process: only scenario edits replay without it.
             edits: self
                 .timeline
                 .iter()
-                .map(|(step, edit)| RecordedEdit {
-                    step: *step,
-                    edit: edit.clone(),
+                .filter_map(|(step, edit)| match edit {
+                    TimedEdit::Key(edit) => Some(RecordedEdit {
+                        step: *step,
+                        edit: edit.clone(),
+                    }),
+                    TimedEdit::Knob(..) => None,
                 })
                 .collect(),
         }
@@ -260,7 +283,7 @@ impl Session {
         session.timeline = record
             .edits
             .iter()
-            .map(|e| (e.step, e.edit.clone()))
+            .map(|e| (e.step, TimedEdit::Key(e.edit.clone())))
             .collect();
         session.edit_error = None;
         session.seek(record.until);
@@ -338,17 +361,23 @@ impl Session {
             && step <= self.sim.step_index()
         {
             self.replayed += 1;
-            if let Ok(updated) = self.scenario.with_overrides(std::slice::from_ref(&edit)) {
-                self.scenario = updated;
+            match edit {
+                TimedEdit::Key(edit) => {
+                    if let Ok(updated) = self.scenario.with_overrides(std::slice::from_ref(&edit)) {
+                        self.scenario = updated;
+                    }
+                    self.apply(&edit);
+                }
+                TimedEdit::Knob(name, value) => {
+                    if let Some(user) = &self.user {
+                        let _ = user.set_knob(&name, value);
+                    }
+                }
             }
-            self.apply(&edit);
         }
         for edit in std::mem::take(&mut self.pending) {
-            // A new edit rewrites the recorded future.
-            self.timeline.truncate(self.replayed);
             if self.apply(&edit) {
-                self.timeline.push((self.sim.step_index(), edit));
-                self.replayed = self.timeline.len();
+                self.rewrite_future(TimedEdit::Key(edit));
             }
         }
         self.sim_step();
@@ -357,6 +386,13 @@ impl Session {
             self.status = Status::Finished;
             self.playing = false;
         }
+    }
+
+    /// Records `edit` at the current step in place of the recorded future.
+    fn rewrite_future(&mut self, edit: TimedEdit) {
+        self.timeline.truncate(self.replayed);
+        self.timeline.push((self.sim.step_index(), edit));
+        self.replayed = self.timeline.len();
     }
 
     /// Applies an edit to the running robots; true if it acts live.
@@ -470,11 +506,14 @@ impl Session {
         self.user.as_ref().map(|u| u.knobs()).unwrap_or_default()
     }
 
-    /// Sets a number of the user's law, live; a refusal goes to `edit_error`. It is not part of
-    /// the timeline: a seek back replays with the value it has now.
+    /// Sets a number of the user's law, live, from the next step on; a refusal goes to
+    /// `edit_error`. It joins the timeline as an edit does, so that a seek back replays it
+    /// at its step.
     pub fn set_knob(&mut self, name: &str, value: f64) {
-        if let Some(user) = &self.user {
-            self.edit_error = user.set_knob(name, value).err();
+        let Some(user) = &self.user else { return };
+        self.edit_error = user.set_knob(name, value).err();
+        if self.edit_error.is_none() {
+            self.rewrite_future(TimedEdit::Knob(name.to_string(), value));
         }
     }
 
@@ -545,6 +584,12 @@ impl Variant {
             .err()
             .map(|e| format!("refused {edit}: {e}"));
     }
+}
+
+/// The values of the user's law's knobs now (none without one).
+fn knob_values(user: Option<&dyn UserLaw>) -> Vec<(String, f64)> {
+    user.map(|u| u.knobs().into_iter().map(|k| (k.name, k.value)).collect())
+        .unwrap_or_default()
 }
 
 /// The run of `scenario`, with the user's law in place of its own where there is one.

@@ -298,7 +298,7 @@ pub fn export_mcap(session: &Session, path: &str) -> String {
 fn user_law_section(ui: &mut Ui, session: &mut Session, name: &str) {
     ui.heading("Your controller");
     ui.label(name).on_hover_text(
-        "your law, through skidpad.open; its params are live edits, not part of a seek's replay",
+        "your law, through skidpad.open; its params are live edits, replayed by a seek back",
     );
     for knob in session.knobs() {
         let log = knob.low > 0.0 && knob.high / knob.low >= 100.0;
