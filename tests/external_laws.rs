@@ -173,15 +173,20 @@ fn a_failing_law_stops_the_run_with_its_words() {
     );
 }
 
-#[test]
-fn the_session_runs_a_users_law_and_its_knobs_are_live() {
-    let s = load("seed000_s0", &["duration=2"]);
+/// A session of `s` driven by the constant law at gain 2, and that gain.
+fn constant_law_session(s: &Scenario) -> (Session, Arc<Mutex<f64>>) {
     let gain = Arc::new(Mutex::new(2.0));
     let law = Law {
         gain: gain.clone(),
         fail_at: f64::INFINITY,
     };
-    let mut session = Session::with_user_law(s.clone(), Some(Arc::new(law)));
+    (Session::with_user_law(s.clone(), Some(Arc::new(law))), gain)
+}
+
+#[test]
+fn the_session_runs_a_users_law_and_its_knobs_are_live() {
+    let s = load("seed000_s0", &["duration=2"]);
+    let (mut session, gain) = constant_law_session(&s);
     assert_eq!(session.knobs()[0].value, 2.0);
     session.run_until(0.5);
     let torque = |session: &Session| session.history().last().unwrap().torque.unwrap();
@@ -205,13 +210,7 @@ fn the_session_runs_a_users_law_and_its_knobs_are_live() {
 
 #[test]
 fn a_seek_back_replays_the_users_knob_edits_at_their_steps() {
-    let s = load("seed000_s0", &["duration=2"]);
-    let gain = Arc::new(Mutex::new(2.0));
-    let law = Law {
-        gain: gain.clone(),
-        fail_at: f64::INFINITY,
-    };
-    let mut session = Session::with_user_law(s, Some(Arc::new(law)));
+    let (mut session, gain) = constant_law_session(&load("seed000_s0", &["duration=2"]));
     session.run_until(0.5);
     session.set_knob("gain", 7.5);
     session.run_until(1.0);

@@ -182,9 +182,11 @@ def test_bad_keys_queries_and_batches_name_the_problem():
         skidpad.Batch(["seed000_s0", "seed000_s1"], controller="external").step(np.zeros((2, 3)))
 
 
-def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
-    """SIGINT during skidpad.run stops it within milliseconds, as a KeyboardInterrupt that
-    carries the rows so far, and never loses them."""
+def interrupted(call):
+    """Runs ``call`` (Python source that raises KeyboardInterrupt as ``e``) on 600 s of
+    ellipse_ice in a child, sends SIGINT a second in, and returns how long the child took to
+    stop and, for each RunResult the child prints from its handler, (rows, last t, summary's
+    rows)."""
     import signal
     import sys
     import time
@@ -192,15 +194,17 @@ def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
     child_code = (
         # A shell's background job inherits SIGINT ignored, and Python then installs no
         # KeyboardInterrupt handler: put it back, as an interactive Python has it.
-        "import signal, skidpad, sys\n"
+        "import signal, skidpad\n"
         "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
+        "def show(r):\n"
+        "    print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
         "print('ready', flush=True)\n"
         "try:\n"
-        "    skidpad.run(sc, columns=['t', 'e_pos'])\n"
+        f"    {call.strip()}\n"
         "except KeyboardInterrupt as e:\n"
-        "    r = e.result\n"
-        "    print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
+        "    for r in getattr(e, 'results', None) or [e.result]:\n"
+        "        show(r)\n"
     )
     child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
     assert child.stdout.readline().strip() == "ready"
@@ -209,9 +213,20 @@ def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
     child.send_signal(signal.SIGINT)
     out, _ = child.communicate(timeout=30)
     waited = time.monotonic() - sent
-    words = out.split()
-    assert words[0] == "stopped", out
-    rows, last_t, summary_rows = int(words[1]), float(words[2]), int(words[3])
+    runs = []
+    for line in out.splitlines():
+        words = line.split()
+        assert words[0] == "stopped", out
+        runs.append((int(words[1]), float(words[2]), int(words[3])))
+    return waited, runs
+
+
+def test_ctrl_c_stops_a_long_run_and_keeps_its_rows():
+    """SIGINT during skidpad.run stops it within milliseconds, as a KeyboardInterrupt that
+    carries the rows so far, and never loses them."""
+    waited, runs = interrupted("skidpad.run(sc, columns=['t', 'e_pos'])")
+    assert len(runs) == 1, runs
+    rows, last_t, summary_rows = runs[0]
     assert rows == summary_rows > 100, "the rows up to the signal are kept"
     assert 0.0 < last_t < 600.0, "it stopped before its end"
     assert waited < 5.0, f"it took {waited:.1f} s to stop"
@@ -220,35 +235,11 @@ def test_ctrl_c_stops_a_long_run_and_keeps_its_rows(tmp_path):
 def test_ctrl_c_stops_a_batch_run_and_keeps_every_runs_rows():
     """SIGINT during Batch.run (its runs on Rust threads, not Python's main thread) stops every
     run within milliseconds, as a KeyboardInterrupt whose .results keeps each run's rows."""
-    import signal
-    import sys
-    import time
-
-    child_code = (
-        "import signal, skidpad\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
-        "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
-        "batch = skidpad.Batch(sc, vary=[{'sensors.seed': 1}, {'sensors.seed': 2}], threads=2)\n"
-        "print('ready', flush=True)\n"
-        "try:\n"
-        "    batch.run()\n"
-        "except KeyboardInterrupt as e:\n"
-        "    for r in e.results:\n"
-        "        print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
+    waited, runs = interrupted(
+        "skidpad.Batch(sc, vary=[{'sensors.seed': 1}, {'sensors.seed': 2}], threads=2).run()"
     )
-    child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
-    assert child.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=30)
-    waited = time.monotonic() - sent
-    lines = out.splitlines()
-    assert len(lines) == 2, out
-    for line in lines:
-        words = line.split()
-        assert words[0] == "stopped", out
-        rows, last_t, summary_rows = int(words[1]), float(words[2]), int(words[3])
+    assert len(runs) == 2, runs
+    for rows, last_t, summary_rows in runs:
         assert rows == summary_rows > 100, "each run keeps its rows up to the signal"
         assert 0.0 < last_t < 600.0, "it stopped before its end"
     assert waited < 5.0, f"it took {waited:.1f} s to stop"
