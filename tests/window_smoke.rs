@@ -227,27 +227,15 @@ fn a_finished_window_idles_and_ctrl_q_quits() {
             .unwrap();
     }
     conn.flush().unwrap();
-    let quitting = Instant::now();
-    let status = loop {
-        if let Some(status) = app.0.try_wait().unwrap() {
-            break status;
-        }
-        assert!(
-            quitting.elapsed() < Duration::from_secs(10),
-            "Ctrl+Q did not quit"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    assert!(status.success(), "exit status {status}");
+    let status = exit_status(&mut app, Duration::from_secs(10));
+    assert!(status.success(), "Ctrl+Q quits: exit status {status}");
 }
 
 #[test]
 fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (_xvfb, display) = start_xvfb();
-    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_smoke");
-    let _ = std::fs::remove_dir_all(&workdir);
-    std::fs::create_dir_all(&workdir).unwrap();
+    let workdir = fresh_workdir("window_smoke");
     let Launched {
         mut app,
         conn,
@@ -353,17 +341,7 @@ fn the_window_shows_the_scene_and_plots_and_closes_cleanly() {
     conn.send_event(false, window, EventMask::NO_EVENT, event)
         .unwrap();
     conn.flush().unwrap();
-    let closing = Instant::now();
-    let status = loop {
-        if let Some(status) = app.0.try_wait().unwrap() {
-            break status;
-        }
-        assert!(
-            closing.elapsed() < Duration::from_secs(15),
-            "skidpad did not exit after close"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    let status = exit_status(&mut app, Duration::from_secs(15));
     let mut stderr = String::new();
     if let Some(mut e) = app.0.stderr.take() {
         use std::io::Read;
@@ -450,9 +428,7 @@ fn tune_widgets(scenario: &skidpad::scenario::Scenario) -> [(f64, f64); 5] {
 #[test]
 fn the_tune_panel_finds_applies_and_saves_the_reported_gain() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window_tune");
-    let _ = std::fs::remove_dir_all(&workdir);
-    std::fs::create_dir_all(&workdir).unwrap();
+    let workdir = fresh_workdir("window_tune");
     // The lesson's scenario, 6 s a run, so that a 40-candidate search takes seconds.
     let text = skidpad::scenario::builtin_source("lesson_tune_worst_case")
         .unwrap()
@@ -540,4 +516,92 @@ fn the_tune_panel_finds_applies_and_saves_the_reported_gain() {
     );
     assert_ne!(applied, scenario.controller.omega_o, "the gain changed");
     drop(app.0.kill());
+}
+
+/// An empty folder `name` under the tests' scratch folder.
+fn fresh_workdir(name: &str) -> PathBuf {
+    let workdir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&workdir);
+    std::fs::create_dir_all(&workdir).unwrap();
+    workdir
+}
+
+/// Waits for the app to exit on its own, for at most `limit`.
+fn exit_status(app: &mut Guard, limit: Duration) -> std::process::ExitStatus {
+    let started = Instant::now();
+    loop {
+        if let Some(status) = app.0.try_wait().unwrap() {
+            return status;
+        }
+        assert!(started.elapsed() < limit, "the window did not close");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// A signal to a running window (Ctrl-C in its terminal, SIGTERM) closes it with its session
+/// saved in a new file, which `skidpad replay` runs again; a second time, the first file stays.
+#[test]
+fn a_signal_closes_the_window_and_saves_its_session() {
+    use std::io::Read;
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (_xvfb, display) = start_xvfb();
+    let workdir = fresh_workdir("window_rescue");
+    let first = workdir.join("seed000_s0.rescued.session.toml");
+    let mut saved = Vec::new();
+    for (signal, code, file) in [
+        ("-INT", 130, first.clone()),
+        (
+            "-TERM",
+            143,
+            workdir.join("seed000_s0.rescued-2.session.toml"),
+        ),
+    ] {
+        let Launched { mut app, .. } = launch(display, &["open", "seed000_s0"], &workdir);
+        // It plays in real time: a second and a half of it.
+        std::thread::sleep(Duration::from_millis(1500));
+        Command::new("kill")
+            .args([signal, &app.0.id().to_string()])
+            .status()
+            .unwrap();
+        let status = exit_status(&mut app, Duration::from_secs(10));
+        let mut stderr = String::new();
+        app.0
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut stderr)
+            .unwrap();
+        assert_eq!(status.code(), Some(code), "{signal}: {stderr}");
+        assert!(
+            stderr.contains(&format!(
+                "saved in {}",
+                file.file_name().unwrap().to_string_lossy()
+            )) || stderr.contains(&format!("saved in {}", file.display())),
+            "{stderr}"
+        );
+        saved.push(std::fs::read(&file).unwrap());
+        let csv = workdir.join("replayed.csv");
+        let replay = Command::new(env!("CARGO_BIN_EXE_skidpad"))
+            .args([
+                "replay",
+                file.to_str().unwrap(),
+                "--csv",
+                csv.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(replay.status.success(), "{}", text(&replay.stderr));
+        let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+        assert!(rows > 500, "the replay holds what ran: {rows} rows");
+    }
+    assert_eq!(
+        std::fs::read(&first).unwrap(),
+        saved[0],
+        "the first file stays"
+    );
+    assert_ne!(saved[0], saved[1], "two sessions, two records");
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
 }

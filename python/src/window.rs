@@ -2,11 +2,12 @@
 //! law (docs/model.md J.4). Its `params` become sliders; an exception in `control` stops the
 //! run with its text in the status line, and the window stays open.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
 
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use pyo3::prelude::*;
 
+use skidpad::app::Closed;
 use skidpad::control::{Command, ControlOutput, Controller, Knob, UserLaw};
 use skidpad::scenario::Signal;
 
@@ -22,7 +23,12 @@ struct PythonLaw {
     signal: Signal,
     /// (name, low, high) of each slider.
     params: Vec<(String, f64, f64)>,
+    /// Where a Ctrl-C that `control` raised goes, for the window to close on.
+    interrupt: Interrupt,
 }
+
+/// A signal's exception (KeyboardInterrupt), caught while the window runs.
+type Interrupt = Arc<Mutex<Option<PyErr>>>;
 
 /// "ValueError: the text" of a Python exception, printed with its traceback to stderr too.
 fn describe(py: Python<'_>, e: &PyErr) -> String {
@@ -36,7 +42,11 @@ fn describe(py: Python<'_>, e: &PyErr) -> String {
 
 impl PythonLaw {
     /// Reads the object's command kind and params; refuses what cannot work, naming it.
-    fn new(obj: &Bound<'_, PyAny>, s: &skidpad::scenario::Scenario) -> PyResult<Self> {
+    fn new(
+        obj: &Bound<'_, PyAny>,
+        s: &skidpad::scenario::Scenario,
+        interrupt: Interrupt,
+    ) -> PyResult<Self> {
         if !obj.hasattr("control")? {
             return Err(scenario_error(
                 "controller: the object needs a method control(m, r, dt) that returns a command",
@@ -81,6 +91,7 @@ impl PythonLaw {
             name: obj.get_type().name()?.to_string(),
             signal,
             params,
+            interrupt,
         })
     }
 }
@@ -106,6 +117,7 @@ impl UserLaw for PythonLaw {
                 obj: self.obj.clone_ref(py),
                 signal: self.signal,
                 failure,
+                interrupt: self.interrupt.clone(),
             }) as Box<dyn Controller>
         })
     }
@@ -143,6 +155,7 @@ struct PythonController {
     obj: Py<PyAny>,
     signal: Signal,
     failure: Option<String>,
+    interrupt: Interrupt,
 }
 
 impl Controller for PythonController {
@@ -165,7 +178,16 @@ impl Controller for PythonController {
                 let out = self.obj.bind(py).call_method1("control", (m, r, dt))?;
                 command_of(&out)
             };
-            call().map_err(|e| describe(py, &e))
+            call().map_err(|e| {
+                if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                    // Python ran its Ctrl-C handler inside `control`: the window closes on it.
+                    let why = "interrupted (KeyboardInterrupt)".to_string();
+                    lock(&self.interrupt).get_or_insert(e);
+                    why
+                } else {
+                    describe(py, &e)
+                }
+            })
         });
         let value = result.unwrap_or_else(|why| {
             self.failure.get_or_insert(why);
@@ -187,6 +209,10 @@ impl Controller for PythonController {
     }
 }
 
+fn lock(interrupt: &Interrupt) -> std::sync::MutexGuard<'_, Option<PyErr>> {
+    interrupt.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
 /// Opens the window until it is closed; the `skidpad.open` wrapper checks the thread.
 #[pyfunction]
 #[pyo3(signature = (scenario, controller=None))]
@@ -196,12 +222,38 @@ pub fn open(
     controller: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<()> {
     guard(|| {
+        let caught: Interrupt = Arc::default();
         let user: Option<Arc<dyn UserLaw>> = match controller {
-            Some(obj) => Some(Arc::new(PythonLaw::new(obj, &scenario.inner)?)),
+            Some(obj) => Some(Arc::new(PythonLaw::new(
+                obj,
+                &scenario.inner,
+                caught.clone(),
+            )?)),
             None => None,
         };
         let scenario = scenario.inner.clone();
-        py.detach(|| skidpad::app::open_with(scenario, user))
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+        // The window runs on this (Python's main) thread, where Python handles signals: a
+        // Ctrl-C closes it with its session saved, and is raised once it has closed.
+        let interrupted = || {
+            let mut caught = lock(&caught);
+            if caught.is_none()
+                && let Err(e) = Python::attach(|py| py.check_signals())
+            {
+                *caught = Some(e);
+            }
+            caught.is_some()
+        };
+        let closed = py
+            .detach(|| skidpad::app::open_with(scenario, user, &interrupted))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let signal = lock(&caught).take();
+        match (closed, signal) {
+            (Closed::Interrupted(message), Some(e)) => {
+                eprintln!("skidpad: {message}");
+                e.value(py).setattr("rescued", message)?;
+                Err(e)
+            }
+            _ => Ok(()),
+        }
     })
 }

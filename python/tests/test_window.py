@@ -167,3 +167,41 @@ def test_a_python_controller_drives_the_window_takes_a_slider_and_shows_its_exce
         if child.poll() is None:
             child.kill()
             child.communicate()
+
+
+def test_ctrl_c_closes_the_window_and_saves_its_session(xvfb, tmp_path):
+    """SIGINT while a Python controller drives the window closes it, saves the session in a new
+    file in the working directory, and raises KeyboardInterrupt naming that file."""
+    import signal
+
+    child_code = (
+        # A background job inherits SIGINT ignored: put Python's handler back.
+        "import signal, skidpad, pathlib\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "class Law:\n"
+        "    def control(self, m, r, dt):\n"
+        "        pathlib.Path('running').touch()\n"
+        "        return (2.0, 2.0)\n"
+        "try:\n"
+        "    skidpad.open(skidpad.Scenario('seed000_s0', set={'duration': 60.0}), controller=Law())\n"
+        "except KeyboardInterrupt as e:\n"
+        "    print('interrupted:', e.rescued, flush=True)\n"
+    )
+    env = dict(os.environ, DISPLAY=xvfb)
+    env.setdefault("XDG_RUNTIME_DIR", str(tmp_path))
+    child = subprocess.Popen([sys.executable, "-c", child_code], env=env, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        wait_for("the controller's first call", lambda: (tmp_path / "running").exists())
+        time.sleep(1.0)
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=20)
+        saved = tmp_path / "seed000_s0.rescued.session.toml"
+        assert child.returncode == 0, err
+        assert "interrupted: the session" in out and str(saved) in out, out
+        assert "without your controller" in out, "it says the record cannot hold the user's law"
+        record = saved.read_text()
+        assert "until = " in record and "[scenario]" in record
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()

@@ -4,9 +4,10 @@
 
 mod compose;
 pub mod golden;
+pub mod rescue;
 mod shot;
 mod window;
 
 pub use compose::{Composer, Composition};
 pub use shot::Shooter;
-pub use window::{WindowError, open, open_with};
+pub use window::{Closed, WATCH, WindowError, open, open_with};

@@ -2,12 +2,12 @@
 //! in fixed steps inside [`Session::advance`], apart from the frame rate.
 
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::Composer;
@@ -41,31 +41,60 @@ fn display_problem(e: &winit::error::EventLoopError) -> String {
     reason.trim_end_matches('.').to_string()
 }
 
-pub fn open(scenario: Scenario) -> Result<(), WindowError> {
-    open_with(scenario, None)
+///
+/// `interrupted` is asked every [`WATCH`] whether a signal asks the window to close. If it says
+/// yes, the session is saved (see [`super::rescue`]) and the window closes.
+pub fn open(scenario: Scenario, interrupted: &dyn Fn() -> bool) -> Result<Closed, WindowError> {
+    open_with(scenario, None, interrupted)
+}
+
+/// How often an idle window looks at whether it was interrupted.
+pub const WATCH: Duration = Duration::from_millis(100);
+
+/// How the window ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Closed {
+    /// The user closed it.
+    ByUser,
+    /// A signal closed it; what was saved, and where, for the user.
+    Interrupted(String),
 }
 
 /// Opens the window on `scenario` with the user's own law driving the robot (where given), and
-/// runs until it is closed.
-pub fn open_with(scenario: Scenario, user: Option<Arc<dyn UserLaw>>) -> Result<(), WindowError> {
+/// runs until it is closed or `interrupted` (as [`open`]).
+pub fn open_with(
+    scenario: Scenario,
+    user: Option<Arc<dyn UserLaw>>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<Closed, WindowError> {
     let event_loop = EventLoop::new().map_err(|e| WindowError::NoDisplay(display_problem(&e)))?;
     let mut app = App {
         user,
         scenario: Some(scenario),
         running: None,
         error: None,
+        interrupted,
+        closed: Closed::ByUser,
     };
     event_loop
         .run_app(&mut app)
         .map_err(|e| WindowError::Platform(e.to_string()))?;
-    app.error.map_or(Ok(()), Err)
+    app.error.map_or(Ok(app.closed), Err)
 }
 
-struct App {
+struct App<'a> {
     user: Option<Arc<dyn UserLaw>>,
     scenario: Option<Scenario>,
     running: Option<Running>,
     error: Option<WindowError>,
+    interrupted: &'a dyn Fn() -> bool,
+    closed: Closed,
+}
+
+/// Saves the session of a window that must close now, and says where (or why not).
+fn rescued(session: &Session) -> String {
+    let dir = std::env::current_dir().unwrap_or_else(|_| std::path::PathBuf::from("."));
+    super::rescue::describe(session, &super::rescue::rescue(session, &dir))
 }
 
 struct Running {
@@ -82,7 +111,7 @@ struct Running {
     device_lost: DeviceLost,
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler for App<'_> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.running.is_some() {
             return;
@@ -111,9 +140,9 @@ impl ApplicationHandler for App {
                 // A lost device cannot draw again: save nothing half-done, say why, exit.
                 if let Some(why) = running.device_lost.reason() {
                     self.error = Some(WindowError::Platform(format!(
-                        "the GPU device was lost ({why}); the session ended at t = {:.3} s. \
-                         Restart skidpad, or use `skidpad run` headless",
-                        running.session.time()
+                        "the GPU device was lost ({why}); {}. Restart skidpad, or use \
+                         `skidpad run` headless",
+                        rescued(&running.session)
                     )));
                     event_loop.exit();
                 } else {
@@ -134,13 +163,20 @@ impl ApplicationHandler for App {
     }
 
     /// Frames are drawn while the simulation runs; paused or finished, the window idles until
-    /// an input (or egui) asks for one.
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        if let Some(running) = &self.running
-            && running.session.playing
-        {
+    /// an input (or egui) asks for one, waking every [`WATCH`] only to look for a signal.
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(running) = &self.running else {
+            return;
+        };
+        if (self.interrupted)() {
+            self.closed = Closed::Interrupted(rescued(&running.session));
+            event_loop.exit();
+            return;
+        }
+        if running.session.playing {
             running.window.request_redraw();
         }
+        event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + WATCH));
     }
 }
 

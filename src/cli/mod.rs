@@ -165,8 +165,19 @@ pub fn open(args: &OpenArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| DEFAULT_SCENARIO.to_string());
     let scenario = ScenarioArgs::named(name, args.set.clone()).load(&[])?;
-    skidpad::app::open(scenario)?;
-    Ok(())
+    // A signal closes the window with its session saved, rather than losing it.
+    interrupt::install()?;
+    let closed = skidpad::app::open(scenario, &|| interrupt::pending().is_some())?;
+    match (closed, interrupt::pending()) {
+        (skidpad::app::Closed::Interrupted(message), Some(signal)) => Err(CliError::Interrupted {
+            signal,
+            message: format!(
+                "stopped by {}: the window closed, and {message}",
+                signal.name()
+            ),
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// Arguments of `skidpad check`.
