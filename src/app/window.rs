@@ -33,7 +33,6 @@ pub enum WindowError {
     Platform(String),
 }
 
-/// Opens the window on `scenario` and runs until it is closed.
 /// winit's reason without its source-file location: "neither WAYLAND_DISPLAY nor … is set".
 fn display_problem(e: &winit::error::EventLoopError) -> String {
     let text = e.to_string();
@@ -41,6 +40,7 @@ fn display_problem(e: &winit::error::EventLoopError) -> String {
     reason.trim_end_matches('.').to_string()
 }
 
+/// Opens the window on `scenario` and runs until it is closed.
 ///
 /// `interrupted` is asked every [`WATCH`] whether a signal asks the window to close. If it says
 /// yes, the session is saved (see [`super::rescue`]) and the window closes.
