@@ -621,3 +621,35 @@ fn the_tune_panel_follows_patches_that_come_and_go() {
         "a search without the patch"
     );
 }
+
+#[test]
+fn the_summary_says_when_nelder_mead_leaves_cores_idle() {
+    let out = temp("tune_idle.toml");
+    let summary = |mus: &str, optimiser: &str| {
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_skidpad"))
+            .args(["tune", "ellipse_ice", "--duration", "1", "--budget", "3"])
+            .args([
+                "--param",
+                "controller.omega_o=10:300:log",
+                "--optimiser",
+                optimiser,
+            ])
+            .args(["--over", &format!("terrain.patches.0.mu={mus}")])
+            .args(["--out", out.to_str().unwrap()])
+            .env("RAYON_NUM_THREADS", "2")
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", text(&run.stderr));
+        let printed = text(&run.stdout) + &text(&run.stderr);
+        let line = printed.lines().find(|l| l.contains("simulating took"));
+        line.expect("the summary gives the share").to_string()
+    };
+    let three = summary("0.1,0.2,0.3", "nelder-mead");
+    assert!(
+        three.contains("on 2 threads (Nelder–Mead scores one candidate at a time, and a candidate's 3 runs cannot keep 2 cores busy"),
+        "{three}"
+    );
+    // Two runs fill two cores; the swarm's particles fill them whatever the conditions.
+    assert!(!summary("0.1,0.3", "nelder-mead").contains("Nelder"));
+    assert!(!summary("0.1,0.2,0.3", "particle-swarm").contains("Nelder"));
+}

@@ -290,8 +290,20 @@ fn print_summary(
     } else {
         format!("{threads} threads")
     };
+    let conditions = objective.conditions.len();
+    // Nelder–Mead asks for one point at a time, whose runs fill at most one core each.
+    let idle = if args.optimiser == Optimiser::NelderMead && conditions % threads != 0 {
+        format!(
+            " (Nelder–Mead scores one candidate at a time, and a candidate's {conditions} \
+             run{} cannot keep {threads} cores busy; --optimiser particle-swarm scores its \
+             particles together)",
+            if conditions == 1 { "" } else { "s" }
+        )
+    } else {
+        String::new()
+    };
     emit!(
-        "  simulating took {:.1} % of the wall time on {threads_text}",
+        "  simulating took {:.1} % of the wall time on {threads_text}{idle}",
         100.0 * outcome.sim_seconds() / (wall * threads as f64).max(1e-9)
     );
     emit!("wrote {}", args.out.display());
