@@ -292,7 +292,7 @@ fn print_summary(
     };
     let conditions = objective.conditions.len();
     // Nelder–Mead asks for one point at a time, whose runs fill at most one core each.
-    let idle = if args.optimiser == Optimiser::NelderMead && conditions % threads != 0 {
+    let idle = if args.optimiser == Optimiser::NelderMead && !conditions.is_multiple_of(threads) {
         format!(
             " (Nelder–Mead scores one candidate at a time, and a candidate's {conditions} \
              run{} cannot keep {threads} cores busy; --optimiser particle-swarm scores its \
