@@ -23,6 +23,11 @@ def open(scenario: Union[Scenario, str] = "ellipse_ice", controller: Optional[An
     ``(name, low, high)`` become sliders under "Your controller": moving one sets
     ``obj.<name>``, live. An exception in ``control`` stops the run with its text in the status
     line (and its traceback on stderr); the window stays open, and R starts the run again.
+    Moving a slider is an edit of the session: a seek back replays it at its step.
+
+    Ctrl-C closes the window with its session (the scenario and its edits, not your
+    controller) saved in a new ``NAME.rescued.session.toml`` in the working directory, and
+    raises ``KeyboardInterrupt``, whose ``.rescued`` says where.
 
     winit allows one window per process: a second ``open`` raises RuntimeError."""
     global _opened
