@@ -360,6 +360,14 @@ fn a_saved_session_replays_to_the_same_csv() {
         .parse()
         .unwrap();
     assert!((last - 2.0).abs() < 1e-9);
+    // `--csv -` is standard output, as for `run`, with the summary on standard error.
+    let piped = skidpad(&["replay", file.to_str().unwrap(), "--csv", "-"]);
+    assert_eq!(piped.status.code(), Some(0), "{}", stderr(&piped));
+    assert!(
+        String::from_utf8_lossy(&piped.stdout) == text,
+        "the same CSV on stdout"
+    );
+    assert!(stderr(&piped).contains("replayed 1 edits"));
     let bad = temp_path("bad.session.toml");
     std::fs::write(&bad, "until = 1.0\n[scenario]\ndt = -1\n").unwrap();
     assert_bad_input(&["replay", bad.to_str().unwrap()], "dt", "out of range");

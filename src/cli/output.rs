@@ -8,6 +8,14 @@ use anyhow::anyhow;
 
 use super::CliError;
 
+/// Standard output, for `--csv -`.
+const STDOUT: &str = "-";
+
+/// True for the path `-`, which names standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    path == Path::new(STDOUT)
+}
+
 /// Checks that `path`, given with `flag`, can take the `what` (such as "CSV file"): not a folder, in a folder that
 /// exists and can be written, with one of `extensions` (any if empty), and not one of `inputs`.
 /// Nothing is truncated: an existing file is opened for appending, a new one made and removed.

@@ -1,7 +1,7 @@
 //! `skidpad replay`: runs a saved session (scenario, edits, end time) again, bit for bit.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -17,15 +17,18 @@ use super::{CliError, interrupt, output};
 pub struct ReplayArgs {
     /// A session file saved from the window ("Save session").
     session: PathBuf,
-    /// Write the replayed telemetry to this CSV file.
+    /// Write the replayed telemetry to this CSV file (`-`: standard output, with the summary on
+    /// standard error).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
 }
 
 /// Replays the session and writes its CSV.
 pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
+    let to_stdout = args.csv.as_deref().is_some_and(output::is_stdout);
+    let file_out = if to_stdout { &None } else { &args.csv };
     output::check_all(
-        &[output::File::new(&args.csv, "--csv", "CSV file", &[])],
+        &[output::File::new(file_out, "--csv", "CSV file", &[])],
         &[args.session.as_path()],
     )?;
     let origin = args.session.display().to_string();
@@ -37,9 +40,15 @@ pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
     let mut stopped = None;
     if let Some(path) = &args.csv {
         interrupt::install()?;
-        let file = File::create(path)
-            .with_context(|| format!("cannot write the CSV file {}", path.display()))?;
-        let mut w = CsvWriter::new(BufWriter::new(file)).context("cannot write the CSV header")?;
+        let sink: Box<dyn Write> = if to_stdout {
+            Box::new(std::io::stdout())
+        } else {
+            Box::new(
+                File::create(path)
+                    .with_context(|| format!("cannot write the CSV file {}", path.display()))?,
+            )
+        };
+        let mut w = CsvWriter::new(BufWriter::new(sink)).context("cannot write the CSV header")?;
         for (written, row) in session.history().rows().enumerate() {
             if let Some(signal) = interrupt::pending() {
                 stopped = Some((signal, row.t, written));
@@ -60,12 +69,17 @@ pub fn replay(args: &ReplayArgs) -> Result<(), CliError> {
             ),
         });
     }
-    emit!(
+    let summary = format!(
         "{}: replayed {} edits to t = {:.3} s ({} rows)",
         record.scenario.name,
         record.edits.len(),
         session.time(),
         session.history().len()
     );
+    if to_stdout {
+        eprintln!("{summary}");
+    } else {
+        emit!("{summary}");
+    }
     Ok(())
 }

@@ -57,9 +57,6 @@ pub struct RunArgs {
     assert: Vec<Assertion>,
 }
 
-/// Standard output, for `--csv -`.
-const STDOUT: &str = "-";
-
 /// One finished, diverged or interrupted run.
 struct Outcome {
     summary: Summary,
@@ -82,7 +79,7 @@ struct Outcome {
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let selection = Selection::parse(args.columns.as_deref(), args.every)
         .map_err(|e| CliError::BadInput(anyhow::anyhow!(e)))?;
-    let csv_to_stdout = args.csv.as_deref() == Some(Path::new(STDOUT));
+    let csv_to_stdout = args.csv.as_deref().is_some_and(output::is_stdout);
     if csv_to_stdout && !args.compare.is_empty() {
         return Err(CliError::BadInput(anyhow::anyhow!(
             "--csv -: standard output takes one run; with --compare give a file, whose variant \
@@ -117,7 +114,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             &["mcap"],
         ));
     }
-    files.retain(|f| f.as_ref().is_none_or(|f| f.path != Path::new(STDOUT)));
+    files.retain(|f| f.as_ref().is_none_or(|f| !output::is_stdout(f.path)));
     output::check_all(&files, &args.scenario.inputs())?;
     let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = args.scenario.load(&window)?;
@@ -237,7 +234,7 @@ impl Writers {
                 .with_context(|| format!("cannot write the {what} file {}", path.display()))
         };
         let open_csv = |path: &Path| -> anyhow::Result<BufWriter<Box<dyn Write>>> {
-            if path == Path::new(STDOUT) {
+            if output::is_stdout(path) {
                 return Ok(BufWriter::new(Box::new(std::io::stdout())));
             }
             let file = File::create(path)
@@ -350,7 +347,7 @@ fn stopped(signal: Signal, o: &Outcome, outputs: &Outputs, duration: f64) -> Cli
         .csv
         .iter()
         .chain(&outputs.mcap)
-        .filter(|p| *p != Path::new(STDOUT))
+        .filter(|p| !output::is_stdout(p))
         .map(|p| p.display().to_string())
         .collect();
     let kept = if files.is_empty() {
@@ -418,7 +415,7 @@ fn summary_lines(name: &str, o: &Outcome, outputs: &Outputs) -> Vec<String> {
         ));
     }
     for path in outputs.csv.iter().chain(&outputs.mcap) {
-        let written = if o.reader_gone && path == Path::new(STDOUT) {
+        let written = if o.reader_gone && output::is_stdout(path) {
             "its reader closed standard output before the end".to_string()
         } else {
             format!("{} rows", o.rows_written)
