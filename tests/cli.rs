@@ -148,6 +148,17 @@ fn missing_files_and_unwritable_outputs_are_named() {
         "cannot write the CSV file",
     );
     assert_bad_input(&["check", S1, "--set", "robot.mc"], "robot.mc", "key=value");
+    // `-` is standard output only where a CSV can go there; elsewhere it is no file name.
+    for (args, flag) in [
+        (&["run", S1, "--mcap", "-"][..], "--mcap"),
+        (
+            &["sweep", S1, "--vary", "controller.k.0=1:2:2", "--out", "-"][..],
+            "--out",
+        ),
+    ] {
+        assert_bad_input(args, flag, "standard output (-) takes only the CSV");
+    }
+    assert!(!std::path::Path::new("-").exists(), "no file named '-'");
 }
 
 #[test]

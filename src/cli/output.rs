@@ -32,6 +32,13 @@ fn check(
             "{flag}: cannot write the {what} {shown}: {why}"
         )))
     };
+    if is_stdout(path) {
+        return fail(
+            "standard output (-) takes only the CSV of `run --csv -` and `replay --csv -`; give a \
+             file name"
+                .into(),
+        );
+    }
     if path.is_dir() {
         return fail("it is a folder; give a file name".into());
     }

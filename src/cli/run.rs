@@ -96,8 +96,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         mcap: outputs.mcap.as_deref().map(variant_path),
         selection: outputs.selection.clone(),
     };
+    // Standard output needs no check; a file does.
+    let csv_file = outputs.csv.clone().filter(|_| !csv_to_stdout);
     let mut files = vec![
-        output::File::new(&outputs.csv, "--csv", "CSV file", &[]),
+        output::File::new(&csv_file, "--csv", "CSV file", &[]),
         output::File::new(&outputs.mcap, "--mcap", "MCAP file", &["mcap"]),
     ];
     if !args.compare.is_empty() {
@@ -114,7 +116,6 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             &["mcap"],
         ));
     }
-    files.retain(|f| f.as_ref().is_none_or(|f| !output::is_stdout(f.path)));
     output::check_all(&files, &args.scenario.inputs())?;
     let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = args.scenario.load(&window)?;
