@@ -376,6 +376,8 @@ impl Session {
             }
         }
         for edit in std::mem::take(&mut self.pending) {
+            // A new edit rewrites the recorded future, even one that does not act live.
+            self.timeline.truncate(self.replayed);
             if self.apply(&edit) {
                 self.rewrite_future(TimedEdit::Key(edit));
             }
