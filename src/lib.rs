@@ -7,6 +7,7 @@
 
 pub mod app;
 pub mod control;
+pub mod math;
 pub mod plant;
 pub mod render;
 pub mod robot;

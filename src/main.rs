@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use cli::{
-    CheckArgs, CliError, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs,
+    CheckArgs, CliError, CompareArgs, KeysArgs, OpenArgs, PlotArgs, ReplayArgs, RunArgs, ShotArgs,
     SnapshotsArgs, SweepArgs, TuneArgs,
 };
 
@@ -34,6 +34,9 @@ enum Command {
     Shot(ShotArgs),
     /// Compare a manifest of screenshots with their goldens, with a table and a JUnit report.
     Snapshots(SnapshotsArgs),
+    /// Compare a PNG made elsewhere (a browser's screenshot of the web build) with its golden,
+    /// under the policy of `shot --expect`.
+    Compare(CompareArgs),
     /// Run a grid of parameter values in parallel (one metrics row per run), or merge shards.
     Sweep(SweepArgs),
     /// Overlay sweep tables on one chart (PNG).
@@ -117,6 +120,7 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => cli::run(&args),
         Some(Command::Shot(args)) => cli::shot(&args),
         Some(Command::Snapshots(args)) => cli::snapshots(&args),
+        Some(Command::Compare(args)) => cli::compare(&args),
         Some(Command::Replay(args)) => cli::replay(&args),
         Some(Command::Sweep(args)) => cli::sweep(&args),
         Some(Command::Plot(args)) => cli::plot(&args),

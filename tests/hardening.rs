@@ -205,9 +205,13 @@ fn an_unwritable_file_is_reported_and_the_session_keeps_running() {
     let mut session = Session::new(scenario::load("seed001_gamma8", &[]).unwrap());
     session.run_until(0.1);
     for message in [
-        skidpad::ui::save_scenario(&session, "/proc/skidpad_cannot_write.toml"),
-        skidpad::ui::save_session(&session, "/no/such/dir/x.session.toml"),
-        skidpad::ui::export_csv(&session, "/proc/skidpad.csv"),
+        skidpad::ui::save_scenario(
+            &session,
+            "/proc/skidpad_cannot_write.toml",
+            &skidpad::ui::Disk,
+        ),
+        skidpad::ui::save_session(&session, "/no/such/dir/x.session.toml", &skidpad::ui::Disk),
+        skidpad::ui::export_csv(&session, "/proc/skidpad.csv", &skidpad::ui::Disk),
     ] {
         assert!(message.starts_with("cannot"), "{message}");
     }

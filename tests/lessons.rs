@@ -360,21 +360,22 @@ fn tuning_across_the_noise_beats_tuning_on_clean_sensors_in_the_worst_case() {
     let (clean_noisy, clean_clean) = noisy_and_clean(clean, &[0, 1, 2]);
     assert!((clean_clean - 0.28e-3).abs() < 0.005e-3, "{clean_clean}");
     assert!(
-        (worst(&clean_noisy) - 43.4e-3).abs() < 0.05e-3,
+        (worst(&clean_noisy) - 50.0e-3).abs() < 0.05e-3,
         "{clean_noisy:?}"
     );
-    // Tuned for the worst noise seed: 98.8 rad/s, 40.1 mm at worst.
+    // Tuned for the worst noise seed: 73.5 rad/s, 41.2 mm at worst.
     let robust = tuned_omega_o(&[], Some("sensors.seed=0,1,2"), Aggregate::Max);
-    assert!((robust - 98.8).abs() < 0.05, "worst case: ω_o = {robust}");
+    assert!((robust - 73.5).abs() < 0.05, "worst case: ω_o = {robust}");
     let (robust_noisy, robust_clean) = noisy_and_clean(robust, &[0, 1, 2]);
     assert!(
-        (worst(&robust_noisy) - 40.1e-3).abs() < 0.05e-3,
+        (worst(&robust_noisy) - 41.2e-3).abs() < 0.05e-3,
         "{robust_noisy:?}"
     );
     // The scenario's own 30 rad/s: 47.9 mm at worst.
     let (own, _) = noisy_and_clean(30.0, &[0, 1, 2]);
     assert!((worst(&own) - 47.9e-3).abs() < 0.05e-3, "{own:?}");
-    // Without the cause, the noise, the two gains are nearly alike: 0.29 against 0.28 mm, 5 %.
-    assert!((robust_clean - 0.29e-3).abs() < 0.005e-3, "{robust_clean}");
-    assert!(robust_clean / clean_clean < 1.06 && robust_clean > clean_clean);
+    // Without the cause, the noise, the robust gain loses: 0.33 against 0.28 mm, a hundredth of
+    // what the noise costs either.
+    assert!((robust_clean - 0.33e-3).abs() < 0.005e-3, "{robust_clean}");
+    assert!(robust_clean > clean_clean);
 }

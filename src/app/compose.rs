@@ -6,7 +6,8 @@ use crate::render::{Mesh, OverlayPaint, Viewport, palette};
 use crate::scenario;
 use crate::ui::{self, UiState};
 
-use crate::sim::Session;
+use crate::scenario::Scenario;
+use crate::sim::{Session, SessionRecord};
 
 /// A frame ready to render, and what egui asks of the platform.
 pub struct Composition {
@@ -28,7 +29,44 @@ pub struct Composer {
     pub mesh: Mesh,
 }
 
+/// A file the user opened: a scenario, or a saved session replayed to its end.
+enum Opened {
+    Scenario(Box<Scenario>),
+    Session(Box<Session>),
+}
+
+/// Reads an opened file: a session file (it has `until` or `[[edits]]`) is replayed bit for bit,
+/// anything else is a scenario. The error names the file and the key.
+fn open_file(name: &str, text: &str) -> Result<Opened, String> {
+    let is_session = text
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("until") || t.contains_key("edits"));
+    if is_session {
+        let record = SessionRecord::from_toml(name, text).map_err(|e| e.to_string())?;
+        let session = Session::replay_record(&record).map_err(|e| format!("{name}: {e}"))?;
+        Ok(Opened::Session(Box::new(session)))
+    } else {
+        scenario::from_file_text(name, text)
+            .map(|s| Opened::Scenario(Box::new(s)))
+            .map_err(|e| e.to_string())
+    }
+}
+
 impl Composer {
+    /// The view of a scenario just opened: its plots and layers, its camera, and where Share
+    /// points (`origin`: the built-in and its edits, `None` for a file).
+    fn opened(&mut self, session: &Session, origin: Option<(String, Vec<String>)>) {
+        let s = &session.scenario;
+        self.ui.save_path = format!("{}_edited.toml", s.name);
+        let fresh = UiState::new(s);
+        self.ui.plots = fresh.plots;
+        self.ui.layers = fresh.layers;
+        self.ui.open_request = true;
+        self.ui.message = None;
+        self.ui.share_link = None;
+        self.ui.origin = origin;
+    }
+
     /// A light, projector-friendly theme with animations off, so that frames are reproducible.
     pub fn new(scenario: &scenario::Scenario) -> Self {
         let ctx = egui::Context::default();
@@ -146,16 +184,27 @@ impl Composer {
         if let Some(name) = self.ui.load_request.take() {
             match scenario::load(&name, &[]) {
                 Ok(s) => {
-                    self.ui.save_path = format!("{}_edited.toml", s.name);
-                    // The new scenario's view: its plots and layers.
-                    let fresh = UiState::new(&s);
-                    self.ui.plots = fresh.plots;
-                    self.ui.layers = fresh.layers;
                     session.load(s);
-                    self.ui.open_request = true;
-                    self.ui.message = None;
+                    self.opened(session, Some((name, Vec::new())));
                 }
                 Err(e) => self.ui.message = Some(e.to_string()),
+            }
+        }
+        if let Some((name, text)) = self.ui.host.take_opened() {
+            match open_file(&name, &text) {
+                Ok(Opened::Scenario(s)) => {
+                    session.load(*s);
+                    self.opened(session, None);
+                }
+                Ok(Opened::Session(replayed)) => {
+                    *session = *replayed;
+                    self.opened(session, None);
+                    self.ui.message = Some(format!(
+                        "replayed the session {name} to t = {:.3} s",
+                        session.time()
+                    ));
+                }
+                Err(e) => self.ui.message = Some(e),
             }
         }
         if self.ui.open_request && viewport.width > 1.0 {
@@ -166,5 +215,43 @@ impl Composer {
             self.ui.fit_request = false;
             self.ui.camera.fit(session, viewport);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_opened_file_is_a_scenario_or_a_session_replayed_to_its_end() {
+        let mut session = Session::new(scenario::load("seed000_s1", &[]).unwrap());
+        session.run_until(0.2);
+        session.edit("controller.omega_o=50".into());
+        session.run_until(0.4);
+        let record = session.record().to_toml().unwrap();
+        match open_file("mine.session.toml", &record) {
+            Ok(Opened::Session(replayed)) => {
+                assert_eq!(replayed.time(), session.time());
+                assert_eq!(
+                    replayed.history().rows().last(),
+                    session.history().rows().last()
+                );
+            }
+            _ => panic!("the session did not open as a session"),
+        }
+        let text = session
+            .scenario_toml()
+            .unwrap()
+            .replace("name = \"seed000_s1\"\n", "");
+        match open_file("folder/mine.toml", &text) {
+            Ok(Opened::Scenario(s)) => assert_eq!(s.name, "mine"),
+            _ => panic!("the scenario did not open"),
+        }
+        let refused = open_file("bad.toml", "controller.kind = \"nope\"");
+        assert!(
+            matches!(&refused, Err(e) if e.contains("bad.toml") && e.contains("controller.kind")),
+            "{:?}",
+            refused.err()
+        );
     }
 }

@@ -10,4 +10,6 @@ mod window;
 
 pub use compose::{Composer, Composition};
 pub use shot::Shooter;
-pub use window::{Closed, WATCH, WindowError, open, open_with};
+#[cfg(target_arch = "wasm32")]
+pub use window::open_in_page;
+pub use window::{Closed, GpuReady, Opening, WATCH, WindowError, open, open_with};

@@ -10,6 +10,7 @@ macro_rules! emit {
 }
 
 mod chart;
+mod compare;
 mod interrupt;
 mod jobs;
 mod keys;
@@ -25,6 +26,7 @@ mod tune;
 
 use clap::Args;
 
+pub use compare::{CompareArgs, compare};
 pub use keys::{KeysArgs, keys};
 pub use replay::{ReplayArgs, replay};
 pub use run::{RunArgs, run};
@@ -211,7 +213,8 @@ pub fn list_lessons() {
             && !s.lesson.is_empty()
         {
             emit!(
-                "{name}\n  {}\n  open it with: skidpad open {name}\n",
+                "{name}\n  {}\n  open it with: skidpad open {name}, or in the web build \
+                 (docs/web.md): index.html?scenario={name}\n",
                 s.lesson
             );
         }

@@ -149,22 +149,26 @@ pub fn shot(args: &ShotArgs) -> Result<(), CliError> {
             emit!("wrote the golden {}", golden.display());
             Ok(())
         }
-        Some(golden) => expect(&image, golden, args, &shooter.adapter_name()),
+        Some(golden) => {
+            let policy = Policy {
+                threshold: args.tolerance,
+                budget: args.budget,
+            };
+            let rendered = format!("rendered on {}", shooter.adapter_name());
+            expect(&image, golden, policy, &rendered)
+        }
         None => Ok(()),
     }
 }
 
-/// `--expect`: the frame against its golden, under the policy of skidpad's own goldens.
-fn expect(
+/// `--expect`: the frame against its golden, under the policy of skidpad's own goldens;
+/// `source` says where the frame came from, for the mismatch's message.
+pub(super) fn expect(
     image: &image::RgbaImage,
     golden: &std::path::Path,
-    args: &ShotArgs,
-    adapter: &str,
+    policy: Policy,
+    source: &str,
 ) -> Result<(), CliError> {
-    let policy = Policy {
-        threshold: args.tolerance,
-        budget: args.budget,
-    };
     match golden::compare(image, golden, policy).map_err(|e| anyhow!(e))? {
         Verdict::Match => {
             emit!(
@@ -177,7 +181,7 @@ fn expect(
         }
         Verdict::Mismatch { failed, diff } => Err(CliError::AssertionsFailed(vec![format!(
             "{} does not match: {failed} pixels over the threshold {}, the budget is {} \
-             (rendered on {adapter}); the changes are marked in {}",
+             ({source}); the changes are marked in {}",
             golden.display(),
             policy.threshold,
             policy.budget,

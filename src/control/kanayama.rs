@@ -2,6 +2,7 @@
 //! by the outer loop of the GESO and computed-torque controllers.
 
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
+use crate::math;
 use crate::scenario::{ControllerConfig, Scenario};
 
 /// Kinematic gains k1, k2, k3 of (A29).
@@ -27,11 +28,11 @@ pub struct TrackingCommand {
 /// The pose errors E_p = (e1, e2, e3) of (A27) and the known part of their rates (A28) with μ = 0
 /// and the measured velocities: f_i of (I1).
 pub fn pose_errors(m: &Measurement, r: &ReferenceSample) -> ([f64; 3], [f64; 3]) {
-    let (s, c) = m.pose[2].sin_cos();
+    let (s, c) = math::sin_cos(m.pose[2]);
     let (dx, dy) = (r.pose[0] - m.pose[0], r.pose[1] - m.pose[1]);
     // (A27): E_p = T(φ)(q_r − q)
     let e = [c * dx + s * dy, -s * dx + c * dy, r.pose[2] - m.pose[2]];
-    let (s3, c3) = e[2].sin_cos();
+    let (s3, c3) = math::sin_cos(e[2]);
     // (A28) with μ = 0, the known part f of (I1)
     let f = [
         m.omega * e[1] - m.v + r.v * c3,
@@ -72,7 +73,7 @@ pub fn compensated_command(
     let (e, f) = pose_errors(m, r);
     let d = compensation.d_hat;
     let (e1, e2, e3) = (e[0], e[1], e[2]);
-    let (s3, c3) = e3.sin_cos();
+    let (s3, c3) = math::sin_cos(e3);
     let e_dot: [f64; 3] = std::array::from_fn(|i| f[i] + d[i]);
     let skid = if compensation.skid { k3 * d[1] } else { 0.0 };
     // (A29), (I3)

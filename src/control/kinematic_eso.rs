@@ -2,6 +2,8 @@
 //! error channel, which estimates the longitudinal slip d1, the lateral skid d2 and the yaw slip
 //! d3 that enter the pose errors (I1).
 
+use crate::math;
+
 /// Bounds on |d̂1|, |d̂2| [m/s] and |d̂3| [rad/s] (docs/model.md I.1).
 const LIMITS: [f64; 3] = [0.5, 0.5, 3.0];
 
@@ -41,7 +43,7 @@ impl KinematicEso {
             let innovation = e[i] - self.e_hat[i];
             self.e_hat[i] += dt * (f[i] + self.d_hat[i] + l1 * innovation);
             self.d_hat[i] = match decay {
-                Some(rate) => self.d_hat[i] * (-rate * dt).exp(),
+                Some(rate) => self.d_hat[i] * math::exp(-rate * dt),
                 None => self.d_hat[i] + dt * l2 * innovation,
             }
             .clamp(-LIMITS[i], LIMITS[i]);

@@ -1,5 +1,6 @@
 //! Reference trajectories: pose and the velocity feed-forward a tracking law needs (docs/model.md A.5).
 
+use crate::math;
 use std::f64::consts::FRAC_PI_2;
 
 use crate::scenario::ReferenceConfig;
@@ -22,7 +23,7 @@ pub struct ReferenceSample {
 impl ReferenceSample {
     /// World-frame reference velocity [ẋ_r, ẏ_r].
     pub fn world_velocity(&self) -> [f64; 2] {
-        let (s, c) = self.pose[2].sin_cos();
+        let (s, c) = math::sin_cos(self.pose[2]);
         [self.v * c, self.v * s]
     }
 }
@@ -50,7 +51,7 @@ impl Reference {
             ReferenceConfig::Circle(c) => {
                 let angle = c.rate * t + 0.5 * c.ramp * t * t;
                 let rate = c.rate + c.ramp * t;
-                let (s, co) = angle.sin_cos();
+                let (s, co) = math::sin_cos(angle);
                 ReferenceSample {
                     pose: [
                         c.center[0] + c.radius * co,
@@ -64,7 +65,7 @@ impl Reference {
                 }
             }
             ReferenceConfig::Line(l) => {
-                let (s, c) = l.heading.sin_cos();
+                let (s, c) = math::sin_cos(l.heading);
                 ReferenceSample {
                     pose: [
                         l.start[0] + l.speed * t * c,
@@ -88,10 +89,10 @@ impl Reference {
 /// With A = 10, B = 6, ω = 1 this is exactly (A20)–(A22).
 fn ellipse(center: [f64; 2], a: f64, b: f64, rate: f64, t: f64) -> ReferenceSample {
     let u = rate * t;
-    let (s, c) = u.sin_cos();
+    let (s, c) = math::sin_cos(u);
     // Continuous heading (A20): the tangent's angle from the polar direction u + π/2 is
     // atan2((A − B) sin u cos u, A sin²u + B cos²u), whose second argument is always positive.
-    let heading = u + FRAC_PI_2 + ((a - b) * s * c).atan2(a * s * s + b * c * c);
+    let heading = u + FRAC_PI_2 + math::atan2((a - b) * s * c, a * s * s + b * c * c);
     let q = a * a * s * s + b * b * c * c; // |dp/du|²
     let v = rate * q.sqrt(); // (A21)
     let omega = a * b * rate.powi(3) / (v * v); // (A21): ω_r = A B ω³ / v_r²
@@ -110,17 +111,17 @@ fn ellipse(center: [f64; 2], a: f64, b: f64, rate: f64, t: f64) -> ReferenceSamp
 /// agree where they meet (u = π/2 + kπ), which keeps it continuous.
 fn figure8(center: [f64; 2], a: f64, b: f64, rate: f64, t: f64) -> ReferenceSample {
     let u = rate * t;
-    let (s, c) = u.sin_cos();
-    let (s2, c2) = (2.0 * u).sin_cos();
+    let (s, c) = math::sin_cos(u);
+    let (s2, c2) = math::sin_cos(2.0 * u);
     // Derivatives with respect to t up to third order.
     let (w, w2, w3) = (rate, rate * rate, rate.powi(3));
     let d1 = [a * w * c, b * w * c2];
     let d2 = [-a * w2 * s, -2.0 * b * w2 * s2];
     let d3 = [-a * w3 * c, -4.0 * b * w3 * c2];
     let heading = if c >= 0.0 {
-        d1[1].atan2(d1[0])
+        math::atan2(d1[1], d1[0])
     } else {
-        (-d1[1]).atan2(-d1[0]) - std::f64::consts::PI
+        math::atan2(-d1[1], -d1[0]) - std::f64::consts::PI
     };
     let cross = d1[0] * d2[1] - d1[1] * d2[0];
     let v2 = d1[0] * d1[0] + d1[1] * d1[1];

@@ -6,6 +6,7 @@
 //! encoder rim speed against that ground speed (I5); a flag goes up while a rim slips faster than
 //! `slip_detect` and stays up for `slip_hold` after (I6).
 
+use crate::math;
 use std::collections::VecDeque;
 
 use super::Measurement;
@@ -45,7 +46,7 @@ impl TractionRule {
     /// The rule for a robot of wheel radius `radius` and half track `half_track`, starting at the
     /// first measurement `m` (p̂ = p, v̂ along the heading at the measured speed, â = 0).
     pub fn new(gains: TractionGains, radius: f64, half_track: f64, m: &Measurement) -> Self {
-        let (s, c) = m.pose[2].sin_cos();
+        let (s, c) = math::sin_cos(m.pose[2]);
         Self {
             gains,
             radius,
@@ -79,7 +80,7 @@ impl TractionRule {
             self.v_hat[i] += dt * (self.a_hat[i] + 3.0 * w * w * innovation);
             self.a_hat[i] += dt * w * w * w * innovation;
         }
-        let (s, c) = m.pose[2].sin_cos();
+        let (s, c) = math::sin_cos(m.pose[2]);
         let ground = self.v_hat[0] * c + self.v_hat[1] * s;
         // (I5) with the wheel rates averaged over the window
         let window = ((self.gains.detect_window / dt).round() as usize).max(1);

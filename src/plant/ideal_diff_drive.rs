@@ -3,6 +3,7 @@
 //! State: [x, y, φ, v_w, ω_w]: the pose of P0 and the wheel-referred velocity z_w, which the
 //! torques drive (A12). The body moves at z = z_w − ζ_vw(t) (A7) plus the lateral skid μ(t) (A8).
 
+use crate::math;
 use glam::DVec2;
 
 use super::rk4::rk4;
@@ -137,7 +138,7 @@ impl Plant for IdealDiffDrive {
             let z_w = DVec2::new(s[3], s[4]);
             let z = z_w - self.slip_velocity(t).0;
             let mu = self.skid(t);
-            let (sin, cos) = s[2].sin_cos();
+            let (sin, cos) = math::sin_cos(s[2]);
             let acc = self.wheel_acceleration(z_w, tau);
             // (A8)
             [

@@ -7,6 +7,7 @@ use super::rk4::rk4;
 use super::{
     POSITION_BOUND, Plant, PlantTruth, SPEED_BOUND, WheelState, YAW_RATE_BOUND, first_beyond,
 };
+use crate::math;
 use crate::robot::SkidSteerModel;
 use crate::robot::{Command, TrueState};
 use crate::scenario::{InitialConfig, SkidSteerConfig, TerrainConfig};
@@ -60,7 +61,7 @@ impl Plant for IdealSkidSteer {
         let [v_x, omega] = self.velocity;
         let model = &self.model;
         self.state = rk4(self.state, t, dt, |_, s| {
-            let (sin, cos) = s[2].sin_cos();
+            let (sin, cos) = math::sin_cos(s[2]);
             let v_y = s[3];
             [
                 v_x * cos - v_y * sin, // (B1)

@@ -1,5 +1,6 @@
 //! The injected skid and slip of seed 000 (A23)–(A25).
 
+use crate::math;
 use std::f64::consts::PI;
 
 use crate::scenario::DisturbanceConfig;
@@ -30,7 +31,7 @@ impl SkidSlipInjection {
     fn window(&self, t: f64) -> (f64, f64) {
         if t < self.window {
             let k = PI / self.window;
-            (0.5 * (1.0 + (k * t).cos()), -0.5 * k * (k * t).sin())
+            (0.5 * (1.0 + math::cos(k * t)), -0.5 * k * math::sin(k * t))
         } else {
             (0.0, 0.0)
         }
@@ -39,20 +40,20 @@ impl SkidSlipInjection {
     /// Lateral skid velocity μ(t) [m/s] (A24).
     pub fn skid(&self, t: f64) -> f64 {
         let (amp, w) = self.skid;
-        amp * (w * t).sin() * self.window(t).0
+        amp * math::sin(w * t) * self.window(t).0
     }
 
     /// Slip rates [ζ_r, ζ_l] [rad/s] (A24).
     pub fn slip(&self, t: f64) -> [f64; 2] {
         let wd = self.window(t).0;
-        self.slip.map(|(amp, w)| amp * (w * t).sin() * wd)
+        self.slip.map(|(amp, w)| amp * math::sin(w * t) * wd)
     }
 
     /// Slip accelerations [ζ̇_r, ζ̇_l] [rad/s²] (A25).
     pub fn slip_rate(&self, t: f64) -> [f64; 2] {
         let (wd, wd_dot) = self.window(t);
         self.slip
-            .map(|(amp, w)| amp * (w * (w * t).cos() * wd + (w * t).sin() * wd_dot))
+            .map(|(amp, w)| amp * (w * math::cos(w * t) * wd + math::sin(w * t) * wd_dot))
     }
 }
 

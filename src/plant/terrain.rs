@@ -1,6 +1,7 @@
 //! The ground's friction map: a default μ with an optional time schedule, and patches
 //! (docs/model.md D, "Terrain").
 
+use crate::math;
 use crate::scenario::{PatchConfig, TerrainConfig};
 
 /// Friction coefficient at any point and time.
@@ -46,7 +47,7 @@ pub fn contains(patch: &PatchConfig, p: [f64; 2]) -> bool {
             p[0] >= min[0] && p[0] <= max[0] && p[1] >= min[1] && p[1] <= max[1]
         }
         PatchConfig::Circle { center, radius, .. } => {
-            (p[0] - center[0]).hypot(p[1] - center[1]) <= *radius
+            math::hypot(p[0] - center[0], p[1] - center[1]) <= *radius
         }
         PatchConfig::Polygon { points, .. } => polygon_contains(points, p),
     }

@@ -198,17 +198,42 @@ impl Gpu {
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Self, GpuError> {
         let adapter = pick_adapter(&instance, surface)?;
+        pollster::block_on(Self::open(instance, adapter))
+    }
+
+    /// In a browser page (docs/web.md), which cannot block: WebGPU where the browser has an
+    /// adapter for it, WebGL2 otherwise, drawing to `surface`.
+    pub async fn for_page(
+        surface: &wgpu::Surface<'static>,
+        instance: wgpu::Instance,
+    ) -> Result<Self, GpuError> {
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                compatible_surface: Some(surface),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| {
+                GpuError::NoAdapter(format!("{e}; the browser offers neither WebGPU nor WebGL2"))
+            })?;
+        Self::open(instance, adapter).await
+    }
+
+    /// Opens the device on `adapter`, within WebGL2's limits so that every target can run it.
+    async fn open(instance: wgpu::Instance, adapter: wgpu::Adapter) -> Result<Self, GpuError> {
         let info = adapter.get_info();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("skidpad"),
-            required_limits:
-                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
-            ..Default::default()
-        }))
-        .map_err(|source| GpuError::NoDevice {
-            adapter: format!("{} ({:?})", info.name, info.backend),
-            source,
-        })?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("skidpad"),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
+                    .using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .map_err(|source| GpuError::NoDevice {
+                adapter: format!("{} ({:?})", info.name, info.backend),
+                source,
+            })?;
         Ok(Self {
             instance,
             adapter,

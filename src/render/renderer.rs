@@ -52,11 +52,7 @@ impl Renderer {
             textures,
             pixels_per_point,
         } = overlay;
-        for (id, deltas) in &textures.set {
-            for delta in deltas {
-                self.egui.update_texture(device, queue, *id, delta);
-            }
-        }
+        self.set_textures(device, queue, &textures);
         self.scene.upload(device, queue, mesh, size);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: size,
@@ -89,6 +85,36 @@ impl Renderer {
         }
         commands.push(encoder.finish());
         queue.submit(commands);
+        self.free_textures(&textures);
+    }
+
+    /// Applies the texture changes of a frame that is not drawn (a surface that was lost, a
+    /// window of no size): egui sends each change once, and a later change to a texture that
+    /// was never made fails.
+    pub fn keep_textures(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        overlay: &OverlayPaint,
+    ) {
+        self.set_textures(device, queue, &overlay.textures);
+        self.free_textures(&overlay.textures);
+    }
+
+    fn set_textures(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        textures: &egui::TexturesDelta,
+    ) {
+        for (id, deltas) in &textures.set {
+            for delta in deltas {
+                self.egui.update_texture(device, queue, *id, delta);
+            }
+        }
+    }
+
+    fn free_textures(&mut self, textures: &egui::TexturesDelta) {
         for id in &textures.free {
             self.egui.free_texture(id);
         }

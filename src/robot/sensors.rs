@@ -7,6 +7,7 @@
 //! The velocity a controller sees is v from the encoders and ω from the gyro (H10), so wheel slip
 //! is invisible to it. Every noise sample comes from one generator seeded by `sensors.seed`.
 
+use crate::math;
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
@@ -188,7 +189,7 @@ impl Sensors {
         let mut uniform =
             || ((self.rng.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64);
         let (u1, u2) = (uniform(), uniform());
-        (-2.0 * u1.ln()).sqrt() * (TAU * u2).cos()
+        (-2.0 * math::ln(u1)).sqrt() * math::cos(TAU * u2)
     }
 }
 
@@ -196,8 +197,8 @@ impl Sensors {
 fn dead_reckon(pose: [f64; 3], v: f64, omega: f64, dt: f64) -> [f64; 3] {
     let heading = pose[2] + 0.5 * omega * dt;
     [
-        pose[0] + v * dt * heading.cos(),
-        pose[1] + v * dt * heading.sin(),
+        pose[0] + v * dt * math::cos(heading),
+        pose[1] + v * dt * math::sin(heading),
         pose[2] + omega * dt,
     ]
 }

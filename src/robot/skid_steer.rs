@@ -1,6 +1,7 @@
 //! Seed-001 four-wheel skid-steering robot: geometry, static loads and the stable-motion limit
 //! (docs/model.md B.1–B.3).
 
+use crate::math;
 use crate::scenario::{SkidSteerConfig, TerrainConfig};
 
 /// Lateral-friction model of the SSMR on uniform ground (B5)–(B7), (B10).
@@ -38,7 +39,7 @@ impl SkidSteerModel {
         (0..4)
             .map(|i| {
                 let v_yi = v_y + self.wheel_x[i] * omega; // (B6)
-                self.mu[i] * self.normal[i] * (self.k_f * v_yi).tanh() // (B5)
+                self.mu[i] * self.normal[i] * math::tanh(self.k_f * v_yi) // (B5)
             })
             .sum()
     }

@@ -60,6 +60,14 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioErro
     parse_named(&origin, &text, stem, overrides)
 }
 
+/// Parses the text of a scenario file called `file_name` (a file the user opened in the window),
+/// whose `name` defaults to the file's stem.
+pub fn from_file_text(file_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
+    let stem = file_name.rsplit(['/', '\\']).next().unwrap_or(file_name);
+    let stem = stem.strip_suffix(".toml").unwrap_or(stem).to_string();
+    parse_named(file_name, text, stem, &[])
+}
+
 /// `builtin:NAME` names a built-in scenario even where a file of that name exists.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 

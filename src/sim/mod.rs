@@ -12,13 +12,14 @@ mod summary;
 mod telemetry;
 mod view;
 
+use crate::math;
 pub use clock::Clock;
 pub use export::{ColumnTable, CsvWriter, McapWriter, Selection};
 pub use history::{History, RECENT_ROWS, Series, decimate};
 pub use record::{RecordedEdit, SessionRecord};
 pub use run_log::RunLog;
 pub use session::{MAX_STEPS_PER_FRAME, SPEED_FACTORS, Session, Speed, Status, Variant};
-pub use summary::{Summary, summary_json};
+pub use summary::{Summary, run_summary, summary_json};
 pub use telemetry::{COLUMNS, Column, ICR_MIN_YAW_RATE, Row};
 pub use view::{ReferenceView, RobotView, SceneView, SlopeView, wheel_size};
 
@@ -428,7 +429,7 @@ fn make_row(
         pose: state.pose,
         reference: *reference,
         error,
-        e_pos: error[0].hypot(error[1]),
+        e_pos: math::hypot(error[0], error[1]),
         v: state.v,
         v_lat: state.v_lat,
         omega: state.omega,

@@ -3,7 +3,7 @@
 //! The window, `skidpad shot` and `skidpad replay` all drive one.
 
 use std::sync::Arc;
-use std::time::Instant;
+use web_time::Instant;
 
 use super::record::{RecordedEdit, SessionRecord};
 use super::run_log::RunLog;

@@ -116,6 +116,25 @@ impl Summary {
     }
 }
 
+/// Runs `scenario` headless to its end, as `skidpad run` does, and returns the fields of
+/// [`summary_json`] for it (the web page's numbers for `&t=`, docs/web.md).
+pub fn run_summary(
+    scenario: &crate::scenario::Scenario,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut summary = Summary::for_scenario(scenario);
+    let mut sim = super::Sim::new(scenario);
+    let started = web_time::Instant::now();
+    let outcome = sim.run(|row| summary.add(row));
+    let wall = started.elapsed().as_secs_f64();
+    summary_json(
+        &scenario.name,
+        &summary,
+        wall,
+        &sim.solver_report(),
+        outcome.err().as_ref(),
+    )
+}
+
 /// The fields of a run's summary that `run --json` prints and Python's `run` returns, in SI
 /// units: the metrics, the wall time, how the friction solve fared and any divergence.
 pub fn summary_json(

@@ -11,9 +11,9 @@ mod space;
 
 pub use aggregate::Aggregate;
 pub use conditions::{Conditions, Over};
-pub use objective::{Candidate, Objective};
+pub use objective::{Candidate, Objective, RunScore};
 pub use outcome::{Outcome, Settings};
-pub use search::{Optimiser, Progress, search};
+pub use search::{Optimiser, Progress, Sliced, search};
 pub use space::{Knob, Space};
 
 /// Candidates whose score is within this share of the best count as as good (docs/model.md L).

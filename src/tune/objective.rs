@@ -1,7 +1,7 @@
 //! One candidate's score (docs/model.md L): its gains run under every condition, in parallel on
 //! rayon, and the metric of each run is aggregated; a diverged run counts as +∞.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use rayon::prelude::*;
 
@@ -85,33 +85,42 @@ impl Objective {
     /// The candidates come back in the order given, each exactly as it scores alone.
     pub fn evaluate_all(&self, ys: &[Vec<f64>]) -> Vec<Candidate> {
         let conditions = self.conditions.len();
-        let runs: Vec<(f64, bool, f64)> = (0..ys.len() * conditions)
+        let runs: Vec<RunScore> = (0..ys.len() * conditions)
             .into_par_iter()
-            .map(
-                |task| match self.scenario(&ys[task / conditions], task % conditions) {
-                    Ok(s) => self.run(&s),
-                    Err(_) => (f64::INFINITY, true, 0.0),
-                },
-            )
+            .map(|task| self.run_of(&ys[task / conditions], task % conditions))
             .collect();
         ys.iter()
             .enumerate()
-            .map(|(i, y)| {
-                let runs = &runs[i * conditions..(i + 1) * conditions];
-                let values: Vec<f64> = runs.iter().map(|r| r.0).collect();
-                Candidate {
-                    y: y.clone(),
-                    score: self.aggregate.of(&values),
-                    diverged: runs.iter().filter(|r| r.1).count(),
-                    sim_seconds: runs.iter().map(|r| r.2).sum(),
-                    values,
-                }
-            })
+            .map(|(i, y)| self.candidate(y, &runs[i * conditions..(i + 1) * conditions]))
             .collect()
     }
 
-    /// One run: (its metric or +∞, whether it diverged, the seconds it took).
-    fn run(&self, s: &Scenario) -> (f64, bool, f64) {
+    /// The run of coordinates `y` under condition `c`.
+    pub fn run_of(&self, y: &[f64], c: usize) -> RunScore {
+        match self.scenario(y, c) {
+            Ok(s) => self.run(&s),
+            Err(_) => RunScore {
+                value: f64::INFINITY,
+                diverged: true,
+                seconds: 0.0,
+            },
+        }
+    }
+
+    /// The candidate at `y` from its runs, one per condition in order.
+    pub fn candidate(&self, y: &[f64], runs: &[RunScore]) -> Candidate {
+        let values: Vec<f64> = runs.iter().map(|r| r.value).collect();
+        Candidate {
+            y: y.to_vec(),
+            score: self.aggregate.of(&values),
+            diverged: runs.iter().filter(|r| r.diverged).count(),
+            sim_seconds: runs.iter().map(|r| r.seconds).sum(),
+            values,
+        }
+    }
+
+    /// One run of a scenario.
+    fn run(&self, s: &Scenario) -> RunScore {
         let started = Instant::now();
         let mut metrics = Accumulator::new(s);
         let outcome = Sim::new(s).run(|row| metrics.add(row));
@@ -122,6 +131,21 @@ impl Objective {
         } else {
             self.metric.of(&row).unwrap_or(f64::INFINITY)
         };
-        (value, diverged, started.elapsed().as_secs_f64())
+        RunScore {
+            value,
+            diverged,
+            seconds: started.elapsed().as_secs_f64(),
+        }
     }
+}
+
+/// One run of a candidate under one condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunScore {
+    /// Its metric, or +∞ where it diverged.
+    pub value: f64,
+    /// Whether it diverged (or its scenario was refused).
+    pub diverged: bool,
+    /// The seconds it took.
+    pub seconds: f64,
 }

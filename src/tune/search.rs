@@ -10,7 +10,7 @@ use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
-use super::objective::{Candidate, Objective};
+use super::objective::{Candidate, Objective, RunScore};
 
 /// The optimisers on offer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -66,6 +66,43 @@ struct Tracker<'a> {
     log: Mutex<Log>,
     on_progress: &'a (dyn Fn(Progress) + Sync),
     stop: &'a (dyn Fn() -> bool + Sync),
+    /// Where the search runs a slice at a time ([`Sliced`]): the runs it may still make.
+    slice: Option<Mutex<Slice>>,
+}
+
+/// The runs of a [`Sliced`] search: those made in earlier slices, and how many more this one may
+/// make.
+#[derive(Debug, Default)]
+struct Slice {
+    runs: HashMap<(Vec<u64>, usize), RunScore>,
+    allowance: usize,
+    /// A run was wanted after the allowance was spent: the search did not reach its end.
+    ran_out: bool,
+}
+
+impl Slice {
+    /// The candidate at `y` (memo key `key`), if its runs are known or the allowance makes them.
+    fn candidate(&mut self, objective: &Objective, y: &[f64], key: &[u64]) -> Option<Candidate> {
+        let mut runs = Vec::with_capacity(objective.conditions.len());
+        for c in 0..objective.conditions.len() {
+            let memo = (key.to_vec(), c);
+            let run = match self.runs.get(&memo) {
+                Some(run) => *run,
+                None if self.allowance > 0 => {
+                    self.allowance -= 1;
+                    let run = objective.run_of(y, c);
+                    self.runs.insert(memo, run);
+                    run
+                }
+                None => {
+                    self.ran_out = true;
+                    return None;
+                }
+            };
+            runs.push(run);
+        }
+        Some(objective.candidate(y, &runs))
+    }
 }
 
 impl Tracker<'_> {
@@ -110,8 +147,20 @@ impl Tracker<'_> {
             }
             fresh
         };
-        let points: Vec<Vec<f64>> = fresh.iter().map(|&i| ys[i].clone()).collect();
-        let scored = self.objective.evaluate_all(&points);
+        let scored = match &self.slice {
+            None => {
+                let points: Vec<Vec<f64>> = fresh.iter().map(|&i| ys[i].clone()).collect();
+                self.objective.evaluate_all(&points)
+            }
+            // Those whose runs the slice's allowance covers; the rest wait for the next slice.
+            Some(slice) => {
+                let mut slice = slice.lock().unwrap_or_else(|e| e.into_inner());
+                fresh
+                    .iter()
+                    .map_while(|&i| slice.candidate(self.objective, &ys[i], &keys[i]))
+                    .collect()
+            }
+        };
         let mut log = self.log();
         for (candidate, &i) in scored.into_iter().zip(&fresh) {
             let index = log.candidates.len();
@@ -137,10 +186,17 @@ impl Tracker<'_> {
             .collect()
     }
 
-    /// The budget is spent, or a stop was asked for (the start is always scored).
+    /// The budget is spent, or a stop was asked for (the start is always scored), or a slice's
+    /// allowance ran out.
     fn spent(&self) -> bool {
+        let ran_out = self
+            .slice
+            .as_ref()
+            .is_some_and(|s| s.lock().unwrap_or_else(|e| e.into_inner()).ran_out);
         let log = self.log();
-        log.candidates.len() >= self.budget || (!log.candidates.is_empty() && (self.stop)())
+        ran_out
+            || log.candidates.len() >= self.budget
+            || (!log.candidates.is_empty() && (self.stop)())
     }
 }
 
@@ -183,20 +239,105 @@ pub fn search(
         log: Mutex::new(Log::default()),
         on_progress,
         stop,
+        slice: None,
     };
-    let start = objective.space.start();
-    // The start gains are always scored first: the report compares against them.
-    tracker.score(&start);
-    let mut rng = StdRng::seed_from_u64(seed);
-    match optimiser {
-        Optimiser::NelderMead => nelder_mead(&tracker, start, &mut rng),
-        Optimiser::ParticleSwarm => particle_swarm(&tracker, &mut rng),
-    }
+    drive(&tracker, optimiser, seed);
     tracker
         .log
         .into_inner()
         .unwrap_or_else(|e| e.into_inner())
         .candidates
+}
+
+/// The search itself: the start, then the optimiser, seeded.
+fn drive(tracker: &Tracker, optimiser: Optimiser, seed: u64) {
+    let start = tracker.objective.space.start();
+    // The start gains are always scored first: the report compares against them.
+    tracker.score(&start);
+    let mut rng = StdRng::seed_from_u64(seed);
+    match optimiser {
+        Optimiser::NelderMead => nelder_mead(tracker, start, &mut rng),
+        Optimiser::ParticleSwarm => particle_swarm(tracker, &mut rng),
+    }
+}
+
+/// [`search`] a slice at a time, where there are no threads to run it beside the window (the web
+/// build): each [`Sliced::slice`] makes at most a given number of runs and returns.
+///
+/// A slice runs the whole search again from its start. Every run made in an earlier slice is
+/// answered from the memo, so the optimiser, which is deterministic for its seed, takes the same
+/// path up to where the last slice stopped, and goes on from there. The candidates, in order, are
+/// those of [`search`] with the same arguments (only their `sim_seconds` differ).
+pub struct Sliced {
+    objective: Objective,
+    optimiser: Optimiser,
+    budget: usize,
+    seed: u64,
+    log: Log,
+    runs: HashMap<(Vec<u64>, usize), RunScore>,
+    finished: bool,
+}
+
+impl Sliced {
+    /// A search that has not started.
+    pub fn new(objective: Objective, optimiser: Optimiser, budget: usize, seed: u64) -> Self {
+        Self {
+            objective,
+            optimiser,
+            budget,
+            seed,
+            log: Log::default(),
+            runs: HashMap::new(),
+            finished: false,
+        }
+    }
+
+    /// Makes at most `runs` new runs (at least one), and says where the search stands.
+    pub fn slice(&mut self, runs: usize) -> Progress {
+        if !self.finished {
+            let tracker = Tracker {
+                objective: &self.objective,
+                budget: self.budget,
+                log: Mutex::new(std::mem::take(&mut self.log)),
+                on_progress: &|_| {},
+                stop: &|| false,
+                slice: Some(Mutex::new(Slice {
+                    runs: std::mem::take(&mut self.runs),
+                    allowance: runs.max(1),
+                    ran_out: false,
+                })),
+            };
+            drive(&tracker, self.optimiser, self.seed);
+            let slice = tracker
+                .slice
+                .map(|s| s.into_inner().unwrap_or_else(|e| e.into_inner()));
+            let slice = slice.unwrap_or_default();
+            self.finished = !slice.ran_out;
+            self.runs = slice.runs;
+            self.log = tracker.log.into_inner().unwrap_or_else(|e| e.into_inner());
+        }
+        Progress {
+            evaluations: self.log.candidates.len(),
+            budget: self.budget,
+            best: self
+                .log
+                .candidates
+                .iter()
+                .map(|c| c.score)
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    /// True once the search has reached its end (the budget, or the optimiser's own).
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+
+    /// What it searched, and every candidate scored so far, in order: the result once
+    /// [`Self::finished`], or what a stop keeps.
+    pub fn into_parts(self) -> (Objective, Vec<Candidate>) {
+        (self.objective, self.log.candidates)
+    }
 }
 
 /// Nelder–Mead from `start`, then from seeded random points, until the budget is spent.

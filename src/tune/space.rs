@@ -2,6 +2,7 @@
 //! coordinate in [0, 1], linear or logarithmic between its ends. A vector key moves all its
 //! elements together; `key[i]` moves one.
 
+use crate::math;
 use crate::scenario::{Scenario, ScenarioError, params};
 
 /// One searched key and its box.
@@ -72,7 +73,7 @@ impl Knob {
             return self.hi;
         }
         if self.log {
-            (self.lo.ln() + y * (self.hi.ln() - self.lo.ln())).exp()
+            math::exp(math::ln(self.lo) + y * (math::ln(self.hi) - math::ln(self.lo)))
         } else {
             self.lo + y * (self.hi - self.lo)
         }
@@ -81,7 +82,8 @@ impl Knob {
     /// The coordinate of `value`, clamped into the box.
     pub fn coordinate(&self, value: f64) -> f64 {
         let y = if self.log {
-            (value.max(f64::MIN_POSITIVE).ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+            (math::ln(value.max(f64::MIN_POSITIVE)) - math::ln(self.lo))
+                / (math::ln(self.hi) - math::ln(self.lo))
         } else {
             (value - self.lo) / (self.hi - self.lo)
         };

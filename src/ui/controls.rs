@@ -5,9 +5,9 @@ use std::ops::RangeInclusive;
 
 use egui::Ui;
 
-use super::{PaintTool, UiState};
+use super::{Host, PaintTool, Shared, UiState};
 use crate::scenario::params::{self, Applies, MU, Param, Value};
-use crate::scenario::{BUILTIN, Kinds, PatchConfig, Scenario, controllers_for};
+use crate::scenario::{BUILTIN, BUILTIN_PREFIX, Kinds, PatchConfig, Scenario, controllers_for};
 use crate::sim::Session;
 
 /// A labelled slider with unit and tooltip; returns the new value when the user changed it.
@@ -188,6 +188,15 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
             .show(ui, |ui| {
                 ui.label(egui::RichText::new("Lesson").strong());
                 ui.label(&session.scenario.lesson);
+                let link = if state.host.is_page() {
+                    "Share (L) gives this lesson's link, with your edits".to_string()
+                } else {
+                    format!(
+                        "in a browser: index.html?scenario={}",
+                        session.scenario.name
+                    )
+                };
+                ui.label(egui::RichText::new(link).size(11.0).weak());
             });
     }
     ui.horizontal(|ui| {
@@ -196,7 +205,7 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     });
     ui.horizontal_wrapped(|ui| {
         if ui.button("Save TOML").clicked() {
-            state.message = Some(save_scenario(session, &state.save_path));
+            state.message = Some(save_scenario(session, &state.save_path, &*state.host));
         }
         if ui
             .button("Save session")
@@ -204,11 +213,11 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
             .clicked()
         {
             let path = state.save_path.replace(".toml", ".session.toml");
-            state.message = Some(save_session(session, &path));
+            state.message = Some(save_session(session, &path, &*state.host));
         }
         if ui.button("Export CSV").clicked() {
             let path = state.save_path.replace(".toml", ".csv");
-            state.message = Some(export_csv(session, &path));
+            state.message = Some(export_csv(session, &path, &*state.host));
         }
         if ui
             .button("Export MCAP")
@@ -216,12 +225,32 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
             .clicked()
         {
             let path = state.save_path.replace(".toml", ".mcap");
-            state.message = Some(export_mcap(session, &path));
+            state.message = Some(export_mcap(session, &path, &*state.host));
         }
         if ui.button("Screenshot (F12)").clicked() {
             state.screenshot_request = true;
         }
+        if state.host.is_page() {
+            if ui
+                .button("Open…")
+                .on_hover_text("a scenario (.toml) or a saved session (.session.toml); or drop one on the page")
+                .clicked()
+            {
+                state.host.pick_file();
+            }
+            if ui
+                .button("Share (L)")
+                .on_hover_text("a link to this page on this scenario and its edits, on the clipboard")
+                .clicked()
+            {
+                state.share_request = true;
+            }
+        }
     });
+    if let Some(link) = &state.share_link {
+        ui.add(egui::TextEdit::singleline(&mut link.as_str()).desired_width(f32::INFINITY))
+            .on_hover_text("copied to the clipboard; select it to copy again");
+    }
     if session.reset_needed {
         ui.colored_label(
             crate::render::palette::VERMILLION,
@@ -230,66 +259,96 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
     }
 }
 
-/// Writes the scenario with its edits; the message says where or why not.
-pub fn save_scenario(session: &Session, path: &str) -> String {
+/// What a share link opens: the built-in with its edits where they give exactly the current
+/// scenario (a readable link), otherwise the whole scenario as TOML.
+pub fn shared(session: &Session, origin: Option<&(String, Vec<String>)>) -> Result<Shared, String> {
+    let text = session
+        .scenario_toml()
+        .map_err(|e| format!("cannot share: {e}"))?;
+    if let Some((name, sets)) = origin {
+        let mut sets = sets.clone();
+        sets.extend(session.record().edits.into_iter().map(|e| e.edit));
+        let same = crate::scenario::load(&format!("{BUILTIN_PREFIX}{name}"), &sets)
+            .and_then(|s| s.to_toml())
+            .is_ok_and(|t| t == text);
+        if same {
+            return Ok(Shared::Builtin {
+                name: name.clone(),
+                sets,
+            });
+        }
+    }
+    Ok(Shared::Toml(text))
+}
+
+/// Saves the scenario with its edits; the message says where or why not.
+pub fn save_scenario(session: &Session, path: &str, host: &dyn Host) -> String {
     match session.scenario_toml() {
-        Ok(text) => match std::fs::write(path, text) {
-            Ok(()) => format!("saved {path}"),
-            Err(e) => format!("cannot save {path}: {e}"),
+        Ok(text) => match host.save(path, text.into_bytes()) {
+            Ok(at) => format!("saved {at}"),
+            Err(e) => e,
         },
         Err(e) => format!("cannot save: {e}"),
     }
 }
 
-/// Writes the session record (start, edits, end time), which `skidpad replay` runs bit for bit.
-pub fn save_session(session: &Session, path: &str) -> String {
+/// Saves the session record (start, edits, end time), which `skidpad replay` runs bit for bit.
+pub fn save_session(session: &Session, path: &str, host: &dyn Host) -> String {
     match session.record().to_toml() {
-        Ok(text) => match std::fs::write(path, text) {
-            Ok(()) => format!("saved the session to {path}"),
-            Err(e) => format!("cannot save {path}: {e}"),
+        Ok(text) => match host.save(path, text.into_bytes()) {
+            Ok(at) => format!("saved the session to {at}"),
+            Err(e) => e,
         },
         Err(e) => format!("cannot save: {e}"),
     }
 }
 
-/// Writes the telemetry so far as CSV.
-pub fn export_csv(session: &Session, path: &str) -> String {
-    let write = || -> Result<(), Box<dyn std::error::Error>> {
-        let file = std::fs::File::create(path)?;
-        let mut w = crate::sim::CsvWriter::new(std::io::BufWriter::new(file))?;
+/// Saves the telemetry so far as CSV.
+pub fn export_csv(session: &Session, path: &str, host: &dyn Host) -> String {
+    let write = || -> Result<Vec<u8>, Box<dyn std::error::Error>> {
+        let mut bytes = Vec::new();
+        let mut w = crate::sim::CsvWriter::new(&mut bytes)?;
         for row in session.history().rows() {
             w.write(&row)?;
         }
         w.flush()?;
-        Ok(())
+        drop(w);
+        Ok(bytes)
     };
     let first = session.history().first_full_time().unwrap_or(0.0);
-    match write() {
-        Ok(()) if first > 0.0 => format!(
-            "exported {} rows from t = {first:.1} s to {path} (older rows are kept only for the \
+    let saved = write()
+        .map_err(|e| format!("cannot export {path}: {e}"))
+        .and_then(|bytes| host.save(path, bytes));
+    match saved {
+        Ok(at) if first > 0.0 => format!(
+            "exported {} rows from t = {first:.1} s to {at} (older rows are kept only for the \
              plots; `skidpad run --csv` writes the whole run)",
             session.history().len()
         ),
-        Ok(()) => format!("exported {} rows to {path}", session.history().len()),
-        Err(e) => format!("cannot export {path}: {e}"),
+        Ok(at) => format!("exported {} rows to {at}", session.history().len()),
+        Err(e) => e,
     }
 }
 
-/// Writes the telemetry so far as MCAP, with the scenario attached.
-pub fn export_mcap(session: &Session, path: &str) -> String {
-    let write = || -> Result<(), Box<dyn std::error::Error>> {
-        let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+/// Saves the telemetry so far as MCAP, with the scenario attached.
+pub fn export_mcap(session: &Session, path: &str, host: &dyn Host) -> String {
+    let write = || -> Result<Vec<u8>, Box<dyn std::error::Error>> {
+        let mut bytes = std::io::Cursor::new(Vec::new());
         let selection = crate::sim::Selection::default();
-        let mut w = crate::sim::McapWriter::new(file, &session.scenario, &selection)?;
+        let mut w = crate::sim::McapWriter::new(&mut bytes, &session.scenario, &selection)?;
         for row in session.history().rows() {
             w.write(&row)?;
         }
         w.finish()?;
-        Ok(())
+        drop(w);
+        Ok(bytes.into_inner())
     };
-    match write() {
-        Ok(()) => format!("exported {} rows to {path}", session.history().len()),
-        Err(e) => format!("cannot export {path}: {e}"),
+    let saved = write()
+        .map_err(|e| format!("cannot export {path}: {e}"))
+        .and_then(|bytes| host.save(path, bytes));
+    match saved {
+        Ok(at) => format!("exported {} rows to {at}", session.history().len()),
+        Err(e) => e,
     }
 }
 

@@ -156,7 +156,7 @@ fn gradient(painter: &egui::Painter, rect: Rect, color: impl Fn(f64) -> Color32)
 }
 
 /// The keyboard shortcuts.
-pub const SHORTCUTS: [(&str, &str); 11] = [
+pub const SHORTCUTS: [(&str, &str); 12] = [
     ("space", "play / pause"),
     ("Right arrow", "one step"),
     ("R", "reset (keeps the edits)"),
@@ -165,6 +165,7 @@ pub const SHORTCUTS: [(&str, &str); 11] = [
     ("T", "the Tune panel"),
     ("F1", "this help"),
     ("F12", "screenshot (PNG)"),
+    ("L", "in a browser: a link to this scenario"),
     ("drag / wheel", "pan / zoom about the cursor"),
     ("Esc", "close this help"),
     ("Ctrl+Q", "quit"),

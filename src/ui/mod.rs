@@ -3,6 +3,7 @@
 
 mod camera;
 mod controls;
+mod host;
 mod hud;
 mod law_plot;
 mod plots;
@@ -12,7 +13,9 @@ mod tune_panel;
 pub use camera::SceneCamera;
 pub use controls::{
     control_rows, export_csv, export_mcap, patches_edit, save_scenario, save_session, servo_runs,
+    shared,
 };
+pub use host::{Disk, Host, Shared};
 pub use plots::PlotKind;
 pub use tune_panel::TunePanel;
 
@@ -71,6 +74,8 @@ pub struct UiState {
     message_since: Option<f64>,
     /// Set when the user asked for a screenshot (F12 or the button).
     pub screenshot_request: bool,
+    /// Set when the user asked for a share link (the Share button, or L in a page).
+    pub share_request: bool,
     /// Set when the user asked to quit (Ctrl+Q).
     pub quit_request: bool,
     /// Set when the user picked another built-in scenario.
@@ -87,6 +92,13 @@ pub struct UiState {
     pub compare: String,
     /// The Tune panel and its search.
     pub tune: TunePanel,
+    /// Where saved files go and opened ones come from: the file system, or a browser's page.
+    pub host: Box<dyn Host>,
+    /// The share link last made, shown until the next scenario (the web build).
+    pub share_link: Option<String>,
+    /// The built-in and the `key=value` edits the scenario opened with, for Share; `None` for
+    /// a scenario from a file.
+    pub origin: Option<(String, Vec<String>)>,
 }
 
 impl UiState {
@@ -124,6 +136,7 @@ impl UiState {
             message: None,
             message_since: None,
             screenshot_request: false,
+            share_request: false,
             quit_request: false,
             load_request: None,
             fit_request: false,
@@ -132,6 +145,9 @@ impl UiState {
             camera: SceneCamera::default(),
             compare: default_compare(scenario),
             tune: TunePanel::default(),
+            host: Box::new(Disk),
+            share_link: None,
+            origin: None,
         }
     }
 }
@@ -226,6 +242,12 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
             rect
         })
         .inner;
+    if std::mem::take(&mut state.share_request) {
+        match shared(session, state.origin.as_ref()) {
+            Ok(what) => state.share_link = state.host.share(&what),
+            Err(e) => state.message = Some(e),
+        }
+    }
     tune_panel::show(&ctx, &mut state.tune, session);
     hud::help(&ctx, &mut state.help);
     viewport_of(rect, ctx.pixels_per_point())
@@ -317,6 +339,9 @@ fn shortcuts(ctx: &egui::Context, state: &mut UiState, session: &mut Session) {
         }
         if i.key_pressed(Key::F12) {
             state.screenshot_request = true;
+        }
+        if i.key_pressed(Key::L) && state.host.is_page() {
+            state.share_request = true;
         }
     });
     // The modifiers of the key event itself, not those at frame time: on a slow frame Ctrl may

@@ -1,11 +1,14 @@
 //! The Tune panel (docs/model.md L): the live gains as parameters with their boxes, the patch
 //! μ values and noise seeds as conditions, the aggregate and the budget. "Start" searches on a
-//! background thread while the window runs on, "Stop" ends the search, and "Apply" sets the
-//! sliders to the tuned gains as a live edit.
+//! background thread while the window runs on (in a browser, which has no threads, in slices
+//! between frames), "Stop" ends the search, and "Apply" sets the sliders to the tuned gains as a
+//! live edit.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
+
+use web_time::{Duration, Instant};
 
 use egui::Ui;
 
@@ -15,7 +18,8 @@ use crate::scenario::{Kinds, Scenario, SensorKind};
 use crate::sim::Session;
 use crate::sweep::Metric;
 use crate::tune::{
-    Aggregate, Conditions, Knob, Objective, Optimiser, Outcome, Over, Progress, Space, search,
+    Aggregate, Conditions, Knob, Objective, Optimiser, Outcome, Over, Progress, Sliced, Space,
+    search,
 };
 
 /// One live gain as a candidate parameter: whether it is searched, and its box.
@@ -30,14 +34,32 @@ struct GainBox {
     log: bool,
 }
 
-/// A search on its background thread.
+/// A search on its background thread, or a slice at a time.
 struct Job {
     progress: Arc<Mutex<Option<Progress>>>,
     stop: Arc<AtomicBool>,
-    handle: JoinHandle<Option<(Outcome, Objective)>>,
+    work: Work,
     /// The scenario and controller it searches for.
     of: Option<(String, &'static str)>,
 }
+
+/// Where a search runs.
+enum Work {
+    /// On a thread of its own.
+    Thread(JoinHandle<Option<(Outcome, Objective)>>),
+    /// In slices of [`SLICE`] between frames, where there are no threads (a browser).
+    Sliced(Box<Sliced>),
+}
+
+/// Whether a search can run on a thread of its own (not in a browser page).
+const THREADS: bool = cfg!(not(target_arch = "wasm32"));
+
+/// The time a sliced search takes from each frame.
+const SLICE: Duration = Duration::from_millis(30);
+
+/// The optimiser and seed of the panel's search: those `skidpad tune` uses by default.
+const OPTIMISER: Optimiser = Optimiser::NelderMead;
+const SEED: u64 = 0;
 
 /// What the last search found.
 struct Found {
@@ -190,26 +212,23 @@ impl TunePanel {
         let progress = Arc::new(Mutex::new(None));
         let stop = Arc::new(AtomicBool::new(false));
         let budget = self.budget as usize;
-        let (shared, halt) = (progress.clone(), stop.clone());
-        let handle = std::thread::spawn(move || {
-            let report = |p: Progress| {
-                *shared.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
-            };
-            let stopped = || halt.load(Ordering::Relaxed);
-            let candidates = search(
-                &objective,
-                Optimiser::NelderMead,
-                budget,
-                0,
-                &report,
-                &stopped,
-            );
-            Outcome::of(candidates).map(|outcome| (outcome, objective))
-        });
+        let work = if THREADS {
+            let (shared, halt) = (progress.clone(), stop.clone());
+            Work::Thread(std::thread::spawn(move || {
+                let report = |p: Progress| {
+                    *shared.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
+                };
+                let stopped = || halt.load(Ordering::Relaxed);
+                let candidates = search(&objective, OPTIMISER, budget, SEED, &report, &stopped);
+                Outcome::of(candidates).map(|outcome| (outcome, objective))
+            }))
+        } else {
+            Work::Sliced(Box::new(Sliced::new(objective, OPTIMISER, budget, SEED)))
+        };
         self.job = Some(Job {
             progress,
             stop,
-            handle,
+            work,
             of: self.for_scenario.clone(),
         });
         self.found = None;
@@ -217,9 +236,29 @@ impl TunePanel {
         Ok(())
     }
 
-    /// Collects a finished search.
+    /// Runs a sliced search for a slice, and collects a finished search.
     fn poll(&mut self) {
-        let finished = self.job.as_ref().is_some_and(|j| j.handle.is_finished());
+        let finished = match self.job.as_mut() {
+            None => return,
+            Some(Job {
+                work: Work::Thread(handle),
+                ..
+            }) => handle.is_finished(),
+            Some(Job {
+                work: Work::Sliced(search),
+                progress,
+                stop,
+                ..
+            }) => {
+                let until = Instant::now() + SLICE;
+                while !search.finished() && !stop.load(Ordering::Relaxed) && Instant::now() < until
+                {
+                    let p = search.slice(1);
+                    *progress.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
+                }
+                search.finished() || stop.load(Ordering::Relaxed)
+            }
+        };
         if !finished {
             return;
         }
@@ -229,7 +268,14 @@ impl TunePanel {
             self.message = Some("another scenario or controller: the search was dropped".into());
             return;
         }
-        match job.handle.join() {
+        let result = match job.work {
+            Work::Thread(handle) => handle.join(),
+            Work::Sliced(search) => {
+                let (objective, candidates) = search.into_parts();
+                Ok(Outcome::of(candidates).map(|outcome| (outcome, objective)))
+            }
+        };
+        match result {
             Ok(Some((outcome, objective))) => {
                 self.found = Some(Found {
                     outcome,
@@ -262,7 +308,7 @@ pub fn show(ctx: &egui::Context, panel: &mut TunePanel, session: &mut Session) {
     panel.follow(&session.scenario);
     panel.poll();
     if panel.running() {
-        ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        ctx.request_repaint_after(Duration::from_millis(if THREADS { 100 } else { 0 }));
     }
     let mut open = panel.open;
     egui::Window::new("Tune")
@@ -350,7 +396,11 @@ fn body(ui: &mut Ui, panel: &mut TunePanel, session: &mut Session) {
         if idle {
             if ui
                 .button("Start")
-                .on_hover_text("search on background threads")
+                .on_hover_text(if THREADS {
+                    "search on background threads"
+                } else {
+                    "search between frames (a page has no threads)"
+                })
                 .clicked()
                 && let Err(e) = panel.start(&s)
             {

@@ -1,6 +1,8 @@
 //! The Dixon transformation of the regulation error and the group operation of the auxiliary
 //! system (docs/model.md B.4–B.5).
 
+use crate::math;
+
 /// a*ᵀ J b* with J = [[0, −1], [1, 0]] (B14): a2 b1 − a1 b2.
 pub(super) fn cross_j(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[1] * b[0] - a[0] * b[1]
@@ -9,7 +11,7 @@ pub(super) fn cross_j(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// x = P(q̃, θ) q̃ (B12): x1 = θ̃, x2 = x̃ cos θ + ỹ sin θ, x3 = −x1 x2 + 2(x̃ sin θ − ỹ cos θ).
 pub(super) fn transform(q_tilde: [f64; 3], theta: f64) -> [f64; 3] {
     let [xt, yt, tht] = q_tilde;
-    let (s, c) = theta.sin_cos();
+    let (s, c) = math::sin_cos(theta);
     let x1 = tht;
     let x2 = xt * c + yt * s;
     let s_ = xt * s - yt * c;

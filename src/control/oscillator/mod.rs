@@ -1,6 +1,7 @@
 //! Tunable-oscillator practical stabiliser of the skid-steering robot, with velocity and time
 //! scaling (docs/model.md B.4–B.7, (B11)–(B36)).
 
+use crate::math;
 use glam::DVec2;
 
 mod dixon;
@@ -41,7 +42,7 @@ impl OscillatorGains {
     /// The gains of a scenario (B.8's by default); ξ(0) is normalised.
     pub fn from_config(c: &ControllerConfig) -> Self {
         let [a, b] = c.xi0;
-        let norm = a.hypot(b);
+        let norm = math::hypot(a, b);
         Self {
             k1: c.k1,
             k2: c.k2,
@@ -79,7 +80,7 @@ impl Oscillator {
     /// Φ(τ_s) and dΦ/dτ_s of (B30).
     fn amplitudes(&self) -> (DVec2, DVec2) {
         let g = &self.gains;
-        let decay = |i: usize| g.phi0[i] * (-g.alpha[i] * self.tau_s).exp();
+        let decay = |i: usize| g.phi0[i] * math::exp(-g.alpha[i] * self.tau_s);
         let phi = DVec2::new(decay(0) + g.eps[0], decay(1) + g.eps[1]);
         let phi_dot = DVec2::new(-g.alpha[0] * decay(0), -g.alpha[1] * decay(1));
         (phi, phi_dot)
@@ -103,7 +104,7 @@ impl Controller for Oscillator {
         let z_star = x_star + xd; // (B20)
         let z3 = x[2] + cross_j(x_star.to_array(), xd.to_array());
         let [xr_dot, yr_dot] = r.world_velocity();
-        let (s, c) = theta.sin_cos();
+        let (s, c) = math::sin_cos(theta);
         let f = 2.0 * (-s * xr_dot + c * yr_dot + r.omega * x[1]); // (B16)
         let robust = g.k2 + g.rho * g.rho / (4.0 * g.eps3); // (B28)
         let numerator = robust * z3

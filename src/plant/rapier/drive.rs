@@ -3,6 +3,7 @@
 
 use super::friction::SPINS;
 use super::layout::Layout;
+use crate::math;
 
 /// A wheel within this fraction of its free speed counts as running at it (drawn red).
 const AT_FREE_SPEED: f64 = 0.98;
@@ -39,7 +40,7 @@ impl Motors {
             tau_stall: layout.drive.tau_stall,
             free_speed: layout.drive.free_speed,
             lag_gain: if lag > 0.0 {
-                -(-dt / lag).exp_m1()
+                -math::exp_m1(-dt / lag)
             } else {
                 1.0
             },

@@ -10,6 +10,7 @@
 // Dense 5×5 linear algebra reads best with explicit row and column indices.
 #![allow(clippy::needless_range_loop)]
 
+use crate::math;
 use glam::{DMat2, DVec2};
 
 /// Spin states: diff-drive has one per wheel, skid-steer one per side.
@@ -199,7 +200,7 @@ impl<L: ContactLaw> FrictionStep<'_, L> {
         }
         let rolling_impulses = std::array::from_fn(|j| {
             if self.free[j] {
-                -self.dt * self.rolling[j] * (u[3 + j] / ROLLING_SPIN).tanh() // (H3)
+                -self.dt * self.rolling[j] * math::tanh(u[3 + j] / ROLLING_SPIN) // (H3)
             } else {
                 0.0
             }
@@ -249,7 +250,7 @@ impl<L: ContactLaw> FrictionStep<'_, L> {
         for j in 0..SPINS {
             if self.free[j] {
                 // (H3): d/dw of dt R w0 ln cosh(w / w0) is dt R tanh(w / w0).
-                let tanh = (u[3 + j] / ROLLING_SPIN).tanh();
+                let tanh = math::tanh(u[3 + j] / ROLLING_SPIN);
                 grad[3 + j] += self.dt * self.rolling[j] * tanh;
                 hess[3 + j][3 + j] +=
                     self.dt * self.rolling[j] * (1.0 - tanh * tanh) / ROLLING_SPIN;
@@ -286,7 +287,7 @@ pub(super) fn log_cosh(x: f64) -> f64 {
         // ln(1 + e^{-2a}) < 5e-18 here: below the round-off of a.
         return a - std::f64::consts::LN_2;
     }
-    a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+    a + math::ln_1p(math::exp(-2.0 * a)) - std::f64::consts::LN_2
 }
 
 /// Solves H x = b for a symmetric positive-definite H; `None` if H is not positive definite.

@@ -8,6 +8,7 @@
 //! - [`SlipLaw`]: k = min(C / (μ V), k_rest), which turns the law into one of slip ratio and slip
 //!   angle with the slip stiffness C ((K1)–(K4)).
 
+use crate::math;
 use glam::{DMat2, DVec2};
 
 use super::friction::{ContactLaw, log_cosh};
@@ -42,7 +43,7 @@ impl ContactLaw for SmoothCoulomb {
             );
         }
         let dir = s / speed;
-        let tanh = (k * speed).tanh();
+        let tanh = math::tanh(k * speed);
         let sech2 = 1.0 - tanh * tanh;
         let outer = DMat2::from_cols(dir * dir.x, dir * dir.y);
         let weight =

@@ -10,6 +10,7 @@ mod friction;
 pub mod law;
 mod layout;
 
+use crate::math;
 use drive::Drive;
 pub use drive::Motors;
 pub use friction::{
@@ -66,7 +67,7 @@ struct Slope {
 
 impl Slope {
     fn of(t: &TerrainConfig) -> Self {
-        let (sin, cos) = t.slope_angle.sin_cos();
+        let (sin, cos) = math::sin_cos(t.slope_angle);
         Self {
             pull: t.g * sin * DVec2::from_angle(t.slope_direction),
             load_factor: cos,

@@ -199,6 +199,10 @@ impl<F: Format> Batches<F> {
 /// Starts the worker threads: one fewer than the cores (the caller's thread is the other), at
 /// least one, at most [`MAX_WORKERS`]. `None` if the system cannot start a thread.
 fn spawn<F: Format>(format: &Arc<F>) -> Option<Workers> {
+    // A browser page has no threads (docs/web.md).
+    if cfg!(target_arch = "wasm32") {
+        return None;
+    }
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let count = cores.saturating_sub(1).clamp(1, MAX_WORKERS);
     let (jobs, queue) = mpsc::sync_channel::<Job>(QUEUED_PER_WORKER * count);

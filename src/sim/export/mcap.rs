@@ -62,12 +62,18 @@ fn schema(columns: &[Column]) -> String {
     )
 }
 
+/// zstd-compressed chunks; uncompressed in the web build, which has no zstd (C code).
+#[cfg(not(target_arch = "wasm32"))]
+const COMPRESSION: Option<Compression> = Some(Compression::Zstd);
+#[cfg(target_arch = "wasm32")]
+const COMPRESSION: Option<Compression> = None;
+
 impl<W: Write + Seek> McapWriter<W> {
     /// Starts a file on `out` with a channel per group of the selected columns, the scenario
     /// attached and the run's metadata.
     pub fn new(out: W, scenario: &Scenario, selection: &Selection) -> Result<Self, McapError> {
         let mut writer = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
+            .compression(COMPRESSION)
             .profile("")
             .library(format!("skidpad {}", env!("CARGO_PKG_VERSION")))
             .create(out)?;
