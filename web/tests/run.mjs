@@ -214,7 +214,9 @@ const tests = {
     check(png.subarray(1, 4).toString() === "PNG", "the download is not a PNG");
     check(png.readUInt32BE(16) === SIZE.width && png.readUInt32BE(20) === SIZE.height,
       `the PNG is ${png.readUInt32BE(16)}×${png.readUInt32BE(20)}`);
-    check(await page.title() === "skidpad · seed000_s1", await page.title());
+    // The window's title, which winit puts on the canvas.
+    const title = () => page.getAttribute("#skidpad-canvas", "alt");
+    check(await title() === "skidpad · seed000_s1", await title());
     const text = fs.readFileSync(path.join(root, "assets/scenarios/seed001_gamma8.toml"), "utf8")
       .replace(/^name = .*$/m, 'name = "dropped_here"');
     await page.evaluate(([name, body]) => {
@@ -222,7 +224,9 @@ const tests = {
       files.items.add(new File([body], name));
       document.dispatchEvent(new DragEvent("drop", { dataTransfer: files, bubbles: true, cancelable: true }));
     }, ["dropped_here.toml", text]);
-    await page.waitForFunction(() => document.title === "skidpad · dropped_here", null, { timeout: 10000 });
+    await page.waitForFunction(
+      () => document.getElementById("skidpad-canvas").getAttribute("alt") === "skidpad · dropped_here",
+      null, { timeout: 10000 });
   },
 };
 
