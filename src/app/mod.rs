@@ -12,4 +12,4 @@ pub use compose::{Composer, Composition};
 pub use shot::Shooter;
 #[cfg(target_arch = "wasm32")]
 pub use window::open_in_page;
-pub use window::{Closed, GpuReady, Opening, WATCH, WindowError, open, open_with};
+pub use window::{Closed, Opening, WATCH, WindowError, open, open_with};

@@ -201,7 +201,7 @@ impl ApplicationHandler<GpuReady> for PageApp {
 }
 
 /// The GPU device of a page's window, opened asynchronously, or why not.
-pub struct GpuReady(Result<(Gpu, wgpu::Surface<'static>), WindowError>);
+struct GpuReady(Result<(Gpu, wgpu::Surface<'static>), WindowError>);
 
 struct App<'a> {
     opening: Option<Opening>,

@@ -136,8 +136,11 @@ const tests = {
     const native = path.join(work, "native.png");
     const made = cli("shot", "ellipse_ice", "--at", "5", "--size", `${SIZE.width}x${SIZE.height}`, "--out", native);
     check(made.code === 0, made.err);
+    // The page has its own buttons and SwiftShader draws 1-px strokes its own way: the count
+    // is reported, not held to the policy between two Mesa adapters (docs/web.md).
     const against = cli("compare", shot, "--expect", native);
-    console.log(`    against native skidpad shot: ${(against.out + against.err).trim()}`);
+    const differ = /(\d+) pixels over/.exec(against.err)?.[1] ?? "0";
+    console.log(`    against native skidpad shot of the same frame: ${differ} pixels differ`);
     if (process.env.SKIDPAD_WEB_KEEP) {
       for (const f of [shot, native, native.replace(".png", ".diff.png")]) {
         if (fs.existsSync(f)) fs.copyFileSync(f, path.join(process.env.SKIDPAD_WEB_KEEP, path.basename(f)));
