@@ -33,12 +33,20 @@ fn open() -> Result<(), String> {
         page::show_error(problem);
     }
     let (scenario, origin, message) = match load(&asked) {
-        Ok((scenario, origin)) => (scenario, origin, asked.problem.clone()),
+        Ok((scenario, origin)) => (
+            scenario,
+            origin,
+            asked.problem.as_ref().map(|_| {
+                "part of the link was refused (the reason is above the window)".to_string()
+            }),
+        ),
         Err(e) => {
             // Never a blank page: the default scenario, with the reason shown.
             page::show_error(&e);
             let fallback = scenario::load(DEFAULT, &[]).map_err(|e| e.to_string())?;
-            let message = format!("{e} (opened {DEFAULT} instead)");
+            let message = format!(
+                "opened {DEFAULT}: the link's scenario was refused (the reason is above the window)"
+            );
             (
                 fallback,
                 Some((DEFAULT.to_string(), Vec::new())),
