@@ -231,6 +231,44 @@ const tests = {
       () => document.getElementById("skidpad-canvas").getAttribute("alt") === "skidpad · dropped_here",
       null, { timeout: 10000 });
   },
+
+  async "the Tune panel searches between frames and finds what skidpad tune finds"(page, base) {
+    const tuned = cli("tune", "ellipse_ice", "--set", "duration=3", "--param", "controller.omega_o=1:1000:log",
+      "--over", "sensors.seed=0,1,2", "--budget", "40", "--out", path.join(work, "tuned.toml"));
+    check(tuned.code === 0, tuned.err);
+    const want = Number(/tuned\s+controller\.omega_o=([0-9.e+-]+)/.exec(tuned.out)?.[1]);
+    check(Number.isFinite(want), tuned.out);
+    // The same problem in the panel: ω_o in its slider's box (1 to 1000 rad/s, log), the noise
+    // seeds 0, 1, 2, the mean, 40 candidates. egui draws on the canvas, so the panel's controls
+    // are clicked where they sit at 1280×720 on ellipse_ice.
+    const at = { omega: [324, 168], start: [338, 421], apply: [392, 421] };
+    await open(page, base, "?scenario=ellipse_ice&set=duration=3&t=0.5");
+    await page.focus("#skidpad-canvas");
+    await page.keyboard.press("t");
+    // egui sizes a new window over its first frames.
+    await page.waitForTimeout(1000);
+    await page.mouse.click(...at.omega);
+    await page.waitForTimeout(300);
+    await page.mouse.click(...at.start);
+    // Apply is disabled until the search ends; then it sets ω_o (an edit that waits for the
+    // next step, so that Share gives the whole TOML), and the link changes.
+    await page.keyboard.press("l");
+    await page.waitForFunction(() => document.getElementById("skidpad-share").textContent !== "");
+    const before = await page.textContent("#skidpad-share");
+    let link = before;
+    for (let i = 0; i < 240 && link === before; i++) {
+      await page.waitForTimeout(500);
+      await page.mouse.click(...at.apply);
+      await page.keyboard.press("l");
+      link = await page.textContent("#skidpad-share");
+    }
+    if (process.env.SKIDPAD_WEB_KEEP) await page.screenshot({ path: path.join(process.env.SKIDPAD_WEB_KEEP, "tune.png") });
+    check(link.includes("#toml="), `no new link after the search: ${link}`);
+    const text = zlib.inflateRawSync(Buffer.from(link.split("#toml=")[1], "base64url")).toString();
+    const controller = text.split(/^\[controller\]$/m)[1]?.split(/^\[/m)[0] ?? "";
+    const got = Number(/^omega_o = (\S+)$/m.exec(controller)?.[1]);
+    check(got === want, `the page tuned ω_o = ${got} rad/s, skidpad tune ${want}`);
+  },
 };
 
 /// The figures of `scripts/web bench`.
