@@ -1,6 +1,6 @@
 //! Telemetry writers: rows per second and bytes per row of the CSV (against the writer before
 //! it, the `csv` crate with Rust's `{}`, kept here as the baseline) and of MCAP; and a 20 s
-//! seed-000 run with and without its CSV.
+//! seed-000 run and the `ellipse_ice` run on rapier, each with and without its CSV.
 //!
 //! `cargo bench --bench writers`. The rows are those of a real run (seed000_s1, 20 001 rows).
 
@@ -95,10 +95,17 @@ fn writers(c: &mut Criterion) {
     }
 }
 
-/// A whole 20 s run, with its CSV written to memory, against the run alone.
+/// A whole run, with its CSV written to memory, against the run alone: the 20 s `seed000_s1`
+/// on the ideal plant and the 25 s `ellipse_ice` on rapier.
 fn run_with_csv(c: &mut Criterion) {
-    let s = scenario::load("seed000_s1", &[]).expect("built-in scenario");
-    let mut group = c.benchmark_group("seed000_s1_20s");
+    for name in ["seed000_s1", "ellipse_ice"] {
+        run_with_csv_of(c, name);
+    }
+}
+
+fn run_with_csv_of(c: &mut Criterion, name: &str) {
+    let s = scenario::load(name, &[]).expect("built-in scenario");
+    let mut group = c.benchmark_group(format!("{name}_run"));
     group.sample_size(20);
     group.bench_function("run", |b| {
         b.iter(|| {

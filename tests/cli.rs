@@ -437,7 +437,7 @@ fn sweep_writes_one_row_per_run_and_rejects_bad_grids() {
     assert_bad_input(
         &["sweep", S1, "--vary", "terrain.mu=1:2"],
         "--vary",
-        "key=start:stop:count",
+        "KEY=START:STOP:COUNT",
     );
     assert_bad_input(
         &["sweep", S1, "--vary", "terrain.mu=1:2:3", "--shard", "4/3"],
@@ -700,7 +700,7 @@ fn shot_takes_the_plots_and_layers_to_show_and_names_the_allowed_ones() {
             "--out",
             out.to_str().unwrap(),
         ],
-        "view.plots[0]",
+        "--plots",
         "allowed error, x_icr, disturbance",
     );
     assert_bad_input(
@@ -742,5 +742,117 @@ fn plot_overlays_tables_and_lists_the_diverged_runs() {
         &["plot", S1, "--out", png.to_str().unwrap()],
         "seed000_s1.toml",
         "is not a sweep CSV",
+    );
+}
+
+#[test]
+fn check_show_reads_set_and_default_keys_and_names_an_unknown_one() {
+    let out = skidpad(&[
+        "check",
+        "ellipse_ice",
+        "--show",
+        "controller.omega_o",
+        "--show",
+        "controller.rate",
+        "--show",
+        "controller.gamma",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines,
+        [
+            "controller.omega_o = 100.0",
+            "controller.rate = none: 1/dt: a sample every step",
+            "controller.gamma = 8.0",
+        ]
+    );
+    assert_bad_input(
+        &["check", "ellipse_ice", "--show", "controller.omega_oo"],
+        "--show controller.omega_oo",
+        "skidpad keys",
+    );
+}
+
+#[test]
+fn a_switch_of_controller_on_a_built_in_prints_no_warning_but_a_set_gain_does() {
+    let out = skidpad(&["run", "ellipse_ice", "--set", "controller.kind=open_loop"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+    let out = skidpad(&[
+        "run",
+        "ellipse_ice",
+        "--set",
+        "controller.omega_o=50",
+        "--set",
+        "controller.kind=computed_torque",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert_eq!(err.matches("warning").count(), 1, "{err}");
+    assert!(err.contains("controller.omega_o is set"), "{err}");
+}
+
+#[test]
+fn plot_names_are_one_vocabulary_and_a_bad_one_names_the_flag() {
+    let help = String::from_utf8_lossy(&skidpad(&["shot", "--help"]).stdout).into_owned();
+    for name in skidpad::scenario::VIEW_PLOTS {
+        assert!(help.contains(name), "shot --help does not list {name}");
+    }
+    let png = temp_path("bad_plots.png");
+    assert_bad_input(
+        &[
+            "shot",
+            "ellipse_ice",
+            "--out",
+            png.to_str().unwrap(),
+            "--plots",
+            "error,law",
+        ],
+        "--plots",
+        "no plot is called \"law\": allowed error, x_icr",
+    );
+    assert_bad_input(
+        &[
+            "shot",
+            "ellipse_ice",
+            "--out",
+            png.to_str().unwrap(),
+            "--layers",
+            "trails",
+        ],
+        "--layers",
+        "allowed trail, icr, forces",
+    );
+}
+
+#[test]
+fn sweep_varies_a_gain_over_decades_and_over_a_list() {
+    let table = temp_path("sweep_log.csv");
+    let out = skidpad(&[
+        "sweep",
+        "seed000_s0",
+        "--duration",
+        "0.2",
+        "--vary",
+        "controller.omega_o=1:1000:4:log",
+        "--vary",
+        "controller.k.1=1,3",
+        "--out",
+        table.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&table).unwrap();
+    let values: Vec<String> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("index"))
+        .map(|l| l.split(',').skip(1).take(2).collect::<Vec<_>>().join(" "))
+        .collect();
+    assert_eq!(
+        values,
+        [
+            "1 1", "1 3", "10 1", "10 3", "100 1", "100 3", "1000 1", "1000 3"
+        ]
     );
 }

@@ -59,3 +59,14 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
         )))
     })
 }
+
+/// Issues each of a scenario's `warnings` as a Python `UserWarning` at the caller's line: the
+/// CLI's warnings, for keys the user set that the scenario's kinds do not read.
+pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for warning in warnings {
+        let text = std::ffi::CString::new(warning.replace('\0', " ")).unwrap_or_default();
+        PyErr::warn(py, &category, &text, 2)?;
+    }
+    Ok(())
+}

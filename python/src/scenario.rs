@@ -4,9 +4,9 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use skidpad::scenario::{self, BUILTIN, Kinds, catalog, params};
+use skidpad::scenario::{self, BUILTIN, Kinds, catalog};
 
-use crate::errors::{guard, scenario_error};
+use crate::errors::{guard, scenario_error, warn_all};
 use crate::values::{self, json_to_python, overrides_of};
 
 /// A validated scenario: a built-in name, a TOML file or TOML text, with `set` overrides applied
@@ -26,6 +26,7 @@ impl Scenario {
     #[new]
     #[pyo3(signature = (source=None, *, set=None, toml=None))]
     fn new(
+        py: Python<'_>,
         source: Option<std::path::PathBuf>,
         set: Option<&Bound<'_, PyDict>>,
         toml: Option<&str>,
@@ -42,37 +43,33 @@ impl Scenario {
                     ));
                 }
             };
-            Ok(Self {
-                inner: loaded.map_err(scenario_error)?,
-            })
+            let inner = loaded.map_err(scenario_error)?;
+            warn_all(py, &inner.warnings())?;
+            Ok(Self { inner })
         })
     }
 
-    /// The value of a dotted key, as the run uses it (defaults filled in): `sc["dt"]`,
-    /// `sc["controller.omega_o"]`, `sc["terrain.patches.0.mu"]`.
+    /// The value of a dotted key, as the run uses it: `sc["dt"]`, `sc["controller.omega_o"]`,
+    /// `sc["terrain.patches.0.mu"]`. A key the scenario leaves unset gives the parameter table's
+    /// default for its kinds, or None where that default is "none" (`controller.rate`: a sample
+    /// every step); only a key that no scenario has (see `skidpad.keys()`) raises.
     fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let table = self.inner.saved_table().map_err(scenario_error)?;
-            let value = params::lookup(&table, key).ok_or_else(|| {
-                scenario_error(format!(
-                    "{key}: the scenario {} has no such key (skidpad.keys() lists them)",
-                    self.inner.name
-                ))
-            })?;
-            values::to_python(py, value)
+        guard(|| match self.inner.value(key).map_err(scenario_error)? {
+            Some(value) => values::to_python(py, &value),
+            None => Ok(py.None().into_bound(py)),
         })
     }
 
     /// A copy with more overrides: `sc.with_set({"controller.omega_o": 30.0})`.
-    fn with_set(&self, set: &Bound<'_, PyDict>) -> PyResult<Self> {
+    fn with_set(&self, py: Python<'_>, set: &Bound<'_, PyDict>) -> PyResult<Self> {
         guard(|| {
             let overrides = overrides_of(Some(set))?;
-            Ok(Self {
-                inner: self
-                    .inner
-                    .with_overrides(&overrides)
-                    .map_err(scenario_error)?,
-            })
+            let inner = self
+                .inner
+                .with_overrides(&overrides)
+                .map_err(scenario_error)?;
+            warn_all(py, &inner.warnings())?;
+            Ok(Self { inner })
         })
     }
 

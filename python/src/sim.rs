@@ -12,7 +12,7 @@ use skidpad::scenario::Signal;
 use skidpad::sim::{COLUMNS, EditEffect, Selection};
 
 use crate::engine::Runner;
-use crate::errors::{diverged, guard, scenario_error};
+use crate::errors::{diverged, guard, scenario_error, warn_all};
 use crate::measurement::{Measurement, ReferenceSample};
 use crate::scenario::Scenario;
 use crate::values::{json_to_python, override_of};
@@ -241,12 +241,12 @@ impl Sim {
     /// Applies a live edit, as the window's sliders do: controller gains, terrain and servo
     /// values act from the next step on. Anything else needs a new run and raises
     /// `skidpad.ScenarioError`, as does a bad key or value.
-    fn set(&self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set(&self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         guard(|| {
             let edit = override_of(key, value)?;
             let mut runner = self.runner();
             match runner.sim_mut().apply_edit(&edit).map_err(scenario_error)? {
-                EditEffect::Live => Ok(()),
+                EditEffect::Live => warn_all(py, &runner.sim().scenario().warnings()),
                 EditEffect::NeedsReset => Err(scenario_error(format!(
                     "{key}: not a live edit (it changes the robot, plant, reference or start): \
                      make a new Sim from scenario.with_set({{{key:?}: ...}})"

@@ -44,6 +44,40 @@ def test_a_scenario_reads_its_values_and_writes_its_toml():
     assert sc.kinds == {"robot": "diff_drive", "plant": "rapier", "controller": "geso", "reference": "ellipse"}
 
 
+def test_a_key_left_at_its_default_reads_as_the_default_and_only_an_unknown_key_raises():
+    import pytest
+
+    sc = skidpad.Scenario("ellipse_ice")
+    assert sc["controller.rate"] is None  # derived: one control sample a step
+    assert sc["controller.gamma"] == 8.0  # the oscillator's, unread here: its default
+    assert "controller.rate" in [k["key"] for k in skidpad.keys()]
+    with pytest.raises(skidpad.ScenarioError, match="skidpad keys"):
+        sc["controller.omega_oo"]
+
+
+def test_a_switch_of_kind_warns_only_of_keys_the_user_set(recwarn):
+    import warnings
+
+    sc = skidpad.Scenario("ellipse_ice")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the built-in's GESO gains leave without a word
+        baseline = sc.with_set({"controller.kind": "computed_torque"})
+    assert baseline.kinds["controller"] == "computed_torque"
+    back = baseline.with_set({"controller.kind": "geso"})
+    assert back.to_toml() == sc.to_toml()  # the lesson's GESO again
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sc.with_set({"controller.omega_o": 50.0, "controller.kind": "computed_torque"})
+    assert [str(w.message) for w in caught] == [
+        "controller.omega_o is set but controller.kind = computed_torque does not use it"
+    ]
+    sim = skidpad.Sim(sc.with_set({"controller.omega_o": 50.0}))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sim.set("controller.kind", "computed_torque")
+    assert ["controller.omega_o is set" in str(w.message) for w in caught] == [True]
+
+
 def test_units_follow_the_columns():
     assert len(skidpad.UNITS) == len(skidpad.COLUMNS)
     assert dict(zip(skidpad.COLUMNS, skidpad.UNITS))["tau_right"] == "N m"

@@ -127,6 +127,7 @@ VALUES = st.one_of(
 )
 
 
+@pytest.mark.filterwarnings("ignore:.*does not use it:UserWarning")  # fuzzed gains of other kinds
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(name=SCENARIO_NAMES, key=KEYS, value=VALUES)
 def test_fuzzed_scenarios_and_edits_never_panic(name, key, value):

@@ -1,7 +1,32 @@
 //! `sweep --emit`: the job script that runs a sweep in slices on a cluster and merges them, so
 //! that nobody writes the index arithmetic of a job array by hand.
 
-use super::sweep::{Emit, SweepArgs};
+/// The batch systems `--emit` writes for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Emit {
+    /// An sbatch job array and a merge job that runs after it (afterok).
+    Slurm,
+    /// A GNU parallel line, then the merge.
+    Parallel,
+}
+
+/// The sweep that a job script runs in slices: what makes every slice the same sweep.
+pub struct Job<'a> {
+    /// The scenario as given on the command line.
+    pub scenario: &'a str,
+    /// `--set` overrides.
+    pub set: &'a [String],
+    /// `--duration` [s].
+    pub duration: Option<f64>,
+    /// `--metric-from` [s].
+    pub metric_from: Option<f64>,
+    /// Each `--vary` as written.
+    pub vary: Vec<&'a str>,
+    /// `--out`: the merged table.
+    pub out: Option<&'a std::path::Path>,
+    /// `--shards`: the number of slices.
+    pub shards: u32,
+}
 
 /// A word quoted for the shell: as it is where it is safe, else in single quotes.
 fn quote(word: &str) -> String {
@@ -14,36 +39,40 @@ fn quote(word: &str) -> String {
 }
 
 /// The arguments that make one slice the same sweep: scenario, fixed values and the grid.
-fn sweep_words(args: &SweepArgs, scenario: &str) -> Vec<String> {
-    let mut words = vec!["skidpad".to_string(), "sweep".to_string(), quote(scenario)];
-    for set in &args.set {
+fn sweep_words(job: &Job) -> Vec<String> {
+    let mut words = vec![
+        "skidpad".to_string(),
+        "sweep".to_string(),
+        quote(job.scenario),
+    ];
+    for set in job.set {
         words.extend(["--set".to_string(), quote(set)]);
     }
-    if let Some(d) = args.duration {
+    if let Some(d) = job.duration {
         words.extend(["--duration".to_string(), quote(&d.to_string())]);
     }
-    if let Some(t) = args.metric_from {
+    if let Some(t) = job.metric_from {
         words.extend(["--metric-from".to_string(), quote(&t.to_string())]);
     }
-    for vary in &args.vary {
-        words.extend(["--vary".to_string(), quote(&vary.spec)]);
+    for vary in &job.vary {
+        words.extend(["--vary".to_string(), quote(vary)]);
     }
     words
 }
 
 /// The stem of the slices' tables: `--out` without `.csv`, or the scenario's name.
-fn stem(args: &SweepArgs, scenario: &str) -> String {
-    match &args.out {
+fn stem(job: &Job) -> String {
+    match job.out {
         Some(path) => path.with_extension("").to_string_lossy().into_owned(),
-        None => format!("{scenario}_sweep"),
+        None => format!("{}_sweep", job.scenario),
     }
 }
 
 /// The script for `emit`: `shards` slices into `STEM_K.csv`, then their merge into `STEM.csv`.
-pub fn script(emit: Emit, args: &SweepArgs, scenario: &str) -> String {
-    let shards = args.shards.unwrap_or(1);
-    let stem = stem(args, scenario);
-    let sweep = sweep_words(args, scenario).join(" ");
+pub fn script(emit: Emit, job: &Job) -> String {
+    let (shards, scenario) = (job.shards, job.scenario);
+    let stem = stem(job);
+    let sweep = sweep_words(job).join(" ");
     let merged = quote(&format!("{stem}.csv"));
     let slices = format!("{}_*.csv", quote(&stem));
     let merge = format!("skidpad sweep --merge {slices} --out {merged}");

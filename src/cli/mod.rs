@@ -131,11 +131,8 @@ impl ScenarioArgs {
                 scenario.duration
             );
         }
-        for key in scenario.unused_keys() {
-            log::warn!(
-                "{key} is set but controller.kind = {} does not use it",
-                scenario.controller.kind.name()
-            );
+        for warning in scenario.warnings() {
+            log::warn!("{warning}");
         }
         Ok(scenario)
     }
@@ -187,11 +184,27 @@ pub fn open(args: &OpenArgs) -> Result<(), CliError> {
 pub struct CheckArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    /// Print the value of these keys as the run uses them (a default where the scenario sets
+    /// none), one `KEY = VALUE` line each, instead of the summary.
+    #[arg(long, value_name = "KEY")]
+    show: Vec<String>,
 }
 
 /// `skidpad check`: validates and prints what the scenario sets up.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let s = args.scenario.load(&[])?;
+    if !args.show.is_empty() {
+        for key in &args.show {
+            let value = s
+                .value(key)
+                .map_err(|e| anyhow::anyhow!("--show {key}: {e}"))?;
+            match value {
+                Some(value) => emit!("{key} = {value}"),
+                None => emit!("{key} = none: {}", describe_none(key, &s)),
+            }
+        }
+        return Ok(());
+    }
     emit!(
         "{}: ok — {} robot on the {} plant, {} controller, {} reference, {} s at dt = {} s",
         s.name,
@@ -204,6 +217,15 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     );
     emit!("  {}", size::RunSize::of(&s, 1).describe());
     Ok(())
+}
+
+/// What a key without a value means: its row's description of the derived default.
+fn describe_none(key: &str, s: &Scenario) -> String {
+    let kinds = scenario::Kinds::of(s);
+    match scenario::params::find(key, kinds).map(|p| p.default_for(kinds)) {
+        Some(scenario::params::Value::Derived(how)) => how.to_string(),
+        _ => "unset".to_string(),
+    }
 }
 
 /// `skidpad lessons`: the built-in scenarios that teach something, with their lesson.

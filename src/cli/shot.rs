@@ -8,6 +8,7 @@ use clap::Args;
 
 use skidpad::app::Shooter;
 use skidpad::app::golden::{self, Policy, Verdict};
+use skidpad::scenario::{VIEW_LAYERS, VIEW_PLOTS};
 use skidpad::sim::{Session, Status};
 
 use super::{CliError, ScenarioArgs, output};
@@ -43,12 +44,35 @@ pub struct ShotArgs {
     #[arg(long, conflicts_with = "plots")]
     no_ui: bool,
     /// The plots to show, comma-separated (error, x_icr, disturbance, torque, gamma, slip,
-    /// velocity, kinematic), instead of the scenario's view.
-    #[arg(long, value_name = "A,B,...")]
+    /// velocity, kinematic, friction_law), instead of the scenario's view.
+    #[arg(long, value_name = "A,B,...", value_parser = plot_names)]
     plots: Option<String>,
     /// The scene layers to turn on, comma-separated (trail, icr, forces); the others are off.
-    #[arg(long, value_name = "A,B,...")]
+    #[arg(long, value_name = "A,B,...", value_parser = layer_names)]
     layers: Option<String>,
+}
+
+/// `--plots`: names of [`VIEW_PLOTS`], comma-separated.
+fn plot_names(list: &str) -> Result<String, String> {
+    names_of(list, "plot", &VIEW_PLOTS)
+}
+
+/// `--layers`: names of [`VIEW_LAYERS`], comma-separated.
+fn layer_names(list: &str) -> Result<String, String> {
+    names_of(list, "layer", &VIEW_LAYERS)
+}
+
+/// `list` if each of its comma-separated names is one of `allowed`.
+fn names_of(list: &str, what: &str, allowed: &[&str]) -> Result<String, String> {
+    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        if !allowed.contains(&name) {
+            return Err(format!(
+                "no {what} is called {name:?}: allowed {}",
+                allowed.join(", ")
+            ));
+        }
+    }
+    Ok(list.to_string())
 }
 
 /// `--plots a,b` as the override `view.plots=["a", "b"]` (an empty list for "").

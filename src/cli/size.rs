@@ -8,12 +8,15 @@ use skidpad::scenario::{PlantKind, Scenario};
 
 use super::CliError;
 
-/// Steps per second measured for one core (README, "Measured figures"): the ideal plants and the
-/// rapier plant.
+/// Steps per second measured for one core (docs/maintainers.md, "Measured figures"): the ideal
+/// plants and the rapier plant.
 const IDEAL_STEPS_PER_S: f64 = 1.4e6;
 const RAPIER_STEPS_PER_S: f64 = 2.5e5;
-/// Bytes per CSV row of all columns (README, the writer benchmark).
-const CSV_BYTES_PER_ROW: f64 = 440.0;
+/// Bytes per CSV row of all columns: 578 for `seed000_s1` on the ideal plant (the writer
+/// benchmark), 853 for `ellipse_ice` on rapier, whose wheel, slip and sensor columns are filled
+/// (21.3 MB for 25 001 rows, 2026-12-22).
+const IDEAL_CSV_BYTES_PER_ROW: f64 = 578.0;
+const RAPIER_CSV_BYTES_PER_ROW: f64 = 853.0;
 /// Past these a run needs `--force`.
 const MAX_SECONDS: f64 = 3600.0;
 const MAX_CSV_BYTES: f64 = 20e9;
@@ -32,14 +35,14 @@ impl RunSize {
     /// The size of `s` with every `every`-th row written.
     pub fn of(s: &Scenario, every: u64) -> Self {
         let steps = (s.duration / s.dt).round() as u64 + 1;
-        let rate = match s.plant.kind {
-            PlantKind::Ideal => IDEAL_STEPS_PER_S,
-            PlantKind::Rapier => RAPIER_STEPS_PER_S,
+        let (rate, row_bytes) = match s.plant.kind {
+            PlantKind::Ideal => (IDEAL_STEPS_PER_S, IDEAL_CSV_BYTES_PER_ROW),
+            PlantKind::Rapier => (RAPIER_STEPS_PER_S, RAPIER_CSV_BYTES_PER_ROW),
         };
         Self {
             steps,
             seconds: steps as f64 / rate,
-            csv_bytes: steps as f64 / every.max(1) as f64 * CSV_BYTES_PER_ROW,
+            csv_bytes: steps as f64 / every.max(1) as f64 * row_bytes,
         }
     }
 

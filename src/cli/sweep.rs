@@ -15,6 +15,7 @@ use skidpad::sweep::{
 };
 
 use super::chart::{self, Chart};
+use super::jobs::{self, Emit, Job};
 use super::{CliError, ScenarioArgs, interrupt, output};
 
 /// Arguments of `skidpad sweep`.
@@ -25,23 +26,24 @@ pub struct SweepArgs {
     scenario: Option<String>,
     /// Override a scenario field for every run, e.g. --set controller.kind=computed_torque
     #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub(super) set: Vec<String>,
+    set: Vec<String>,
     /// The error metrics count from this time on [s] (the same as --set metric_from=SECONDS).
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
-    pub(super) metric_from: Option<f64>,
+    metric_from: Option<f64>,
     /// Simulated time of every run [s], overriding the scenario's `duration`.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
-    pub(super) duration: Option<f64>,
-    /// A varied key: key=start:stop:count (repeat for a grid; the first varies slowest).
-    #[arg(long, value_name = "KEY=START:STOP:COUNT", value_parser = Vary::parse)]
-    pub(super) vary: Vec<Vary>,
+    duration: Option<f64>,
+    /// A varied key: KEY=START:STOP:COUNT (evenly spaced), KEY=START:STOP:COUNT:log
+    /// (geometric) or KEY=V1,V2,… (these values); repeat for a grid, the first varies slowest.
+    #[arg(long, value_name = "KEY=START:STOP:COUNT[:log]|KEY=V1,V2,…", value_parser = Vary::parse)]
+    vary: Vec<Vary>,
     /// Run only the K-th of N deterministic slices of the combinations; `auto` reads them from a
     /// Slurm job array or an indexed Kubernetes Job (with --shards N).
     #[arg(long, value_name = "K/N|auto", value_parser = parse_shard)]
     shard: Option<ShardArg>,
     /// The number of slices: for --shard auto under a Kubernetes indexed Job, and for --emit.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub(super) shards: Option<u32>,
+    shards: Option<u32>,
     /// Print a job script that runs this sweep in --shards slices on a cluster and merges them,
     /// instead of running it: `slurm` (an sbatch array and a merge job after it) or `parallel`
     /// (a GNU parallel line).
@@ -58,7 +60,7 @@ pub struct SweepArgs {
     merge: Vec<PathBuf>,
     /// Where the table goes (standard output if omitted).
     #[arg(long, value_name = "FILE.csv")]
-    pub(super) out: Option<PathBuf>,
+    out: Option<PathBuf>,
     /// Also draw a chart of --metric against the first varied key into this PNG.
     #[arg(long, value_name = "FILE.png", conflicts_with = "merge")]
     plot: Option<PathBuf>,
@@ -91,15 +93,6 @@ fn parse_shard(text: &str) -> Result<ShardArg, String> {
             .map(ShardArg::Fixed)
             .map_err(|e| format!("{e}, or auto"))
     }
-}
-
-/// The batch systems `--emit` writes for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Emit {
-    /// An sbatch job array and a merge job that runs after it (afterok).
-    Slurm,
-    /// A GNU parallel line, then the merge.
-    Parallel,
 }
 
 /// The shard to run and, for `--shard auto`, where it came from.
@@ -140,14 +133,23 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         return merge(args);
     }
     if args.vary.is_empty() {
-        return Err(anyhow!("give at least one --vary key=start:stop:count").into());
+        return Err(anyhow!("give at least one --vary: {}", sweep::VARY_FORMS).into());
     }
     refuse_fixed_and_varied(args)?;
     let window = ScenarioArgs::metric_window(args.metric_from);
     let scenario = scenario_args.load(&window)?;
     let grid = Grid::new(args.vary.clone()).map_err(|e| anyhow!(e))?;
     if let Some(emit) = args.emit {
-        emit!("{}", super::jobs::script(emit, args, &name));
+        let job = Job {
+            scenario: &name,
+            set: &args.set,
+            duration: args.duration,
+            metric_from: args.metric_from,
+            vary: args.vary.iter().map(|v| v.spec.as_str()).collect(),
+            out: args.out.as_deref(),
+            shards: args.shards.unwrap_or(1),
+        };
+        emit!("{}", jobs::script(emit, &job));
         return Ok(());
     }
     let (shard, shard_from) = resolve_shard(args)?;
@@ -382,7 +384,7 @@ pub struct PlotArgs {
     metric: Metric,
     /// The PNG file to write.
     #[arg(long, value_name = "FILE.png")]
-    pub(super) out: PathBuf,
+    out: PathBuf,
     /// Draw the value axis on a logarithmic scale.
     #[arg(long)]
     log_y: bool,

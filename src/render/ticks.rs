@@ -3,7 +3,7 @@
 //! needs. egui_plot's default spacer steps by powers of ten, which left one label on a 10 s time
 //! axis.
 
-use egui_plot::{GridInput, GridMark};
+use egui_plot::{GridInput, GridMark, Plot};
 
 /// Pixels the grid spacer's `base_step_size` stands for (egui_plot's minimum grid spacing).
 const BASE_STEP_PX: f64 = 8.0;
@@ -67,6 +67,18 @@ fn multiples((lo, hi): (f64, f64), step: f64) -> Vec<f64> {
         return Vec::new();
     }
     (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// The project's ticks and labels on both axes, and no dragging, zooming or scrolling: the
+/// plots follow the run, not the mouse.
+pub fn fixed_axes(plot: Plot<'_>) -> Plot<'_> {
+    plot.x_grid_spacer(spacer(X))
+        .y_grid_spacer(spacer(Y))
+        .x_axis_formatter(|mark, _| label(mark))
+        .y_axis_formatter(|mark, _| label(mark))
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
 }
 
 /// A grid spacer for egui_plot: labelled steps for `spacing`, and minor marks at a fifth of them

@@ -46,6 +46,15 @@ pub enum ReferenceKind {
 }
 
 impl ReferenceKind {
+    /// Every reference kind, in the order menus list them.
+    pub const ALL: [ReferenceKind; 5] = [
+        Self::Ellipse,
+        Self::Circle,
+        Self::Line,
+        Self::Figure8,
+        Self::Point,
+    ];
+
     /// The `reference.kind` string.
     pub fn name(self) -> &'static str {
         match self {

@@ -6,11 +6,13 @@
 
 mod builtin;
 pub mod catalog;
+mod defaults;
 mod error;
 mod kinds;
 mod overrides;
 pub mod params;
 mod schema;
+mod switch;
 mod validate;
 
 use std::path::Path;
@@ -122,13 +124,24 @@ pub fn parse(origin: &str, text: &str, overrides: &[String]) -> Result<Scenario,
 /// Applies overrides to a scenario's TOML tree, fills the defaults, types and validates it.
 pub fn parse_table(
     origin: &str,
+    source: toml::Table,
+    overrides: &[String],
+) -> Result<Scenario, ScenarioError> {
+    parse_edited(origin, source, Edits::default(), overrides)
+}
+
+/// [`parse_table`] for a scenario whose earlier edits are `edits`.
+fn parse_edited(
+    origin: &str,
     mut source: toml::Table,
+    mut edits: Edits,
     overrides: &[String],
 ) -> Result<Scenario, ScenarioError> {
     let fail = |problems: Vec<Problem>| ScenarioError {
         origin: origin.to_string(),
         problems,
     };
+    let before = params::kinds_of(&source);
     let mut overridden = Vec::new();
     for arg in overrides {
         let o = Override::parse(arg).map_err(|p| fail(vec![p]))?;
@@ -149,8 +162,10 @@ pub fn parse_table(
             }
         }
         o.apply(&mut source).map_err(|p| fail(vec![p]))?;
+        edits.set_by_user(&o.key);
         overridden.push(o.key);
     }
+    edits.switch(&mut source, before);
     let mut values = source.clone();
     params::resolve(&mut values);
     let mut scenario: Scenario =
@@ -179,6 +194,7 @@ pub fn parse_table(
     params::check_ranges(&values, kinds, &mut problems);
     problems.extend(validate::validate(&scenario));
     scenario.source = source;
+    scenario.edits = edits;
     if problems.is_empty() {
         Ok(scenario)
     } else {
@@ -274,7 +290,12 @@ impl Scenario {
     /// A copy with `--set` style overrides applied to what this scenario set, then defaults
     /// filled and validated.
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Scenario, ScenarioError> {
-        parse_table(&self.name, self.source.clone(), overrides)
+        parse_edited(
+            &self.name,
+            self.source.clone(),
+            self.edits.clone(),
+            overrides,
+        )
     }
 
     /// Where the error metrics start [s]: `metric_from`, or 0 where the run ends before it (a
@@ -287,10 +308,58 @@ impl Scenario {
         }
     }
 
-    /// The keys this scenario sets that its controller does not read (kept for a switch of
-    /// `controller.kind`), for a warning.
-    pub fn unused_keys(&self) -> Vec<String> {
-        params::check_explicit(&self.source, Kinds::of(self)).1
+    /// The value of the dotted key `key` as the run uses it: what the scenario set, or the
+    /// parameter table's default for its kinds; `None` where that default is "none" (a derived
+    /// value, such as `controller.rate` at one sample a step). Only a key that no kind has is
+    /// an error, which says where the keys are listed.
+    pub fn value(&self, key: &str) -> Result<Option<toml::Value>, ScenarioError> {
+        let table = toml::Table::try_from(self).map_err(|e| {
+            ScenarioError::single(&self.name, key, format!("cannot write as TOML: {e}"))
+        })?;
+        if let Some(value) = params::lookup(&table, key) {
+            return Ok(Some(value.clone()));
+        }
+        let kinds = Kinds::of(self);
+        match params::find(key, kinds) {
+            Some(row) if params::base_key(key) == key => Ok(row.default_for(kinds).to_toml()),
+            Some(row) => {
+                // An element of a vector: its default's element.
+                let index = key[row.key.len()..]
+                    .trim_matches(['.', '[', ']'])
+                    .parse::<usize>()
+                    .ok();
+                let value = row.default_for(kinds).to_toml();
+                Ok(match (value, index) {
+                    (Some(toml::Value::Array(items)), Some(i)) => items.get(i).cloned(),
+                    _ => None,
+                })
+            }
+            None => Err(ScenarioError::single(
+                &self.name,
+                key,
+                "no scenario has such a key (skidpad keys lists them)",
+            )),
+        }
+    }
+
+    /// The controller that the scenario's file or built-in names, before any edit switched it:
+    /// the one a lesson's text is about.
+    pub fn written_controller(&self) -> ControllerKind {
+        self.edits
+            .written_controller
+            .unwrap_or(self.controller.kind)
+    }
+
+    /// What to warn about: the keys this scenario sets that its controller does not read
+    /// (kept for a switch back), and the keys the user set that the last switch of kind dropped.
+    pub fn warnings(&self) -> Vec<String> {
+        let controller = self.controller.kind.name();
+        let unused = params::check_explicit(&self.source, Kinds::of(self)).1;
+        unused
+            .into_iter()
+            .map(|key| format!("{key} is set but controller.kind = {controller} does not use it"))
+            .chain(self.edits.dropped.iter().cloned())
+            .collect()
     }
 }
 

@@ -647,6 +647,20 @@ pub fn base_key(key: &str) -> &str {
     &key[..end]
 }
 
+/// Whether a plant that does `PlantUses` models a key.
+pub type Modelled = fn(PlantUses) -> bool;
+
+/// The keys outside the number table (lists, modes) that only some plants model, with what the
+/// plant must model for each: validation refuses them where it does not, and a switch of plant
+/// puts a file's aside ([`super::switch`]).
+pub const STRUCTURE: &[(&str, Modelled)] = &[
+    ("terrain.patches", |u| u.patches),
+    ("terrain.mu_schedule", |u| u.patches),
+    ("obstacles", |u| u.obstacles),
+    ("wheels.mode", |u| u.wheel_contacts),
+    ("sensors.kind", |u| u.wheel_contacts),
+];
+
 /// Keys outside the table (lists and choices) that act live.
 const LIVE_STRUCTURE: &[&str] = &[
     "controller.kind",

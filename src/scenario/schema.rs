@@ -3,8 +3,7 @@
 //! Unknown keys are rejected (`deny_unknown_fields`). A file names only what it changes: loading
 //! fills every other number from the parameter table ([`super::params`]) before the text is typed,
 //! so these structs hold no defaults of their own and every value in them is the one that runs.
-//! Gains that the chosen controller does not read are kept, so that a switch of
-//! `controller.kind` keeps the gains a scenario set.
+//! A switch of kind puts aside the keys the new kinds do not read ([`super::switch`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +57,9 @@ pub struct Scenario {
     /// to, and what tells a set key from a default.
     #[serde(skip)]
     pub(crate) source: toml::Table,
+    /// Which keys the user set, and what kind switches put aside (docs/guide/scenarios.md).
+    #[serde(skip)]
+    pub(crate) edits: Edits,
 }
 
 /// The robot: its kind selects the parameter set.
@@ -521,6 +523,17 @@ impl ControllerKind {
             Self::OpenLoop => "open_loop",
         }
     }
+
+    /// Its name in a sentence: "the GESO", "computed torque".
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Geso => "the GESO",
+            Self::ComputedTorque => "computed torque",
+            Self::Oscillator => "the tunable oscillator",
+            Self::Kanayama => "Kanayama's law",
+            Self::OpenLoop => "the open loop",
+        }
+    }
 }
 
 /// What an open-loop controller outputs.
@@ -733,31 +746,16 @@ pub struct InitialConfig {
     pub omega: f64,
 }
 
-/// Implements `Default` from the parameter table: the defaults of a section for the kinds that
-/// `text` names.
-macro_rules! defaults_from_table {
-    ($($ty:ty => $text:literal, $section:literal;)*) => {$(
-        impl Default for $ty {
-            fn default() -> Self {
-                super::params::section_default($text, $section)
-            }
-        }
-    )*};
-}
-
-defaults_from_table! {
-    DiffDriveConfig => "", "robot";
-    SkidSteerConfig => "robot.kind = 'skid_steer'", "robot";
-    TerrainConfig => "plant.kind = 'rapier'", "terrain";
-    WheelsConfig => "", "wheels";
-    ServoConfig => "", "servo";
-    EllipseConfig => "", "reference";
-    CircleConfig => "reference.kind = 'circle'", "reference";
-    LineConfig => "reference.kind = 'line'", "reference";
-    Figure8Config => "reference.kind = 'figure8'", "reference";
-    PointConfig => "reference.kind = 'point'", "reference";
-    ControllerConfig => "", "controller";
-    SensorsConfig => "", "sensors";
-    DisturbanceConfig => "", "disturbance";
-    InitialConfig => "", "initial";
+/// What the edits of a scenario have done: which keys the user set, and what kind switches put
+/// aside (the rules are in [`super::switch`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Edits {
+    /// The keys the user set, as vector or section keys (`controller.k`, `reference.rate`).
+    pub user: std::collections::BTreeSet<String>,
+    /// The file's keys that a switch put aside, to come back with kinds that read them.
+    pub stash: toml::Table,
+    /// The user's keys that the last switch dropped, each with why: for a warning.
+    pub dropped: Vec<String>,
+    /// The controller the file or built-in named, before any edit.
+    pub written_controller: Option<ControllerKind>,
 }

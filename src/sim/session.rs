@@ -81,6 +81,8 @@ pub struct Session {
     pub status: Status,
     /// The last edit that was refused, with its reason.
     pub edit_error: Option<String>,
+    /// What the last edit left unread or dropped (a switch of kind), for the user to see.
+    pub edit_warning: Option<String>,
     /// Real-time factor over the last frames.
     pub measured_rtf: f64,
     owed: f64,
@@ -116,6 +118,7 @@ impl Session {
             speed: Speed::Factor(1.0),
             status: Status::Paused,
             edit_error: None,
+            edit_warning: None,
             measured_rtf: 0.0,
             owed: 0.0,
             horizon: 0.0,
@@ -174,6 +177,8 @@ impl Session {
     pub fn edit(&mut self, edit: String) {
         match self.scenario.with_overrides(std::slice::from_ref(&edit)) {
             Ok(updated) => {
+                let warnings = updated.warnings();
+                self.edit_warning = (!warnings.is_empty()).then(|| warnings.join("; "));
                 self.scenario = updated;
                 self.pending.push(edit);
                 self.edit_error = None;

@@ -1,31 +1,34 @@
-//! The grid of a sweep: `key=start:stop:count` axes, their combinations, and shards.
+//! The grid of a sweep: `--vary` axes (ranges or lists), their combinations, and shards.
 
 use std::fmt;
 
-/// One varied key: `count` values from `start` to `stop`, evenly spaced, ends included.
+/// One varied key: `count` values from `start` to `stop` (ends included) evenly or
+/// geometrically spaced, or a list of values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vary {
     /// Dotted scenario key, e.g. `terrain.mu`.
     pub key: String,
     /// Values in order.
     pub values: Vec<f64>,
-    /// The argument as given, `key=start:stop:count`.
+    /// The argument as given, `key=start:stop:count[:log]` or `key=v1,v2,…`.
     pub spec: String,
 }
 
+/// The forms `--vary` takes, for messages.
+pub const VARY_FORMS: &str = "KEY=START:STOP:COUNT (evenly spaced), KEY=START:STOP:COUNT:log \
+     (geometric) or KEY=V1,V2,… (these values), e.g. terrain.mu=0.05:1.5:30, \
+     controller.omega_o=1:1000:7:log, terrain.mu=0.1,0.5,1";
+
 impl Vary {
-    /// Parses `key=start:stop:count`; the message names the argument and the expected form.
+    /// Parses `key=start:stop:count`, `key=start:stop:count:log` or `key=v1,v2,…` (the forms
+    /// of `tune --param` and `--over`); the message names the argument and the forms.
     pub fn parse(arg: &str) -> Result<Self, String> {
-        let err = |why: &str| {
-            format!(
-                "--vary {arg:?}: {why}; expected key=start:stop:count, e.g. terrain.mu=0.05:1.5:30"
-            )
-        };
+        let err = |why: &str| format!("--vary {arg:?}: {why}; expected {VARY_FORMS}");
         let (key, range) = arg.split_once('=').ok_or_else(|| err("no '='"))?;
-        let parts: Vec<&str> = range.split(':').collect();
-        let [start, stop, count] = parts[..] else {
-            return Err(err("the range needs three parts"));
-        };
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(err("the key is empty"));
+        }
         let number = |s: &str, what: &str| {
             s.trim()
                 .parse::<f64>()
@@ -33,32 +36,67 @@ impl Vary {
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| err(&format!("{what} {s:?} is not a finite number")))
         };
-        let (start, stop) = (number(start, "start")?, number(stop, "stop")?);
-        let count: usize = count
-            .trim()
-            .parse()
-            .ok()
-            .filter(|c| (1..=100_000).contains(c))
-            .ok_or_else(|| err("count must be a whole number from 1 to 100000"))?;
-        let key = key.trim();
-        if key.is_empty() {
-            return Err(err("the key is empty"));
-        }
-        let values = (0..count)
-            .map(|i| {
-                if count == 1 {
-                    start
-                } else {
-                    tidy(start + (stop - start) * i as f64 / (count - 1) as f64)
+        let values = if range.contains(':') {
+            let parts: Vec<&str> = range.split(':').map(str::trim).collect();
+            let (start, stop, count, log) = match parts[..] {
+                [start, stop, count] => (start, stop, count, false),
+                [start, stop, count, "log"] => (start, stop, count, true),
+                [_, _, _, other] => return Err(err(&format!("{other:?} is not \"log\""))),
+                _ => {
+                    return Err(err(
+                        "a range needs three parts, and :log for a geometric one",
+                    ));
                 }
-            })
-            .collect();
+            };
+            let (start, stop) = (number(start, "start")?, number(stop, "stop")?);
+            let count: usize = count
+                .parse()
+                .ok()
+                .filter(|c| (1..=100_000).contains(c))
+                .ok_or_else(|| err("count must be a whole number from 1 to 100000"))?;
+            if log && (start <= 0.0 || stop <= 0.0) {
+                return Err(err("a geometric range needs start > 0 and stop > 0"));
+            }
+            spaced(start, stop, count, log)
+        } else {
+            let values = range
+                .split(',')
+                .enumerate()
+                .map(|(i, v)| number(v, &format!("value {}", i + 1)))
+                .collect::<Result<Vec<f64>, String>>()?;
+            if values.len() > 100_000 {
+                return Err(err("at most 100000 values"));
+            }
+            values
+        };
         Ok(Self {
             key: key.to_string(),
             values,
             spec: format!("{key}={}", range.trim()),
         })
     }
+}
+
+/// `count` values from `start` to `stop`, ends exact, evenly or (`log`) geometrically spaced.
+fn spaced(start: f64, stop: f64, count: usize, log: bool) -> Vec<f64> {
+    (0..count)
+        .map(|i| {
+            if count == 1 || i == 0 {
+                return start;
+            }
+            if i + 1 == count {
+                return stop;
+            }
+            let y = i as f64 / (count - 1) as f64;
+            tidy(if log {
+                crate::math::exp(
+                    crate::math::ln(start) + (crate::math::ln(stop) - crate::math::ln(start)) * y,
+                )
+            } else {
+                start + (stop - start) * y
+            })
+        })
+        .collect()
 }
 
 /// The value a person would write: rounded to 12 significant digits, so that 0.3 + 3 × 0.05 is
@@ -284,6 +322,33 @@ mod tests {
             "mu=1:inf:2",
         ] {
             assert!(Vary::parse(bad).unwrap_err().contains("--vary"), "{bad}");
+        }
+    }
+
+    #[test]
+    fn vary_takes_the_forms_of_tune_param_and_over() {
+        // Geometric: a gain over three decades in 4 values, ends exact.
+        let v = Vary::parse("controller.omega_o=1:1000:4:log").unwrap();
+        assert_eq!(v.values, vec![1.0, 10.0, 100.0, 1000.0]);
+        let v = Vary::parse("controller.omega_o=5:300:7:log").unwrap();
+        let ratios: Vec<f64> = v.values.windows(2).map(|w| w[1] / w[0]).collect();
+        let expected = (300.0f64 / 5.0).powf(1.0 / 6.0);
+        assert!(
+            ratios.iter().all(|r| (r - expected).abs() < 1e-9),
+            "{ratios:?}"
+        );
+        // A list, in the order given.
+        let v = Vary::parse("terrain.mu=0.1, 0.5,1").unwrap();
+        assert_eq!(v.values, vec![0.1, 0.5, 1.0]);
+        assert_eq!(Vary::parse("terrain.mu=0.3").unwrap().values, vec![0.3]);
+        for (bad, why) in [
+            ("k=0:10:3:log", "start > 0"),
+            ("k=1:10:3:lin", "\"lin\" is not \"log\""),
+            ("k=0.1,,2", "value 2"),
+            ("k=0.1,x", "value 2 \"x\""),
+        ] {
+            let e = Vary::parse(bad).unwrap_err();
+            assert!(e.contains(why) && e.contains("KEY=V1,V2"), "{bad}: {e}");
         }
     }
 

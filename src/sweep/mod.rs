@@ -7,7 +7,7 @@ mod metrics;
 mod provenance;
 
 pub use assertion::{Assertion, Failure, broken};
-pub use grid::{Grid, Shard, Vary, first_repeated, positions};
+pub use grid::{Grid, Shard, VARY_FORMS, Vary, first_repeated, positions};
 pub use metrics::{
     Accumulator, Merged, Metric, SweepRow, Table, TableWriter, merge, read_rows, write_rows,
 };

@@ -7,7 +7,9 @@ use egui::Ui;
 
 use super::{Host, PaintTool, Shared, UiState};
 use crate::scenario::params::{self, Applies, MU, Param, Value};
-use crate::scenario::{BUILTIN, BUILTIN_PREFIX, Kinds, PatchConfig, Scenario, controllers_for};
+use crate::scenario::{
+    BUILTIN, BUILTIN_PREFIX, Kinds, PatchConfig, ReferenceKind, Scenario, controllers_for,
+};
 use crate::sim::Session;
 
 /// A labelled slider with unit and tooltip; returns the new value when the user changed it.
@@ -156,6 +158,8 @@ pub fn show(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
         let values = toml::Table::try_from(&session.scenario).unwrap_or_default();
         controller_section(ui, session, &values);
         ui.separator();
+        reference_section(ui, session, &values);
+        ui.separator();
         compare_section(ui, state, session);
         ui.separator();
         terrain_section(ui, state, session, &values);
@@ -188,6 +192,7 @@ fn scenario_section(ui: &mut Ui, state: &mut UiState, session: &mut Session) {
             .show(ui, |ui| {
                 ui.label(egui::RichText::new("Lesson").strong());
                 ui.label(&session.scenario.lesson);
+                ui.label(egui::RichText::new(driver_line(session)).strong());
                 let link = if state.host.is_page() {
                     "Share (L) gives this lesson's link, with your edits".to_string()
                 } else {
@@ -352,6 +357,30 @@ pub fn export_mcap(session: &Session, path: &str, host: &dyn Host) -> String {
     }
 }
 
+/// Which controller drives the robot, and whether it is the one the lesson is about.
+pub(super) fn driver_line(session: &Session) -> String {
+    let s = &session.scenario;
+    let lesson = s.written_controller();
+    let running = s.controller.kind;
+    match session.user_law().map(|u| u.name()) {
+        Some(name) => format!(
+            "Driving: your controller {name}, in place of {} that this lesson is about",
+            lesson.title()
+        ),
+        None if running != lesson => format!(
+            "Driving: {} (controller.kind = {}), in place of {} that this lesson is about",
+            running.title(),
+            running.name(),
+            lesson.title()
+        ),
+        None => format!(
+            "Driving: {} (controller.kind = {})",
+            running.title(),
+            running.name()
+        ),
+    }
+}
+
 /// The sliders of the user's own law (`skidpad.open(sc, controller=obj)`), in place of the
 /// built-in controller's gains.
 fn user_law_section(ui: &mut Ui, session: &mut Session, name: &str) {
@@ -408,8 +437,43 @@ fn controller_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) 
     for edit in edits {
         session.edit(edit);
     }
+    edit_messages(ui, session);
+}
+
+/// The last edit's error (red) or warning (orange).
+fn edit_messages(ui: &mut Ui, session: &Session) {
     if let Some(error) = &session.edit_error {
         ui.colored_label(crate::render::palette::VERMILLION, error);
+    } else if let Some(warning) = &session.edit_warning {
+        ui.colored_label(crate::render::palette::ORANGE, warning);
+    }
+}
+
+/// The reference: its kind (those the controller can follow) and its numbers.
+fn reference_section(ui: &mut Ui, session: &mut Session, values: &toml::Table) {
+    let s = session.scenario.clone();
+    ui.heading("Reference");
+    let regulation = s.controller.kind.info().regulation;
+    egui::ComboBox::from_id_salt("reference kind")
+        .selected_text(s.reference.kind().name())
+        .show_ui(ui, |ui| {
+            for kind in ReferenceKind::ALL {
+                if regulation.is_some_and(|r| r != kind.is_regulation()) {
+                    continue;
+                }
+                if ui
+                    .selectable_label(kind == s.reference.kind(), kind.name())
+                    .on_hover_text("a new reference needs a reset (R)")
+                    .clicked()
+                {
+                    session.edit(format!("reference.kind={}", kind.name()));
+                }
+            }
+        });
+    let mut edits = Vec::new();
+    table_controls(ui, &s, values, "reference", &mut edits);
+    for edit in edits {
+        session.edit(edit);
     }
 }
 

@@ -117,7 +117,7 @@ pub fn show(ui: &mut egui::Ui, terrain: &TerrainConfig, wheels: &[WheelState], h
                 .label_spacing(x_labels..=x_labels + 8.0),
         ])
         .custom_y_axes(vec![AxisHints::new_y().label("|F| / μN")]);
-    super::plots::fixed_axes(plot)
+    ticks::fixed_axes(plot)
         .include_x(0.0)
         .include_x(x_max)
         .include_y(0.0)

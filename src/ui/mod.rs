@@ -359,7 +359,10 @@ fn plots_panel(ui: &mut egui::Ui, state: &mut UiState, session: &Session) {
                 continue;
             }
             let mut on = state.plots.contains(&kind);
-            if ui.toggle_value(&mut on, kind.short()).changed() {
+            let toggle = ui
+                .toggle_value(&mut on, kind.name())
+                .on_hover_text(kind.title());
+            if toggle.changed() {
                 if on {
                     state.plots.push(kind);
                     state
@@ -554,6 +557,56 @@ mod tests {
         // The GESO keeps its estimate plot.
         let geso = UiState::new(&load("seed000_s1")).plots;
         assert!(geso.contains(&PlotKind::Disturbance), "{geso:?}");
+    }
+
+    /// A user's law that holds still: enough for the panel to name it.
+    struct Still;
+
+    impl crate::control::UserLaw for Still {
+        fn name(&self) -> String {
+            "Still".to_string()
+        }
+        fn build(
+            &self,
+            s: &Scenario,
+            initial: &crate::control::Measurement,
+        ) -> Box<dyn crate::control::Controller> {
+            crate::control::build(
+                &s.with_overrides(&["controller.kind=open_loop".into()])
+                    .unwrap(),
+                initial,
+            )
+        }
+        fn knobs(&self) -> Vec<crate::control::Knob> {
+            Vec::new()
+        }
+        fn set_knob(&self, _: &str, _: f64) -> Result<(), String> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_lesson_panel_names_the_controller_that_drives() {
+        let mut session = crate::sim::Session::new(load("lesson_observer"));
+        assert_eq!(
+            controls::driver_line(&session),
+            "Driving: the GESO (controller.kind = geso)"
+        );
+        session.edit("controller.kind=computed_torque".into());
+        assert_eq!(session.scenario.controller.kind.name(), "computed_torque");
+        assert_eq!(
+            controls::driver_line(&session),
+            "Driving: computed torque (controller.kind = computed_torque), in place of the \
+             GESO that this lesson is about"
+        );
+        let user = crate::sim::Session::with_user_law(
+            load("lesson_observer"),
+            Some(std::sync::Arc::new(Still)),
+        );
+        assert_eq!(
+            controls::driver_line(&user),
+            "Driving: your controller Still, in place of the GESO that this lesson is about"
+        );
     }
 
     #[test]

@@ -46,7 +46,7 @@ impl PlotKind {
         Self::FrictionLaw,
     ];
 
-    /// Its name in a scenario's `[view] plots` and in `shot --plots`.
+    /// Its name: on its toggle button, in a scenario's `[view] plots` and in `shot --plots`.
     pub fn name(self) -> &'static str {
         crate::scenario::VIEW_PLOTS[self as usize]
     }
@@ -54,21 +54,6 @@ impl PlotKind {
     /// The plot a view names.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|k| k.name() == name)
-    }
-
-    /// Short name for the toggle buttons.
-    pub fn short(self) -> &'static str {
-        match self {
-            Self::TrackingError => "error",
-            Self::Icr => "x_ICR",
-            Self::Disturbance => "disturbance",
-            Self::Torque => "torque",
-            Self::Gamma => "|v ω|",
-            Self::Slip => "slip",
-            Self::Velocity => "v measured",
-            Self::Kinematic => "kinematic",
-            Self::FrictionLaw => "law",
-        }
     }
 
     /// Title with unit.
@@ -345,18 +330,6 @@ fn legend_row(ui: &mut egui::Ui, traces: &[Trace], guides: &[Guide], notes: &[&s
     });
 }
 
-/// The project's ticks and labels on both axes, and no dragging, zooming or scrolling: the
-/// plots follow the run, not the mouse.
-pub(super) fn fixed_axes(plot: Plot<'_>) -> Plot<'_> {
-    plot.x_grid_spacer(ticks::spacer(ticks::X))
-        .y_grid_spacer(ticks::spacer(ticks::Y))
-        .x_axis_formatter(|mark, _| ticks::label(mark))
-        .y_axis_formatter(|mark, _| ticks::label(mark))
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-}
-
 /// Width reserved for the value labels, so that every plot of a stack starts at the same left
 /// edge [px].
 const VALUE_AXIS_WIDTH: f32 = 52.0;
@@ -424,7 +397,7 @@ pub fn show(ui: &mut egui::Ui, kinds: &[PlotKind], sources: Sources, from: f64, 
                 AxisHints::new_y().label_spacing(y_labels..=y_labels + 4.0),
             ])
             .y_axis_min_width(VALUE_AXIS_WIDTH);
-        fixed_axes(plot)
+        ticks::fixed_axes(plot)
             .include_x(from)
             .include_x(to)
             .show(ui, |plot| {
