@@ -103,7 +103,7 @@ fn problem_1_one_gain_within_five_per_cent_of_the_grid_in_40_runs_per_condition(
         tuned <= 1.05 * GRID_1,
         "tuned {tuned} against the grid's {GRID_1}"
     );
-    // Neither optimiser comes within 2 % of it in 40 candidates (README).
+    // Neither optimiser comes within 2 % of it in 40 candidates (docs/guide/tuning.md).
     let (_, swarm) = search_against(&objective, Optimiser::ParticleSwarm, 40, GRID_1);
     assert_eq!((reached, swarm), (None, None));
 }
@@ -596,7 +596,7 @@ fn what_each_aggregate_picks_on_the_two_problems() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    // Problem 1 (README): mean 50.0, max 73.5 and CVaR 64.6 rad/s, on a flat, rough objective.
+    // Problem 1 (docs/guide/tuning.md): mean 50.0, max 73.5 and CVaR 64.6 rad/s, on a flat, rough objective.
     assert!(near(&picks[0], &[50.0484]), "{:?}", picks[0]);
     assert!(near(&picks[1], &[73.4669]), "{:?}", picks[1]);
     assert!(near(&picks[2], &[64.6435]), "{:?}", picks[2]);

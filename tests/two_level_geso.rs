@@ -153,7 +153,7 @@ fn traction_claims(name: &str) {
     );
     let last = ruled.last().unwrap().e_pos;
     assert!(last <= 5e-3, "{name}: final error {last} m");
-    // Far from the free speed: 36.6 and 65.006 rad/s measured (the README's "at most 65.0").
+    // Far from the free speed: 36.6 and 65.006 rad/s measured (docs/guide/tuning.md's "at most 65.0").
     assert!(
         fastest(&ruled) <= 65.1,
         "{name}: wheels at {}",
@@ -337,8 +337,8 @@ fn on_a_hillside_the_skid_term_makes_the_robot_crab_into_the_slope() {
 }
 
 #[test]
-fn the_readme_table_gives_what_these_runs_measure() {
-    // The README's table "The two-level GESO and the traction rule", row by row: scenario, extra
+fn the_guide_table_gives_what_these_runs_measure() {
+    // docs/guide/tuning.md's table "The two-level GESO and the traction rule", row by row: scenario, extra
     // overrides, then RMS of e_pos over t ≥ 5 s [m] for the baseline, the seed GESO and the
     // two-level GESO with the rule, as printed there. Each is checked to 3 %.
     let table: [(&str, &[&str], [f64; 3]); 6] = [

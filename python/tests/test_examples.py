@@ -25,7 +25,7 @@ def test_own_controller_draws_both_errors_and_the_geso_wins_on_ice(tmp_path):
     found = re.search(r"PD \+ feedforward ([\d.]+) mm, GESO ([\d.]+) mm", out)
     assert found, out
     pd_mm, geso_mm = map(float, found.groups())
-    # The README's figures (the run is deterministic). The PD law has no integral action: it
+    # The figures of docs/guide/python.md (the run is deterministic). The PD law has no integral action: it
     # tracks to millimetres, the GESO to a tenth of that.
     assert pd_mm == pytest.approx(3.99, abs=0.01) and geso_mm == pytest.approx(0.30, abs=0.01)
     png = tmp_path / "own_controller.png"
