@@ -105,9 +105,16 @@ fn a_controller_that_does_not_fit_the_robot_is_rejected() {
         "does not fit robot.kind = diff_drive",
     );
     assert_bad_input(
-        &["check", "seed001_gamma8", "--set", "controller.kind=geso"],
+        &["check", S1, "--set", "controller.kind=oscillator"],
         "controller.kind",
-        "allowed oscillator, kanayama, open_loop",
+        "allowed geso, computed_torque, open_loop",
+    );
+    // The GESO fits the skid steer (docs/model.md O), but tracks: a fixed target needs the
+    // oscillator.
+    assert_bad_input(
+        &["check", "seed001_gamma8", "--set", "controller.kind=geso"],
+        "reference.kind",
+        "point needs a regulator",
     );
 }
 

@@ -76,10 +76,14 @@ fn a_velocity_law_is_refused_where_no_servo_turns_it_into_torques() {
         &load("ellipse_ice", &[]),
         Signal::Velocity
     ));
-    assert!(!skidpad::control::accepts(
-        &load("seed001_gamma8", &[]),
-        Signal::Torque
-    ));
+    // The ideal skid-steer plant applies velocities exactly and integrates side torques
+    // (docs/model.md O.4): it takes either.
+    for signal in [Signal::Velocity, Signal::Torque] {
+        assert!(skidpad::control::accepts(
+            &load("seed001_gamma8", &[]),
+            signal
+        ));
+    }
 }
 
 /// A user's law: constant torques of its gain [N m].

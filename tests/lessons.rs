@@ -49,6 +49,8 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "lesson_same_slip" => ("lesson_same_slip_5s", 5.0),
         "lesson_soft_tyre" => ("lesson_soft_tyre_8s", 8.0),
         "lesson_tune_worst_case" => ("lesson_tune_worst_case_6s", 6.0),
+        "ssmr_track" => ("lesson_ssmr_track_8s", 8.0),
+        "ssmr_track_ice" => ("lesson_ssmr_track_ice_8s", 8.0),
         other => panic!("lesson {other} has no golden frame listed"),
     }
 }

@@ -102,7 +102,7 @@ pub fn signal_of(s: &Scenario) -> Signal {
 /// turns body velocities into its torques.
 pub fn accepts(s: &Scenario, signal: Signal) -> bool {
     let uses = Kinds::of(s).plant_uses();
-    uses.input == signal || (uses.servo && signal == Signal::Velocity)
+    uses.takes(signal) || (uses.servo && signal == Signal::Velocity)
 }
 
 /// The law a (validated) scenario names, without the servo.
@@ -111,7 +111,7 @@ fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
     match c.kind {
         ControllerKind::Geso => Box::new(
             Geso::new(
-                DiffDriveModel::nominal_of(&s.robot),
+                DiffDriveModel::of_scenario(s),
                 KanayamaGains::from_config(c),
                 c.lambda,
                 c.omega_o,
@@ -120,7 +120,7 @@ fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
             .with_levels(Levels::from_config(c)),
         ),
         ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(
-            DiffDriveModel::nominal_of(&s.robot),
+            DiffDriveModel::of_scenario(s),
             KanayamaGains::from_config(c),
             c.lambda,
         )),

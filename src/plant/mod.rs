@@ -136,9 +136,12 @@ pub fn build(s: &Scenario) -> Box<dyn Plant> {
         RobotConfig::DiffDrive(robot) => {
             Box::new(IdealDiffDrive::new(robot, &s.disturbance, &s.initial))
         }
-        RobotConfig::SkidSteer(robot) => {
-            Box::new(IdealSkidSteer::new(robot, &s.terrain, &s.initial))
-        }
+        RobotConfig::SkidSteer(robot) => Box::new(IdealSkidSteer::new(
+            robot,
+            &s.terrain,
+            &s.initial,
+            crate::robot::DiffDriveModel::of_scenario(s),
+        )),
     }
 }
 

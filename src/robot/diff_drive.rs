@@ -2,7 +2,7 @@
 
 use glam::{DMat2, DVec2};
 
-use crate::scenario::{DiffDriveConfig, RobotConfig};
+use crate::scenario::{DiffDriveConfig, RobotConfig, Scenario};
 
 /// Builds a 2×2 matrix from its rows, the way docs/model.md writes matrices.
 pub fn mat2_rows(r0: [f64; 2], r1: [f64; 2]) -> DMat2 {
@@ -34,6 +34,9 @@ pub struct DiffDriveModel {
     pub input: DMat2,
     /// Torque saturation τ_max [N m] (A15).
     pub tau_max: f64,
+    /// Nominal ICR offset x₀ ahead of the reference point [m]: 0 on the diff drive, whose axle
+    /// carries no lateral slip; the skid steer's `controller.x_icr` (docs/model.md O.1).
+    pub x_icr: f64,
 }
 
 impl DiffDriveModel {
@@ -59,6 +62,7 @@ impl DiffDriveModel {
             ibar,
             input,
             tau_max: robot.tau_max,
+            x_icr: 0.0,
         }
     }
 
@@ -67,9 +71,21 @@ impl DiffDriveModel {
         Self::new(robot, robot.mc, robot.ic)
     }
 
+    /// The nominal model of a scenario's robot, with the skid steer's nominal ICR offset.
+    pub fn of_scenario(s: &Scenario) -> Self {
+        let model = Self::nominal_of(&s.robot);
+        match s.robot {
+            RobotConfig::SkidSteer(_) => Self {
+                x_icr: s.controller.x_icr,
+                ..model
+            },
+            RobotConfig::DiffDrive(_) => model,
+        }
+    }
+
     /// The nominal model of any robot: a skid-steering robot is taken as a diff-drive one with
-    /// its mass and inertia at P0 (d = 0), its half track c and the spin inertia of a side's two
-    /// wheels. (Validation offers the torque-level laws only for the diff-drive robot.)
+    /// its mass and inertia at its centre of mass (d = 0), its half track c and the spin inertia
+    /// of a side's two wheels, which roll on one spin: (O1), (O2) of docs/model.md.
     pub fn nominal_of(robot: &RobotConfig) -> Self {
         match robot {
             RobotConfig::DiffDrive(r) => Self::nominal(r),
@@ -97,11 +113,12 @@ impl DiffDriveModel {
         self.input.inverse()
     }
 
-    /// Known velocity coupling g(z) of (A12): [−(mc d/m̄) ω², (mc d/Ī) v ω].
+    /// Known velocity coupling g(z) of (A12): [−(mc d/m̄) ω², (mc d/Ī) v ω]; with a nominal
+    /// ICR offset x₀ (the skid steer, (O2)) the first also holds −(m x₀/m̄) ω².
     pub fn coupling(&self, z: DVec2) -> DVec2 {
         let first_moment = self.mc * self.d;
         DVec2::new(
-            -first_moment / self.mbar * z.y * z.y,
+            -(first_moment + self.m * self.x_icr) / self.mbar * z.y * z.y,
             first_moment / self.ibar * z.x * z.y,
         )
     }

@@ -36,11 +36,20 @@ impl SkidSteerModel {
 
     /// Resultant lateral friction force F_r [N] for lateral velocity v_y and yaw rate ω (B5)–(B6).
     pub fn lateral_force(&self, v_y: f64, omega: f64) -> f64 {
+        (0..4).map(|i| self.wheel_force(i, v_y, omega)).sum()
+    }
+
+    /// The lateral friction F_li of wheel `i` [N] (B5), at its contact's lateral velocity (B6).
+    fn wheel_force(&self, i: usize, v_y: f64, omega: f64) -> f64 {
+        let v_yi = v_y + self.wheel_x[i] * omega; // (B6)
+        self.mu[i] * self.normal[i] * math::tanh(self.k_f * v_yi) // (B5)
+    }
+
+    /// The turning resistance M_r = −a (F_l1 + F_l4) + b (F_l2 + F_l3) [N m] (B5): the moment of
+    /// the wheels' lateral friction about the centre of mass.
+    pub fn turning_moment(&self, v_y: f64, omega: f64) -> f64 {
         (0..4)
-            .map(|i| {
-                let v_yi = v_y + self.wheel_x[i] * omega; // (B6)
-                self.mu[i] * self.normal[i] * math::tanh(self.k_f * v_yi) // (B5)
-            })
+            .map(|i| self.wheel_x[i] * self.wheel_force(i, v_y, omega))
             .sum()
     }
 

@@ -23,6 +23,8 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "circle_test",
     "ssmr_rapier_gamma8",
     "ssmr_rapier_gamma40",
+    "ssmr_track",
+    "ssmr_track_ice",
     "lesson_tracking",
     "lesson_observer",
     "lesson_turn_in_place",

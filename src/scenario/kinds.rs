@@ -116,6 +116,9 @@ pub enum Signal {
 pub struct PlantUses {
     /// The command it integrates.
     pub input: Signal,
+    /// The other command it applies exactly, if any: the ideal skid-steer plant integrates
+    /// torques too (docs/model.md O.4).
+    pub also: Option<Signal>,
     /// A velocity servo (docs/model.md E) turns velocity commands into its torques.
     pub servo: bool,
     /// Ground friction: `terrain.mu`, `k_f`, `g` and `robot.mu_wheel`.
@@ -130,6 +133,13 @@ pub struct PlantUses {
     pub injection: bool,
 }
 
+impl PlantUses {
+    /// True if the plant applies `signal` itself (without a servo).
+    pub fn takes(&self, signal: Signal) -> bool {
+        self.input == signal || self.also == Some(signal)
+    }
+}
+
 impl PlantKind {
     /// What this plant does for `robot`.
     pub fn uses(self, robot: RobotKind) -> PlantUses {
@@ -137,6 +147,7 @@ impl PlantKind {
             // docs/model.md A.4: torques in, the seed's injected skid/slip, no ground model.
             (Self::Ideal, RobotKind::DiffDrive) => PlantUses {
                 input: Signal::Torque,
+                also: None,
                 servo: false,
                 friction: false,
                 patches: false,
@@ -144,9 +155,11 @@ impl PlantKind {
                 wheel_contacts: false,
                 injection: true,
             },
-            // docs/model.md B.2: perfect velocity tracking on uniform ground with lateral friction.
+            // docs/model.md B.2: perfect velocity tracking on uniform ground with lateral friction;
+            // or side torques through the dynamics (B3) of docs/model.md O.4.
             (Self::Ideal, RobotKind::SkidSteer) => PlantUses {
                 input: Signal::Velocity,
+                also: Some(Signal::Torque),
                 servo: false,
                 friction: true,
                 patches: false,
@@ -157,6 +170,7 @@ impl PlantKind {
             // docs/model.md D: a rigid body with per-wheel Coulomb friction.
             (Self::Rapier, _) => PlantUses {
                 input: Signal::Torque,
+                also: None,
                 servo: true,
                 friction: true,
                 patches: true,
@@ -193,9 +207,10 @@ impl ControllerKind {
     pub fn info(self) -> ControllerInfo {
         use RobotKind::*;
         match self {
+            // docs/model.md A.8 on the diff drive, O on the skid steer.
             Self::Geso | Self::ComputedTorque => ControllerInfo {
                 output: Some(Signal::Torque),
-                robots: &[DiffDrive],
+                robots: &[DiffDrive, SkidSteer],
                 regulation: Some(false),
             },
             Self::Kanayama => ControllerInfo {
@@ -225,7 +240,7 @@ impl ControllerKind {
         info.robots.contains(&robot)
             && match info.output {
                 None => true,
-                Some(out) => out == uses.input || (out == Signal::Velocity && uses.servo),
+                Some(out) => uses.takes(out) || (out == Signal::Velocity && uses.servo),
             }
     }
 }
@@ -297,11 +312,11 @@ mod tests {
         );
         assert_eq!(
             fit(RobotKind::SkidSteer, PlantKind::Ideal),
-            [Oscillator, Kanayama, OpenLoop]
+            [Geso, ComputedTorque, Oscillator, Kanayama, OpenLoop]
         );
         assert_eq!(
             fit(RobotKind::SkidSteer, PlantKind::Rapier),
-            [Oscillator, Kanayama, OpenLoop]
+            [Geso, ComputedTorque, Oscillator, Kanayama, OpenLoop]
         );
     }
 }

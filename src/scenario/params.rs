@@ -585,6 +585,7 @@ pub static PARAMS: &[Param] = &[
     row("controller.latency", &["L_a"], "s", "(H11) actuation latency: a command acts from its sample time + L_a", Number(0.0), Range::closed(0.0, 10.0)),
     row("controller.k", &["k1", "k2", "k3"], "", "(A29) kinematic gains: along-track, lateral, heading", List(&[1.0, 1.0, 2.0]), GAIN).log_slider(0.1, 300.0).controllers(TRACKING),
     row("controller.lambda", &["λ_v", "λ_ω"], "1/s", "(A36) velocity-loop poles", List(&[20.0, 20.0]), RATE).log_slider(0.5, 200.0).controllers(DYNAMIC),
+    row("controller.x_icr", &["x_ICR,0"], "m", "(O2) the skid steer's nominal ICR offset ahead of its centre of mass, in the GESO's and computed torque's model", Number(0.0), Range::closed(-1.0, 1.0)).robots(SS).controllers(DYNAMIC),
     row("controller.omega_o", &["ω_o"], "rad/s", "(A34) observer bandwidth; ω_o·dt ≤ 1", Number(100.0), RATE).log_slider(1.0, 1000.0).controllers(&[Geso]),
     row("controller.kinematic_level", &["kinematic level (I1)"], "", "(I1)–(I3) the kinematic ESO on the pose errors", Flag(false), FLAG).controllers(&[Geso]),
     row("controller.omega_k", &["ω_k"], "rad/s", "(I2) bandwidth of the kinematic ESO", Number(10.0), RATE).log_slider(1.0, 100.0).controllers(&[Geso]),

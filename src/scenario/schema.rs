@@ -658,6 +658,9 @@ pub struct ControllerConfig {
     pub lambda: [f64; 2],
     /// Observer bandwidth ω_o [rad/s] (A34).
     pub omega_o: f64,
+    /// The skid steer's nominal ICR offset x₀ ahead of its centre of mass [m], in the model of
+    /// the GESO and computed torque (docs/model.md O.1).
+    pub x_icr: f64,
     /// GESO: the kinematic level (I1)–(I3).
     pub kinematic_level: bool,
     /// GESO: bandwidth ω_k of the kinematic ESO [rad/s] (I2).

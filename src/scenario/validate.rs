@@ -344,7 +344,7 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
             OpenLoopSignal::Torque => Signal::Torque,
             OpenLoopSignal::Velocity => Signal::Velocity,
         };
-        if takes != uses.input {
+        if !uses.takes(takes) {
             let need = match uses.input {
                 Signal::Torque => "torque",
                 Signal::Velocity => "velocity",

@@ -117,6 +117,18 @@ pub enum EditEffect {
     NeedsReset,
 }
 
+/// What reaches the plant of `s`: the law's own command where the plant applies it, else (a
+/// velocity law through the servo) the plant's input.
+pub fn command_signal(s: &Scenario) -> Signal {
+    let uses = Kinds::of(s).plant_uses();
+    let law = control::signal_of(s);
+    if !uses.servo && uses.takes(law) {
+        law
+    } else {
+        uses.input
+    }
+}
+
 /// Points on the reference path for drawing: at most 4000, at least every 0.05 s.
 fn sample_path(scenario: &Scenario, reference: &Reference) -> ReferenceView {
     if let ReferenceConfig::Point(p) = &scenario.reference {
@@ -175,10 +187,9 @@ impl Sim {
         let controller = make(&measured);
         let reference = Reference::new(&scenario.reference);
         // What acts before the first command arrives (a latency): nothing.
-        let zero = if Kinds::of(scenario).plant_uses().input == Signal::Velocity {
-            Command::Velocity([0.0; 2])
-        } else {
-            Command::Torque([0.0; 2])
+        let zero = match command_signal(scenario) {
+            Signal::Velocity => Command::Velocity([0.0; 2]),
+            Signal::Torque => Command::Torque([0.0; 2]),
         };
         Self {
             path: std::sync::Arc::new(sample_path(scenario, &reference)),

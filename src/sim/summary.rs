@@ -38,11 +38,10 @@ impl Summary {
     }
 
     /// An empty summary for a scenario: saturation counts wherever torques drive the robot
-    /// (not on the ideal skid-steer plant, which takes velocities), and the errors count from its
+    /// (not where the ideal skid-steer plant applies velocities), and the errors count from its
     /// `metric_from` on (from the start where the run ends before it).
     pub fn for_scenario(s: &crate::scenario::Scenario) -> Self {
-        use crate::scenario::{Kinds, Signal};
-        Self::new(Kinds::of(s).plant_uses().input == Signal::Torque)
+        Self::new(super::command_signal(s) == crate::scenario::Signal::Torque)
             .with_window_from(s.error_window_from())
     }
 

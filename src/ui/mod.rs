@@ -173,6 +173,13 @@ pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
             vec![TrackingError, Velocity, Torque]
         }
         (RobotConfig::DiffDrive(_), _, _) => vec![TrackingError, Disturbance, Torque],
+        // The GESO on the skid steer (docs/model.md O): f̂ against f, d̂2 against the skid, x_ICR.
+        (RobotConfig::SkidSteer(_), _, ControllerKind::Geso) if s.controller.kinematic_level => {
+            vec![TrackingError, Icr, Disturbance, Kinematic]
+        }
+        (RobotConfig::SkidSteer(_), _, ControllerKind::Geso) => {
+            vec![TrackingError, Icr, Disturbance]
+        }
         (RobotConfig::SkidSteer(_), PlantKind::Ideal, _) => vec![TrackingError, Icr, Gamma],
         (RobotConfig::SkidSteer(_), PlantKind::Rapier, _) => vec![TrackingError, Icr, Gamma, Slip],
     }
@@ -198,14 +205,15 @@ pub fn default_compare(s: &Scenario) -> String {
     let fits = controllers_for(s.robot.kind(), s.plant.kind);
     [ControllerKind::ComputedTorque, ControllerKind::Geso]
         .into_iter()
-        .find(|k| *k != s.controller.kind && fits.contains(k))
-        .map_or_else(
-            || match s.plant.kind {
-                PlantKind::Rapier => "terrain.mu=0.15".to_string(),
-                PlantKind::Ideal => format!("dt={}", 5.0 * s.dt),
-            },
-            |k| format!("controller.kind={}", k.name()),
-        )
+        .filter(|k| *k != s.controller.kind && fits.contains(k))
+        .map(|k| format!("controller.kind={}", k.name()))
+        // A law that fits the robot but not the reference (a tracker with a fixed target) is no
+        // variant to offer.
+        .find(|variant| s.with_overrides(std::slice::from_ref(variant)).is_ok())
+        .unwrap_or_else(|| match s.plant.kind {
+            PlantKind::Rapier => "terrain.mu=0.15".to_string(),
+            PlantKind::Ideal => format!("dt={}", 5.0 * s.dt),
+        })
 }
 
 /// Window widths below which the controls and the plots panel collapse [points].
@@ -619,10 +627,15 @@ mod tests {
             default_compare(&load("circle_test")),
             "controller.kind=geso"
         );
-        // The skid steer runs no tracking torque law on rapier: a change of ground instead.
+        // A fixed target takes no tracking torque law: a change of ground instead.
         assert_eq!(
             default_compare(&load("lesson_turn_in_place")),
             "terrain.mu=0.15"
+        );
+        // The skid steer's GESO against the same model without the observer.
+        assert_eq!(
+            default_compare(&load("ssmr_track")),
+            "controller.kind=computed_torque"
         );
         for (name, _) in scenario::BUILTIN {
             let base = load(name);

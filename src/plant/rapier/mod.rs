@@ -149,7 +149,7 @@ pub struct RapierPlant {
     heading: f64,
     /// The heading the last friction solve worked in: the frame its velocity u⁺ belongs to.
     solve_heading: f64,
-    /// The controllers' nominal model, for the lumped-disturbance truth (D8); diff-drive only.
+    /// The controllers' nominal model, for the lumped-disturbance truth (D8), (O3).
     nominal: Option<DiffDriveModel>,
     /// Measured z and applied torque at the previous sample, for (D8).
     previous: Option<(DVec2, DVec2)>,
@@ -167,7 +167,10 @@ impl RapierPlant {
                 Layout::diff_drive(r, &s.disturbance, g),
                 Some(DiffDriveModel::nominal(r)),
             ),
-            RobotConfig::SkidSteer(r) => (Layout::skid_steer(r, g), None),
+            RobotConfig::SkidSteer(r) => (
+                Layout::skid_steer(r, g),
+                Some(DiffDriveModel::of_scenario(s)),
+            ),
         };
         let mut world = PhysicsWorld::new();
         // Gravity's in-plane pull on a slope is an impulse of this plant's (H5), so that the

@@ -1,0 +1,193 @@
+//! The two-level GESO on the skid steer (docs/model.md O): first on the ideal plant, where its
+//! estimates must find the true disturbances exactly, then on rapier against Kanayama's law
+//! through the velocity servo and against computed torque, the same model without the observer.
+
+mod common;
+
+use common::{rms, run};
+use skidpad::robot::SkidSteerModel;
+use skidpad::scenario::{self, RobotConfig};
+use skidpad::sim::Row;
+
+/// `ssmr_track` on the ideal plant, on a circle at constant speed: 0.5 m at 0.6 rad/s.
+const IDEAL_CIRCLE: [&str; 7] = [
+    "plant.kind=ideal",
+    "reference.kind=circle",
+    "reference.radius=0.5",
+    "reference.rate=0.6",
+    "initial.pose=[0.5, 0, 1.5707963267948966]",
+    "initial.v=0.3",
+    "initial.omega=0.6",
+];
+
+fn late(rows: &[Row], from: f64) -> impl Iterator<Item = &Row> {
+    rows.iter().filter(move |r| r.t >= from)
+}
+
+fn late_rms(rows: &[Row]) -> f64 {
+    rms(rows, 5.0, rows.last().unwrap().t, |r| r.e_pos)
+}
+
+#[test]
+fn on_the_ideal_plant_the_estimates_converge_to_the_true_disturbances() {
+    let rows = run("ssmr_track", &IDEAL_CIRCLE);
+    // The truth is (O3): f = [(m/m̄) v_y ω, −M_r/Ī], with M_r of (B5) at the plant's v_y, ω.
+    let s = scenario::load("ssmr_track", &IDEAL_CIRCLE.map(String::from)).unwrap();
+    let RobotConfig::SkidSteer(robot) = &s.robot else {
+        unreachable!()
+    };
+    let friction = SkidSteerModel::new(robot, &s.terrain);
+    let nominal = skidpad::robot::DiffDriveModel::of_scenario(&s);
+    for r in rows.iter().step_by(500).skip(1) {
+        let f = r.disturbance.unwrap();
+        let m_r = friction.turning_moment(r.v_lat, r.omega);
+        assert!(
+            (f[1] + m_r / nominal.ibar).abs() < 1e-9,
+            "t = {}: f_ω = {}",
+            r.t,
+            f[1]
+        );
+        let coriolis = nominal.m * r.v_lat * r.omega / nominal.mbar;
+        assert!(
+            (f[0] - coriolis).abs() < 1e-9,
+            "t = {}: f_v = {}",
+            r.t,
+            f[0]
+        );
+    }
+    // On the circle f is constant once v_y settles: f̂ → f, d̂2 → −v_y, and the error → 0.
+    let (mut f_error, mut d2_error) = (0.0f64, 0.0f64);
+    for r in late(&rows, 8.0) {
+        let (f, f_hat) = (r.disturbance.unwrap(), r.disturbance_estimate.unwrap());
+        f_error = f_error.max((f[0] - f_hat[0]).abs().max((f[1] - f_hat[1]).abs()));
+        d2_error = d2_error.max((r.kinematic_estimate.unwrap()[1] + r.v_lat).abs());
+    }
+    let f_omega = rows.last().unwrap().disturbance.unwrap()[1];
+    assert!(f_omega < -50.0, "the turning resistance: f_ω = {f_omega}");
+    // Measured 4.5e-7 rad/s² and 3.1e-8 m/s; the final error 3e-15 m.
+    assert!(f_error < 2e-6, "max |f − f̂| over t ≥ 8 s: {f_error}");
+    assert!(d2_error < 1e-7, "max |d̂2 + v_y| over t ≥ 8 s: {d2_error}");
+    let end = rows.last().unwrap().e_pos;
+    assert!(end < 1e-9, "final e_pos {end}");
+}
+
+#[test]
+fn without_the_observer_the_same_model_cannot_hold_the_turn() {
+    // Computed torque (A41) on (O2): ė_c = −Λ e_c + f leaves ω short by about f_ω/λ_ω.
+    let mut overrides = IDEAL_CIRCLE.to_vec();
+    overrides.push("controller.kind=computed_torque");
+    let rows = run("ssmr_track", &overrides);
+    let geso = run("ssmr_track", &IDEAL_CIRCLE);
+    assert!(
+        late_rms(&rows) > 100.0 * late_rms(&geso),
+        "computed torque {} m against the GESO's {} m",
+        late_rms(&rows),
+        late_rms(&geso)
+    );
+    let shortfall: Vec<f64> = late(&rows, 5.0)
+        .map(|r| r.velocity_command.unwrap()[1] - r.omega)
+        .collect();
+    let mean = shortfall.iter().sum::<f64>() / shortfall.len() as f64;
+    let f_omega = rows.last().unwrap().disturbance.unwrap()[1];
+    let predicted = -f_omega / 20.0;
+    assert!(
+        // Measured 4.214 against 4.225 rad/s.
+        (mean - predicted).abs() < 0.02 * predicted,
+        "ω_c − ω = {mean} rad/s, f_ω/λ_ω = {predicted}"
+    );
+}
+
+#[test]
+fn on_rapier_the_geso_tracks_four_times_closer_than_kanayama_and_the_icr_stays_between_the_axles() {
+    let geso = run("ssmr_track", &[]);
+    let kanayama = run("ssmr_track", &["controller.kind=kanayama"]);
+    let baseline = run("ssmr_track", &["controller.kind=computed_torque"]);
+    let (g, k, c) = (late_rms(&geso), late_rms(&kanayama), late_rms(&baseline));
+    // Measured 0.23, 0.92 and 116 mm.
+    assert!(g < k / 3.0, "GESO {g} m, Kanayama + servo {k} m");
+    assert!(g < c / 100.0, "GESO {g} m, computed torque {c} m");
+    assert!((1.5e-4..3.5e-4).contains(&g), "GESO {g} m");
+    // |v_x ω| ≤ 0.26 m/s², far inside Γ_max = 8.83: the ICR stays in (−a, b) = ±0.039 m.
+    let reach = late(&geso, 1.0)
+        .filter_map(|r| r.icr)
+        .map(|icr| icr[0].abs())
+        .fold(0.0, f64::max);
+    assert!(reach < 0.039, "max |x_ICR| {reach} m");
+}
+
+#[test]
+fn on_the_ice_the_geso_follows_the_turning_resistance_and_keeps_ahead_of_kanayama() {
+    let on_ice = |r: &Row| r.pose[0].abs() <= 0.5 && (0.3..=0.9).contains(&r.pose[1]);
+    let geso = run("ssmr_track_ice", &[]);
+    let kanayama = run("ssmr_track_ice", &["controller.kind=kanayama"]);
+    let (g, k) = (late_rms(&geso), late_rms(&kanayama));
+    // Measured 0.88 and 1.20 mm: the lesson's "about 1.4× worse".
+    assert!(
+        k > 1.25 * g && k < 1.6 * g,
+        "GESO {g} m, Kanayama + servo {k} m"
+    );
+    // The cause is the ice: without it the GESO is back at its dry 0.23 mm, 4× better.
+    let dry = late_rms(&run("ssmr_track_ice", &["terrain.patches=[]"]));
+    assert!(dry < g / 3.0, "dry {dry} m, ice {g} m");
+    // The true f_ω: about −60 rad/s² off the ice, −9 on it (medians over t ≥ 5 s).
+    let median = |rows: Vec<f64>| {
+        let mut v = rows;
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let f_on = median(
+        late(&geso, 5.0)
+            .filter(|r| on_ice(r))
+            .map(|r| r.disturbance.unwrap()[1])
+            .collect(),
+    );
+    let f_off = median(
+        late(&geso, 5.0)
+            .filter(|r| !on_ice(r))
+            .map(|r| r.disturbance.unwrap()[1])
+            .collect(),
+    );
+    assert!(
+        (-65.0..-55.0).contains(&f_off) && (-11.0..-7.0).contains(&f_on),
+        "{f_off}, {f_on}"
+    );
+    // f̂ is within 10 % of f 0.02 s after the robot reaches the ice (19 ms measured).
+    let entry = geso
+        .windows(2)
+        .position(|w| w[0].t > 5.0 && !on_ice(&w[0]) && on_ice(&w[1]))
+        .expect("the robot crosses the ice")
+        + 1;
+    let settled = geso[entry..]
+        .iter()
+        .skip(5)
+        .find(|r| {
+            let (f, f_hat) = (
+                r.disturbance.unwrap()[1],
+                r.disturbance_estimate.unwrap()[1],
+            );
+            (f - f_hat).abs() < 0.1 * f.abs()
+        })
+        .unwrap();
+    let lag = settled.t - geso[entry].t;
+    assert!(lag < 0.025, "f̂ within 10 % after {lag} s");
+}
+
+#[test]
+fn keys_lists_what_the_geso_reads_on_each_robot_and_x_icr_is_the_skid_steer_s() {
+    let keys = |robot: &str| {
+        let out = common::skidpad(&["keys", "--robot", robot, "--controller", "geso"]);
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let (skid, diff) = (keys("skid_steer"), keys("diff_drive"));
+    for key in [
+        "controller.omega_o",
+        "controller.lambda",
+        "controller.kinematic_level",
+    ] {
+        assert!(skid.contains(key) && diff.contains(key), "{key}");
+    }
+    assert!(skid.contains("controller.x_icr") && !diff.contains("controller.x_icr"));
+    let e = scenario::load("seed000_s1", &["controller.x_icr=0.01".into()]).unwrap_err();
+    assert!(e.to_string().contains("skid_steer"), "{e}");
+}
