@@ -98,19 +98,14 @@ fn out_of_range_values_give_the_allowed_range() {
 }
 
 #[test]
-fn a_controller_that_does_not_fit_the_robot_is_rejected() {
+fn a_controller_that_does_not_fit_the_reference_is_rejected() {
+    // Every controller drives both robots (docs/model.md O, B.9), but a regulator needs a fixed
+    // target and a tracking law a moving reference.
     assert_bad_input(
         &["check", S1, "--set", "controller.kind=oscillator"],
-        "controller.kind",
-        "does not fit robot.kind = diff_drive",
+        "reference.kind",
+        "ellipse cannot be used with controller.kind = oscillator, a regulator: use point",
     );
-    assert_bad_input(
-        &["check", S1, "--set", "controller.kind=oscillator"],
-        "controller.kind",
-        "allowed geso, computed_torque, open_loop",
-    );
-    // The GESO fits the skid steer (docs/model.md O), but tracks: a fixed target needs the
-    // oscillator.
     assert_bad_input(
         &["check", "seed001_gamma8", "--set", "controller.kind=geso"],
         "reference.kind",

@@ -67,23 +67,25 @@ fn an_external_law_fed_the_runs_commands_reproduces_the_plant_rows() {
 }
 
 #[test]
-fn a_velocity_law_is_refused_where_no_servo_turns_it_into_torques() {
-    assert!(!skidpad::control::accepts(
-        &load("seed000_s0", &[]),
-        Signal::Velocity
-    ));
-    assert!(skidpad::control::accepts(
-        &load("ellipse_ice", &[]),
-        Signal::Velocity
-    ));
-    // The ideal skid-steer plant applies velocities exactly and integrates side torques
-    // (docs/model.md O.4): it takes either.
-    for signal in [Signal::Velocity, Signal::Torque] {
-        assert!(skidpad::control::accepts(
-            &load("seed001_gamma8", &[]),
-            signal
-        ));
+fn every_plant_takes_velocities_exactly_or_through_the_servo() {
+    // The ideal plants apply a velocity command exactly (docs/model.md B.2, B.9) and integrate
+    // torques; rapier takes torques and turns velocities into them through its servo (E).
+    for name in [
+        "seed000_s0",
+        "seed001_gamma8",
+        "ellipse_ice",
+        "ssmr_rapier_gamma8",
+    ] {
+        let s = load(name, &[]);
+        for signal in [Signal::Velocity, Signal::Torque] {
+            assert!(skidpad::control::accepts(&s, signal), "{name} {signal:?}");
+        }
     }
+    let direct = |name: &str, kind: &str| {
+        skidpad::sim::command_signal(&load(name, &[&format!("controller.kind={kind}")]))
+    };
+    assert_eq!(direct("seed000_s0", "kanayama"), Signal::Velocity);
+    assert_eq!(direct("ellipse_ice", "kanayama"), Signal::Torque);
 }
 
 /// A user's law: constant torques of its gain [N m].

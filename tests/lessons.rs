@@ -51,6 +51,8 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "lesson_tune_worst_case" => ("lesson_tune_worst_case_6s", 6.0),
         "ssmr_track" => ("lesson_ssmr_track_8s", 8.0),
         "ssmr_track_ice" => ("lesson_ssmr_track_ice_8s", 8.0),
+        "ssmr_track_model_error" => ("lesson_ssmr_track_model_error_8s", 8.0),
+        "dd_park" => ("lesson_dd_park_4s", 4.0),
         other => panic!("lesson {other} has no golden frame listed"),
     }
 }

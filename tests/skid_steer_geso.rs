@@ -191,3 +191,35 @@ fn keys_lists_what_the_geso_reads_on_each_robot_and_x_icr_is_the_skid_steer_s() 
     let e = scenario::load("seed000_s1", &["controller.x_icr=0.01".into()]).unwrap_err();
     assert!(e.to_string().contains("skid_steer"), "{e}");
 }
+
+#[test]
+fn a_model_error_costs_the_geso_nothing_and_the_baseline_a_third() {
+    let error = |kind: &str, model_error: bool| {
+        late_rms(&run(
+            "ssmr_track_model_error",
+            &[
+                &format!("controller.kind={kind}"),
+                &format!("disturbance.model_error={model_error}"),
+            ],
+        ))
+    };
+    let (geso, geso_exact) = (error("geso", true), error("geso", false));
+    let (kanayama, baseline, baseline_exact) = (
+        error("kanayama", true),
+        error("computed_torque", true),
+        error("computed_torque", false),
+    );
+    // Measured 0.21 mm (0.23 exact), Kanayama + servo 0.93 mm, computed torque 151 mm (116 exact).
+    assert!(
+        geso < kanayama / 3.0,
+        "GESO {geso} m, Kanayama + servo {kanayama} m"
+    );
+    assert!(
+        geso < 1.2 * geso_exact,
+        "GESO {geso} m, exact model {geso_exact} m"
+    );
+    assert!(
+        baseline > 1.2 * baseline_exact,
+        "computed torque {baseline} m, exact model {baseline_exact} m"
+    );
+}

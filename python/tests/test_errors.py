@@ -99,6 +99,22 @@ def test_a_live_edit_that_needs_a_reset_is_refused_and_a_live_one_acts():
     assert sim.scenario["terrain.mu"] == 0.3
 
 
+def test_the_ideal_diff_drive_applies_a_velocity_command_exactly():
+    # docs/model.md B.9: the wheels turn at the commanded rates; with no injection the robot
+    # drives the unicycle, here straight at 0.5 m/s for 1 s.
+    sc = skidpad.Scenario(
+        "seed000_s0", set={"initial.pose": [0.0, 0.0, 0.0], "disturbance.enabled": False}
+    )
+    sim = skidpad.Sim(sc, controller="external", command="velocity")
+    assert sim.command_kind == "velocity"
+    steps = round(1.0 / sc["dt"])
+    for _ in range(steps):
+        sim.step((0.5, 0.0))
+    truth = sim.truth()
+    assert truth["v"] == 0.5 and truth["omega"] == 0.0
+    assert abs(truth["pose"][0] - 0.5) < 1e-12 and truth["pose"][1] == 0.0
+
+
 def test_step_refuses_what_it_cannot_take():
     own = skidpad.Sim(skidpad.Scenario("seed000_s0"))
     with pytest.raises(TypeError, match="own controller"):
@@ -107,8 +123,6 @@ def test_step_refuses_what_it_cannot_take():
     for bad in [None, (1.0,), (1.0, 2.0, 3.0), "ab", {"a": 1}]:
         with pytest.raises(TypeError):
             ext.step(bad) if bad is not None else ext.step()
-    with pytest.raises(skidpad.ScenarioError, match="takes torque only"):
-        skidpad.Sim(skidpad.Scenario("seed000_s0"), controller="external", command="velocity")
     with pytest.raises(skidpad.ScenarioError, match="allowed"):
         skidpad.Sim(skidpad.Scenario("seed000_s0"), controller="mine")
     with pytest.raises(skidpad.ScenarioError, match='command="speed": allowed "torque" or "velocity"'):

@@ -21,13 +21,25 @@ SCENARIOS = [
     ("ssmr_rapier_gamma8", ["--duration", "6"]),
     # the slip law (docs/model.md K), with its slip ratios and slip angles
     ("lesson_same_slip", ["--duration", "3"]),
+    # the GESO on the skid steer (docs/model.md O): side torques, on rapier and on the ideal plant
+    ("ssmr_track_ice", ["--duration", "4"]),
+    ("ssmr_track", ["--duration", "4", "--set", "plant.kind=ideal"]),
+    # the oscillator on the diff drive (docs/model.md B.9): through the servo, and exact
+    ("dd_park", ["--duration", "6"]),
+    ("dd_park", ["--duration", "6", "--set", "plant.kind=ideal"]),
 ]
+# The scenarios whose own law gives velocities (through the servo).
+VELOCITY_LAWS = {"ssmr_rapier_gamma8", "dd_park"}
 
 
 def scenario_of(name: str, args: list) -> skidpad.Scenario:
-    if args:
-        return skidpad.Scenario(name, set={"duration": float(args[1])})
-    return skidpad.Scenario(name)
+    """The scenario that `skidpad run NAME ARGS` runs (ARGS: --duration S and --set K=V)."""
+    pairs = dict(zip(args[::2], args[1::2]))
+    sets = {"duration": float(pairs["--duration"])} if "--duration" in pairs else {}
+    if "--set" in pairs:
+        key, value = pairs["--set"].split("=", 1)
+        sets[key] = value
+    return skidpad.Scenario(name, set=sets)
 
 
 @pytest.mark.parametrize("name,args", SCENARIOS)
@@ -63,7 +75,7 @@ def test_the_commands_of_a_run_fed_back_reproduce_its_rows(tmp_path, name, args)
     sc = scenario_of(name, args)
     _, commands = own_run(sc)
     replay = skidpad.Sim(sc, controller="external")
-    assert replay.command_kind == ("velocity" if name.startswith("ssmr") else "torque")
+    assert replay.command_kind == ("velocity" if name in VELOCITY_LAWS else "torque")
     for command in commands:
         replay.step(command)
     assert replay.done

@@ -2,6 +2,8 @@
 //!
 //! State: [x, y, φ, v_w, ω_w]: the pose of P0 and the wheel-referred velocity z_w, which the
 //! torques drive (A12). The body moves at z = z_w − ζ_vw(t) (A7) plus the lateral skid μ(t) (A8).
+//! A velocity command sets z_w exactly instead (perfect velocity tracking, as the ideal skid
+//! steer does, docs/model.md B.9), and only the pose is integrated.
 
 use crate::math;
 use glam::DVec2;
@@ -51,13 +53,11 @@ impl IdealDiffDrive {
         }
     }
 
-    fn torque(&self, command: &Command) -> DVec2 {
+    /// The torque applied, or `None` under a velocity command.
+    fn torque(&self, command: &Command) -> Option<DVec2> {
         match command {
-            Command::Torque(tau) => self.true_model.saturate(DVec2::from(*tau)),
-            Command::Velocity(_) => {
-                debug_assert!(false, "validation pairs this plant with torque controllers");
-                DVec2::ZERO
-            }
+            Command::Torque(tau) => Some(self.true_model.saturate(DVec2::from(*tau))),
+            Command::Velocity(_) => None,
         }
     }
 
@@ -90,22 +90,25 @@ impl IdealDiffDrive {
         DVec2::new(self.state[3], self.state[4]) - self.slip_velocity(t).0
     }
 
-    /// The truth at time `t` while `command` is applied.
+    /// The truth at time `t` while `command` is applied: under a velocity command, the wheels
+    /// only (the ODE has no drive train to report).
     pub fn truth(&self, t: f64, command: &Command) -> PlantTruth {
-        let tau = self.torque(command);
         let z_w = DVec2::new(self.state[3], self.state[4]);
         let z = self.body_velocity(t);
-        // (A14): f = ż − (B τ_applied + g(z)) in the nominal model.
-        let z_dot = self.wheel_acceleration(z_w, tau) - self.slip_velocity(t).1;
-        let f = z_dot - (self.nominal.input * tau + self.nominal.coupling(z));
         // (D7): ζ_i = θ̇_i − v_body(p_i)_x / r with wheels at (0, ∓b).
         let rates = self.true_model.wheel_rates(z_w);
         let (r, b) = (self.true_model.r, self.true_model.b);
         let limit = self.true_model.tau_max;
+        let tau = self.torque(command);
+        // (A14): f = ż − (B τ_applied + g(z)) in the nominal model.
+        let f = tau.map(|tau| {
+            let z_dot = self.wheel_acceleration(z_w, tau) - self.slip_velocity(t).1;
+            z_dot - (self.nominal.input * tau + self.nominal.coupling(z))
+        });
         PlantTruth {
-            applied_torque: Some(tau.to_array()),
-            torque_limited: Some(tau.abs().max_element() >= limit * (1.0 - 1e-12)),
-            lumped_disturbance: Some(f.to_array()),
+            applied_torque: tau.map(|t| t.to_array()),
+            torque_limited: tau.map(|tau| tau.abs().max_element() >= limit * (1.0 - 1e-12)),
+            lumped_disturbance: f.map(|f| f.to_array()),
             slips: [
                 Some(rates[0] - (z.x + b * z.y) / r),
                 Some(rates[1] - (z.x - b * z.y) / r),
@@ -132,14 +135,18 @@ impl Plant for IdealDiffDrive {
     }
 
     fn step(&mut self, t: f64, dt: f64, command: &Command) -> PlantTruth {
-        let truth = self.truth(t, command);
         let tau = self.torque(command);
+        if let Command::Velocity([v, omega]) = *command {
+            // Perfect velocity tracking: the wheels turn at the commanded rates.
+            (self.state[3], self.state[4]) = (v, omega);
+        }
+        let truth = self.truth(t, command);
         self.state = rk4(self.state, t, dt, |t, s| {
             let z_w = DVec2::new(s[3], s[4]);
             let z = z_w - self.slip_velocity(t).0;
             let mu = self.skid(t);
             let (sin, cos) = math::sin_cos(s[2]);
-            let acc = self.wheel_acceleration(z_w, tau);
+            let acc = tau.map_or(DVec2::ZERO, |tau| self.wheel_acceleration(z_w, tau));
             // (A8)
             [
                 z.x * cos - mu * sin,
@@ -225,5 +232,29 @@ mod tests {
         assert!((truth.slips[0].unwrap() - inj.slip(t)[0]).abs() < 1e-12);
         assert!((truth.slips[1].unwrap() - inj.slip(t)[1]).abs() < 1e-12);
         assert_eq!(plant.state(t).v_lat, inj.skid(t));
+    }
+
+    #[test]
+    fn a_velocity_command_is_applied_exactly_on_a_circle() {
+        // Without injection the pose follows the unicycle: a circle of radius v/ω about (0, v/ω).
+        let mut plant = still_robot(&DisturbanceConfig::default());
+        let (v, w, dt) = (0.4, 0.8, 1e-3);
+        for n in 0..2000 {
+            plant.step(n as f64 * dt, dt, &Command::Velocity([v, w]));
+        }
+        let s = plant.state(2.0);
+        let (radius, angle) = (v / w, w * 2.0);
+        let expect = [radius * angle.sin(), radius * (1.0 - angle.cos()), angle];
+        for i in 0..3 {
+            assert!(
+                (s.pose[i] - expect[i]).abs() < 1e-12,
+                "{:?} vs {expect:?}",
+                s.pose
+            );
+        }
+        assert_eq!((s.v, s.omega), (v, w));
+        let truth = plant.truth(2.0, &Command::Velocity([v, w]));
+        assert_eq!(truth.applied_torque, None);
+        assert_eq!(truth.lumped_disturbance, None);
     }
 }

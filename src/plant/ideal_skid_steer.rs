@@ -13,15 +13,19 @@ use super::{
 };
 use crate::math;
 use crate::robot::{Command, DiffDriveModel, SkidSteerModel, TrueState};
-use crate::scenario::{InitialConfig, RobotConfig, SkidSteerConfig, TerrainConfig};
+use crate::scenario::{
+    DisturbanceConfig, InitialConfig, RobotConfig, SkidSteerConfig, TerrainConfig,
+};
 
 /// The ideal skid-steering plant.
 #[derive(Debug, Clone)]
 pub struct IdealSkidSteer {
     robot: SkidSteerConfig,
     model: SkidSteerModel,
-    /// The velocity-level dynamics (O1): m̄, Ī, B and the torque limit.
+    /// The velocity-level dynamics (O1) of the true robot: m̄, Ī, B and the torque limit.
     dynamics: DiffDriveModel,
+    /// Viscous loss β on each side's spin [N m s/rad] (the model error of docs/model.md O).
+    beta: f64,
     /// The controllers' nominal model, against which the lumped disturbance f is defined (O3).
     nominal: DiffDriveModel,
     state: [f64; 4],
@@ -31,27 +35,42 @@ pub struct IdealSkidSteer {
 
 impl IdealSkidSteer {
     /// The plant of a scenario, starting at `initial` with v_y(0) = 0 (B.8); `nominal` is the
-    /// controllers' model, for the truth of f.
+    /// controllers' model, for the truth of f. Under `disturbance.model_error` the true robot is
+    /// heavier and its spins have viscous loss; the controllers keep the nominal model.
     pub fn new(
         robot: &SkidSteerConfig,
         terrain: &TerrainConfig,
+        disturbance: &DisturbanceConfig,
         initial: &InitialConfig,
         nominal: DiffDriveModel,
     ) -> Self {
         let [x, y, theta] = initial.pose;
+        let (truth, beta) = if disturbance.model_error {
+            let heavier = SkidSteerConfig {
+                m: disturbance.true_m,
+                i: disturbance.true_i,
+                ..robot.clone()
+            };
+            (heavier, disturbance.true_beta)
+        } else {
+            (robot.clone(), 0.0)
+        };
         Self {
             robot: robot.clone(),
-            model: SkidSteerModel::new(robot, terrain),
-            dynamics: DiffDriveModel::nominal_of(&RobotConfig::SkidSteer(robot.clone())),
+            model: SkidSteerModel::new(&truth, terrain),
+            dynamics: DiffDriveModel::nominal_of(&RobotConfig::SkidSteer(truth)),
+            beta,
             nominal,
             state: [x, y, theta, 0.0],
             velocity: [initial.v, initial.omega],
         }
     }
 
-    /// ż of (O1) at body velocities `z`, lateral velocity `v_y` and side torques `tau`.
+    /// ż of (O1) at body velocities `z`, lateral velocity `v_y` and side torques `tau`, less
+    /// the spins' viscous loss β w.
     fn acceleration(&self, z: DVec2, v_y: f64, tau: DVec2) -> DVec2 {
         let d = &self.dynamics;
+        let tau = tau - self.beta * DVec2::from(d.wheel_rates(z));
         let (m_r, coriolis) = (
             self.model.turning_moment(v_y, z.y),
             DVec2::new(d.m * v_y * z.y / d.mbar, 0.0),
@@ -137,7 +156,11 @@ impl Plant for IdealSkidSteer {
     }
 
     fn set_terrain(&mut self, terrain: &TerrainConfig) {
-        self.model = SkidSteerModel::new(&self.robot, terrain);
+        let truth = SkidSteerConfig {
+            m: self.model.m,
+            ..self.robot.clone()
+        };
+        self.model = SkidSteerModel::new(&truth, terrain);
     }
 
     fn wheels(&self) -> Vec<WheelState> {
@@ -166,6 +189,7 @@ mod tests {
         let mut plant = IdealSkidSteer::new(
             &robot,
             &TerrainConfig::default(),
+            &DisturbanceConfig::default(),
             &InitialConfig::default(),
             DiffDriveModel::nominal_of(&RobotConfig::SkidSteer(robot.clone())),
         );

@@ -139,6 +139,7 @@ pub fn build(s: &Scenario) -> Box<dyn Plant> {
         RobotConfig::SkidSteer(robot) => Box::new(IdealSkidSteer::new(
             robot,
             &s.terrain,
+            &s.disturbance,
             &s.initial,
             crate::robot::DiffDriveModel::of_scenario(s),
         )),

@@ -25,6 +25,8 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "ssmr_rapier_gamma40",
     "ssmr_track",
     "ssmr_track_ice",
+    "ssmr_track_model_error",
+    "dd_park",
     "lesson_tracking",
     "lesson_observer",
     "lesson_turn_in_place",

@@ -144,10 +144,11 @@ impl PlantKind {
     /// What this plant does for `robot`.
     pub fn uses(self, robot: RobotKind) -> PlantUses {
         match (self, robot) {
-            // docs/model.md A.4: torques in, the seed's injected skid/slip, no ground model.
+            // docs/model.md A.4: torques in, the seed's injected skid/slip, no ground model; or
+            // velocities applied exactly (B.9).
             (Self::Ideal, RobotKind::DiffDrive) => PlantUses {
                 input: Signal::Torque,
-                also: None,
+                also: Some(Signal::Velocity),
                 servo: false,
                 friction: false,
                 patches: false,
@@ -218,10 +219,10 @@ impl ControllerKind {
                 robots: &[DiffDrive, SkidSteer],
                 regulation: Some(false),
             },
-            // On the rapier diff-drive robot the seed-001 oscillator drifts away (125 m seen).
+            // docs/model.md B on the skid steer, B.9 on the diff drive.
             Self::Oscillator => ControllerInfo {
                 output: Some(Signal::Velocity),
-                robots: &[SkidSteer],
+                robots: &[DiffDrive, SkidSteer],
                 regulation: Some(true),
             },
             Self::OpenLoop => ControllerInfo {
@@ -297,26 +298,20 @@ impl ReferenceConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ControllerKind::*;
 
     #[test]
-    fn the_fit_rule_gives_the_seed_pairings() {
-        let fit = |r, p| controllers_for(r, p);
-        assert_eq!(
-            fit(RobotKind::DiffDrive, PlantKind::Ideal),
-            [Geso, ComputedTorque, OpenLoop]
-        );
-        assert_eq!(
-            fit(RobotKind::DiffDrive, PlantKind::Rapier),
-            [Geso, ComputedTorque, Kanayama, OpenLoop]
-        );
-        assert_eq!(
-            fit(RobotKind::SkidSteer, PlantKind::Ideal),
-            [Geso, ComputedTorque, Oscillator, Kanayama, OpenLoop]
-        );
-        assert_eq!(
-            fit(RobotKind::SkidSteer, PlantKind::Rapier),
-            [Geso, ComputedTorque, Oscillator, Kanayama, OpenLoop]
-        );
+    fn every_controller_fits_every_robot_on_every_plant() {
+        // The ideal plants apply velocities exactly (docs/model.md B.2, B.9) and rapier turns
+        // them into torques through its servo; the GESO and computed torque run on both robots'
+        // models (A.8, O).
+        for robot in [RobotKind::DiffDrive, RobotKind::SkidSteer] {
+            for plant in [PlantKind::Ideal, PlantKind::Rapier] {
+                assert_eq!(
+                    controllers_for(robot, plant),
+                    ControllerKind::ALL,
+                    "{robot:?} on {plant:?}"
+                );
+            }
+        }
     }
 }

@@ -275,7 +275,7 @@ impl Scenario {
     pub fn saved_table(&self) -> Result<toml::Table, String> {
         let mut table = toml::Table::try_from(self).map_err(|e| e.to_string())?;
         let kinds = Kinds::of(self);
-        for p in params::PARAMS.iter().filter(|p| p.belongs(kinds)) {
+        for p in params::rows_for(kinds) {
             let read = p.applies(kinds) == params::Applies::Used;
             if !read
                 && params::lookup(&self.source, p.key).is_none()

@@ -615,10 +615,13 @@ pub static PARAMS: &[Param] = &[
     row("disturbance.skid_frequency", &["μ frequency"], "Hz", "(A24) frequency of μ(t)", Number(2.5), Range::closed(0.0, 1000.0)).needs(Need::Injection),
     row("disturbance.slip_amplitude", &["ζ_r amplitude", "ζ_l amplitude"], "rad/s", "(A24) amplitudes of ζ_r(t), ζ_l(t)", List(&[1.0, 0.8]), Range::closed(0.0, 100.0)).needs(Need::Injection),
     row("disturbance.slip_frequency", &["ζ_r frequency", "ζ_l frequency"], "Hz", "(A24) frequencies of ζ_r(t), ζ_l(t)", List(&[2.0, 3.0]), Range::closed(0.0, 1000.0)).needs(Need::Injection),
-    row("disturbance.model_error", &["model error (S1)"], "", "(A.6 S1) the true plant differs from the controllers' nominal model", Flag(false), FLAG).robots(DD),
+    row("disturbance.model_error", &["model error (S1)"], "", "(A.6 S1, O) the true plant differs from the controllers' nominal model", Flag(false), FLAG),
     row("disturbance.true_mc", &["true m_c"], "kg", "(A.6 S1) true platform mass", Number(36.0), MASS).robots(DD),
     row("disturbance.true_ic", &["true I_c"], "kg m²", "(A.6 S1) true platform inertia", Number(18.75), INERTIA).robots(DD),
     row("disturbance.true_beta", &["true β"], "N m s/rad", "(A.6 S1, D5) viscous wheel friction", Number(0.3), Range::closed(0.0, 100.0)).robots(DD),
+    row("disturbance.true_m", &["true m"], "kg", "(O) the skid steer's true mass under the model error, 20 % above the seed's", Number(1.2), MASS).robots(SS),
+    row("disturbance.true_i", &["true I"], "kg m²", "(O) the skid steer's true yaw inertia under the model error, 20 % above the seed's", Number(0.00432), INERTIA).robots(SS),
+    row("disturbance.true_beta", &["true β"], "N m s/rad", "(O, D5) viscous loss on each side's spin under the model error", Number(0.003), Range::closed(0.0, 100.0)).robots(SS),
     // Start.
     row("initial.pose", &["x_0", "y_0", "θ_0"], "m, m, rad", "initial pose of the reference point", List(&[0.0, 0.0, 0.0]), COORD),
     row("initial.v", &["v_0"], "m/s", "initial forward speed", Number(0.0), Range::closed(-100.0, 100.0)),
@@ -626,12 +629,26 @@ pub static PARAMS: &[Param] = &[
     row("view.follow_span", &["follow span"], "m", "follow the robot from the start, with this much of the world across the scene", Value::Derived("unset: show the whole scenario"), Range::closed(0.1, 10_000.0)),
 ];
 
-/// The row of `key` for `kinds`; an element key (`controller.k[1]`) finds its vector's row.
+/// The row of `key` for `kinds`; an element key (`controller.k[1]`) finds its vector's row. Of a
+/// key with a row per robot outside the robot's section (`disturbance.true_beta`), the robot's.
 pub fn find(key: &str, kinds: Kinds) -> Option<&'static Param> {
     let key = base_key(key);
-    let mut rows = PARAMS.iter().filter(|p| p.key == key);
+    let rows = PARAMS.iter().filter(|p| p.key == key);
     let first = rows.clone().next()?;
-    Some(rows.find(|p| p.belongs(kinds)).unwrap_or(first))
+    let for_robot = |p: &&Param| p.robots.is_empty() || p.robots.contains(&kinds.robot);
+    let mut belonging = rows.filter(|p| p.belongs(kinds));
+    let found = belonging
+        .clone()
+        .find(for_robot)
+        .or_else(|| belonging.next());
+    Some(found.unwrap_or(first))
+}
+
+/// The rows that hold a scenario of `kinds`: one per key, the one [`find`] gives.
+pub fn rows_for(kinds: Kinds) -> impl Iterator<Item = &'static Param> {
+    PARAMS.iter().filter(move |p| {
+        p.belongs(kinds) && find(p.key, kinds).is_some_and(|f| std::ptr::eq(f, *p))
+    })
 }
 
 /// `controller.k[1]` → `controller.k`.
@@ -743,7 +760,7 @@ pub fn resolve(table: &mut toml::Table) {
             t.entry("kind").or_insert(kind);
         }
     }
-    for p in PARAMS.iter().filter(|p| p.belongs(kinds)) {
+    for p in rows_for(kinds) {
         let Some(value) = p.default_for(kinds).to_toml() else {
             continue;
         };
@@ -773,7 +790,7 @@ pub(crate) fn section_default<T: serde::de::DeserializeOwned>(text: &str, sectio
 /// Checks every number of a resolved scenario against its row's range; the problems name the
 /// key (with `[i]` for a vector element).
 pub fn check_ranges(values: &toml::Table, kinds: Kinds, problems: &mut Vec<super::Problem>) {
-    for p in PARAMS.iter().filter(|p| p.belongs(kinds)) {
+    for p in rows_for(kinds) {
         let Some(value) = lookup(values, p.key) else {
             continue;
         };

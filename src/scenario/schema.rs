@@ -733,8 +733,12 @@ pub struct DisturbanceConfig {
     pub true_mc: f64,
     /// S1: true platform inertia [kg m²].
     pub true_ic: f64,
-    /// S1: viscous wheel friction β [N m s/rad].
+    /// S1: viscous wheel friction β [N m s/rad] (per side's spin on the skid steer).
     pub true_beta: f64,
+    /// The skid steer's true mass under the model error [kg] (docs/model.md O).
+    pub true_m: f64,
+    /// The skid steer's true yaw inertia under the model error [kg m²].
+    pub true_i: f64,
 }
 
 /// Initial state.

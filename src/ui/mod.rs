@@ -172,6 +172,14 @@ pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
         (RobotConfig::DiffDrive(_), _, ControllerKind::Kanayama) => {
             vec![TrackingError, Velocity, Torque]
         }
+        // The oscillator parks (docs/model.md B.9): the lateral acceleration, commanded and
+        // done, against Γ; on rapier the motors that must follow it.
+        (RobotConfig::DiffDrive(_), PlantKind::Ideal, ControllerKind::Oscillator) => {
+            vec![TrackingError, Gamma]
+        }
+        (RobotConfig::DiffDrive(_), PlantKind::Rapier, ControllerKind::Oscillator) => {
+            vec![TrackingError, Gamma, Torque]
+        }
         (RobotConfig::DiffDrive(_), _, _) => vec![TrackingError, Disturbance, Torque],
         // The GESO on the skid steer (docs/model.md O): f̂ against f, d̂2 against the skid, x_ICR.
         (RobotConfig::SkidSteer(_), _, ControllerKind::Geso) if s.controller.kinematic_level => {

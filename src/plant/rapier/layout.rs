@@ -95,11 +95,18 @@ impl Layout {
     }
 
     /// The seed-001 robot (D): wheels 1–4 at (−a, c), (b, c), (b, −c), (−a, −c) from the COM,
-    /// loads from statics (B7); each side's two wheels share one spin of inertia 2 I_w.
-    pub fn skid_steer(robot: &SkidSteerConfig, g: f64) -> Self {
+    /// loads from statics (B7); each side's two wheels share one spin of inertia 2 I_w. With the
+    /// model error (docs/model.md O) it is heavier than the controllers think, and its spins
+    /// have viscous loss.
+    pub fn skid_steer(robot: &SkidSteerConfig, d: &DisturbanceConfig, g: f64) -> Self {
         let (a, b, c) = (robot.a, robot.b, robot.c);
-        let rear = robot.m * g * b / (2.0 * (a + b)); // (B7)
-        let front = robot.m * g * a / (2.0 * (a + b));
+        let (mass, inertia, beta) = if d.model_error {
+            (d.true_m, d.true_i, d.true_beta)
+        } else {
+            (robot.m, robot.i, 0.0)
+        };
+        let rear = mass * g * b / (2.0 * (a + b)); // (B7)
+        let front = mass * g * a / (2.0 * (a + b));
         let wheel = |x: f64, y: f64, spin: usize, normal: f64, i: usize| Wheel {
             position: DVec2::new(x, y),
             spin,
@@ -115,11 +122,11 @@ impl Layout {
             ],
             radius: robot.r,
             spin_inertia: [2.0 * robot.iw; SPINS],
-            mass: robot.m,
-            inertia: robot.i,
+            mass,
+            inertia,
             com: DVec2::ZERO,
             drive: RobotConfig::SkidSteer(robot.clone()).drive_train(),
-            beta: 0.0,
+            beta,
             caster: None,
             outline: Outline::of(&RobotConfig::SkidSteer(robot.clone())),
         }
@@ -166,7 +173,11 @@ mod tests {
 
     #[test]
     fn skid_steer_loads_sum_to_the_weight() {
-        let layout = Layout::skid_steer(&SkidSteerConfig::default(), 9.81);
+        let layout = Layout::skid_steer(
+            &SkidSteerConfig::default(),
+            &DisturbanceConfig::default(),
+            9.81,
+        );
         let total: f64 = layout.wheels.iter().map(|w| w.normal).sum();
         assert!((total - 9.81).abs() < 1e-12);
         assert_eq!(

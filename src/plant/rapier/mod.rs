@@ -168,7 +168,7 @@ impl RapierPlant {
                 Some(DiffDriveModel::nominal(r)),
             ),
             RobotConfig::SkidSteer(r) => (
-                Layout::skid_steer(r, g),
+                Layout::skid_steer(r, &s.disturbance, g),
                 Some(DiffDriveModel::of_scenario(s)),
             ),
         };
