@@ -63,6 +63,14 @@ fn rapier_plant(c: &mut Criterion) {
         &["duration=20", "terrain.law=slip"],
         "ellipse_ice_geso_20s_slip_law",
     );
+    // The peak law of docs/model.md N against the slip law above: the envelope's cost.
+    whole_run(
+        c,
+        group,
+        "ellipse_ice",
+        &["duration=20", "terrain.law=peak"],
+        "ellipse_ice_geso_20s_peak_law",
+    );
     // What the two-level GESO with the traction rule (docs/model.md I) costs: the seed GESO on the same run.
     whole_run(
         c,

@@ -225,3 +225,36 @@ fn the_plant_s_structure_keys_are_the_ones_validation_refuses_on_the_ideal_plant
         assert!(s.warnings().is_empty(), "{key}: {:?}", s.warnings());
     }
 }
+
+/// `controller.kind` switches live, mid-run, between every controller that fits the robot and
+/// the reference (docs/model.md O, B.9): the new law drives from the next step, without a reset.
+#[test]
+fn the_controller_switches_live_between_every_kind_that_fits() {
+    use skidpad::scenario::{ControllerKind, controllers_for};
+    use skidpad::sim::Session;
+    for name in ["ellipse_ice", "ssmr_track", "dd_park", "ssmr_rapier_gamma8"] {
+        let base = scenario::load(name, &[]).unwrap();
+        let regulation = base.reference.kind().is_regulation();
+        let kinds: Vec<ControllerKind> = controllers_for(base.robot.kind(), base.plant.kind)
+            .into_iter()
+            .filter(|k| k.info().regulation.is_none_or(|r| r == regulation))
+            .collect();
+        assert!(kinds.len() >= 2, "{name}: {kinds:?}");
+        let mut session = Session::new(base);
+        let mut t = 0.0;
+        for kind in kinds.iter().chain(kinds.iter().rev()) {
+            session.edit(format!("controller.kind={}", kind.name()));
+            assert_eq!(session.edit_error, None, "{name} → {}", kind.name());
+            assert_eq!(session.scenario.controller.kind, *kind, "{name}");
+            t += 0.05;
+            session.run_until(t);
+            let last = session.history().last().unwrap();
+            assert!(
+                (last.t - t).abs() < 1e-9,
+                "{name} → {}: stopped at {}",
+                kind.name(),
+                last.t
+            );
+        }
+    }
+}

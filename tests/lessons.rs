@@ -53,6 +53,9 @@ fn golden_frame(name: &str) -> (&'static str, f64) {
         "ssmr_track_ice" => ("lesson_ssmr_track_ice_8s", 8.0),
         "ssmr_track_model_error" => ("lesson_ssmr_track_model_error_8s", 8.0),
         "dd_park" => ("lesson_dd_park_4s", 4.0),
+        "lesson_surfaces" => ("lesson_surfaces_0_2s", 0.2),
+        "lesson_abs" => ("lesson_abs_0_2s", 0.2),
+        "lesson_launch" => ("lesson_launch_0_3s", 0.3),
         other => panic!("lesson {other} has no golden frame listed"),
     }
 }

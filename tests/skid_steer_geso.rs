@@ -223,3 +223,56 @@ fn a_model_error_costs_the_geso_nothing_and_the_baseline_a_third() {
         "computed torque {baseline} m, exact model {baseline_exact} m"
     );
 }
+
+#[test]
+fn the_tuner_takes_the_skid_steer_geso_and_finds_better_gains_on_the_ice() {
+    // `skidpad tune ssmr_track_ice --param controller.omega_o=30:300:log
+    //  --param controller.lambda=5:80:log --budget 30`: measured 0.52 mm at (104, 80) from the
+    // file's 0.88 mm at (100, 20), still only 2.3× better than Kanayama + servo (1.20 mm).
+    let dir = std::env::temp_dir().join(format!("skidpad-ssmr-tune-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("tuned.toml");
+    let run = common::skidpad(&[
+        "tune",
+        "ssmr_track_ice",
+        "--param",
+        "controller.omega_o=30:300:log",
+        "--param",
+        "controller.lambda=5:80:log",
+        "--budget",
+        "30",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let tuned = scenario::load(out.to_str().unwrap(), &[]).unwrap();
+    let rows = {
+        let mut rows = Vec::new();
+        skidpad::sim::Sim::new(&tuned)
+            .run(|r| rows.push(*r))
+            .unwrap();
+        rows
+    };
+    let (tuned_rms, start) = (late_rms(&rows), late_rms(&run_ice()));
+    assert!(
+        tuned_rms < 0.7 * start,
+        "tuned {tuned_rms} m, start {start} m"
+    );
+    let kanayama = late_rms(&common::run(
+        "ssmr_track_ice",
+        &["controller.kind=kanayama"],
+    ));
+    assert!(
+        tuned_rms < kanayama / 2.0,
+        "tuned {tuned_rms} m, Kanayama {kanayama} m"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn run_ice() -> Vec<Row> {
+    common::run("ssmr_track_ice", &[])
+}

@@ -8,7 +8,7 @@ use common::{deceleration, run};
 use glam::DVec2;
 use skidpad::plant::rapier::ContactLaw;
 use skidpad::plant::rapier::law::{ContactMotion, FrictionLaw, SlipLaw, TanhLaw};
-use skidpad::scenario;
+use skidpad::scenario::{self, Surface};
 use skidpad::sim::{Row, Sim};
 
 const G: f64 = 9.81;
@@ -54,6 +54,7 @@ fn assert_solver_cost(label: &str, mean_iterations: f64, unconverged: u64) {
 
 // ---------------------------------------------------------------- K-T1: the law itself
 
+/// A contact on a bare μ with the slip stiffness C = 10 (K3).
 fn motion(ground: DVec2, rim: f64, mu: f64) -> ContactMotion {
     ContactMotion {
         ground,
@@ -61,13 +62,18 @@ fn motion(ground: DVec2, rim: f64, mu: f64) -> ContactMotion {
         rim,
         capacity: mu * 9.81,
         mu,
+        surface: Surface {
+            stiffness: 10.0,
+            mu_peak: mu,
+            peak_slip: 0.15,
+            mu_slide: mu,
+        },
     }
 }
 
 #[test]
 fn k_t1_the_slip_law_is_d4_with_the_gain_c_over_mu_v() {
     let law = SlipLaw {
-        stiffness: 10.0,
         v_eps: 1e-4,
         k_rest: 1e4,
     };

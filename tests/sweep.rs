@@ -129,3 +129,38 @@ fn the_icr_band_fraction_falls_with_gamma() {
     assert!(slow > fast + 0.1, "Γ = 8: {slow}, Γ = 40: {fast}");
     assert!(rows[0].max_v_omega <= 8.0 * 1.01);
 }
+
+/// The new pairs sweep like the others (docs/model.md O, B.9): Γ over dd_park parks below the
+/// drive's grip and loses the robot above it, and the GESO on the skid steer keeps ahead of
+/// Kanayama's law over the ellipse's rate.
+#[test]
+fn the_oscillator_on_the_diff_drive_and_the_geso_on_the_skid_steer_sweep() {
+    let park = run(
+        "dd_park",
+        &[],
+        &grid(&["controller.gamma=0.5,1,8"]),
+        Shard::ALL,
+    );
+    let finals: Vec<f64> = park.iter().map(|r| r.final_e_pos).collect();
+    // Measured 0.16 mm, 0.14 mm and 5.9 m.
+    assert!(finals[0] < 5e-4 && finals[1] < 5e-4, "{finals:?}");
+    assert!(finals[2] > 2.0, "{finals:?}");
+    let rates = grid(&["reference.rate=0.3,0.5"]);
+    let geso = run("ssmr_track", &[], &rates, Shard::ALL);
+    let kanayama = run(
+        "ssmr_track",
+        &["controller.kind=kanayama"],
+        &rates,
+        Shard::ALL,
+    );
+    for (g, k) in geso.iter().zip(&kanayama) {
+        assert!(
+            g.rms_e_pos < k.rms_e_pos / 2.0,
+            "{:?}: {} vs {}",
+            g.values,
+            g.rms_e_pos,
+            k.rms_e_pos
+        );
+        assert_eq!(g.icr_in_band, Some(1.0), "{:?}", g.values);
+    }
+}

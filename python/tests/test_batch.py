@@ -58,3 +58,19 @@ def test_vary_makes_one_run_per_override_set_and_done_follows_each_run():
             assert batch.done[0] and not batch.done[1] or batch.t[1] > 1.0
     assert np.allclose(batch.t, [0.501, 1.001])
     assert batch.diverged == [None, None]
+
+
+def test_a_batch_of_the_new_pairs_matches_serial_runs():
+    # The GESO on the skid steer (docs/model.md O) and the oscillator on the diff drive (B.9),
+    # each on both plants, in one batch.
+    runs = [
+        skidpad.Scenario("ssmr_track", set={"duration": 3.0}),
+        skidpad.Scenario("ssmr_track", set={"duration": 3.0, "plant.kind": "ideal"}),
+        skidpad.Scenario("dd_park", set={"duration": 3.0}),
+        skidpad.Scenario("dd_park", set={"duration": 3.0, "plant.kind": "ideal"}),
+    ]
+    together = skidpad.Batch(runs, threads=2).run()
+    for sc, with_others in zip(runs, together):
+        alone = skidpad.run(sc)
+        for column in skidpad.COLUMNS:
+            assert_bit_identical(with_others[column], alone[column], f"{sc.name} {column}")

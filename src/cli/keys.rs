@@ -4,8 +4,8 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use skidpad::scenario::Kinds;
 use skidpad::scenario::catalog::{self, choices, default_text, rows};
+use skidpad::scenario::{Kinds, SurfaceName};
 
 use super::CliError;
 
@@ -97,6 +97,12 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
             if p.live { "live" } else { "reset" },
             p.meaning
         );
+    }
+    if rows.iter().any(|p| p.key == "terrain.surface") {
+        emit!("\nterrain.surface names (docs/model.md N.2):");
+        for (name, surface) in SurfaceName::presets() {
+            emit!("  {:<12}  {}", name.name(), surface.describe());
+        }
     }
     Ok(())
 }

@@ -216,6 +216,23 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
         s.dt
     );
     emit!("  {}", size::RunSize::of(&s, 1).describe());
+    let t = &s.terrain;
+    if s.plant.kind == scenario::PlantKind::Rapier && t.law == scenario::FrictionLawKind::Peak {
+        emit!("  surfaces under the peak law (docs/model.md N):");
+        let ground = match t.surface {
+            scenario::SurfaceName::None => format!("ground, bare μ = {}", t.mu),
+            named => format!("ground, {}", named.name()),
+        };
+        emit!("    {ground}: {}", t.surface_of(t.mu, true).describe());
+        for (i, patch) in t.patches.iter().enumerate() {
+            let bare = t.bare_surface(patch.mu());
+            emit!(
+                "    terrain.patches[{i}], bare μ = {}: {}",
+                patch.mu(),
+                bare.describe()
+            );
+        }
+    }
     Ok(())
 }
 

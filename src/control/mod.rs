@@ -6,12 +6,14 @@
 mod computed_torque;
 mod external;
 mod geso;
+mod ground_speed;
 mod kanayama;
 mod kinematic_eso;
 mod open_loop;
 mod oscillator;
 mod reference;
 mod servo;
+mod slip_control;
 mod traction;
 mod user;
 
@@ -27,6 +29,7 @@ pub use open_loop::OpenLoop;
 pub use oscillator::{Oscillator, OscillatorGains};
 pub use reference::{Reference, ReferenceSample};
 pub use servo::{CascadeGains, Servoed};
+pub use slip_control::{SlipControl, SlipGains};
 pub use traction::{TractionGains, TractionRule};
 pub use user::{Knob, UserLaw};
 
@@ -127,6 +130,11 @@ fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
         ControllerKind::Oscillator => Box::new(Oscillator::new(OscillatorGains::from_config(c))),
         ControllerKind::Kanayama => Box::new(Kanayama::new(KanayamaGains::from_config(c))),
         ControllerKind::OpenLoop => Box::new(OpenLoop::from_config(c, &s.robot)),
+        ControllerKind::SlipControl => Box::new(SlipControl::new(
+            SlipGains::from_config(c),
+            &s.robot,
+            initial,
+        )),
     }
 }
 

@@ -6,10 +6,10 @@
 //! encoder rim speed against that ground speed (I5); a flag goes up while a rim slips faster than
 //! `slip_detect` and stays up for `slip_hold` after (I6).
 
-use crate::math;
 use std::collections::VecDeque;
 
 use super::Measurement;
+use super::ground_speed::GroundSpeed;
 
 /// The gains of the rule, from `[controller]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,10 +31,8 @@ pub struct TractionRule {
     /// Wheel radius r and half track b [m].
     radius: f64,
     half_track: f64,
-    /// p̂, v̂, â of (I4), world frame.
-    p_hat: [f64; 2],
-    v_hat: [f64; 2],
-    a_hat: [f64; 2],
+    /// The ground-speed observer (I4).
+    ground: GroundSpeed,
     /// Encoder wheel rates of the last window, oldest first.
     rates: VecDeque<[f64; 2]>,
     /// Time left with the flag up [s].
@@ -46,14 +44,11 @@ impl TractionRule {
     /// The rule for a robot of wheel radius `radius` and half track `half_track`, starting at the
     /// first measurement `m` (p̂ = p, v̂ along the heading at the measured speed, â = 0).
     pub fn new(gains: TractionGains, radius: f64, half_track: f64, m: &Measurement) -> Self {
-        let (s, c) = math::sin_cos(m.pose[2]);
         Self {
+            ground: GroundSpeed::new(gains.omega_v, m),
             gains,
             radius,
             half_track,
-            p_hat: [m.pose[0], m.pose[1]],
-            v_hat: [m.v * c, m.v * s],
-            a_hat: [0.0; 2],
             rates: VecDeque::new(),
             hold_left: 0.0,
             sliding: false,
@@ -63,6 +58,7 @@ impl TractionRule {
     /// Takes new gains, keeping the state.
     pub fn retune(&mut self, gains: TractionGains) {
         self.gains = gains;
+        self.ground.retune(gains.omega_v);
     }
 
     /// True while the flag is up.
@@ -72,16 +68,7 @@ impl TractionRule {
 
     /// Advances the rule over the control period `dt` that ended with `m`; returns the flag.
     pub fn update(&mut self, m: &Measurement, dt: f64) -> bool {
-        // (I4) per axis: p̂' = v̂ + 3 ω_v (p − p̂), v̂' = â + 3 ω_v² (p − p̂), â' = ω_v³ (p − p̂)
-        let w = self.gains.omega_v;
-        for i in 0..2 {
-            let innovation = m.pose[i] - self.p_hat[i];
-            self.p_hat[i] += dt * (self.v_hat[i] + 3.0 * w * innovation);
-            self.v_hat[i] += dt * (self.a_hat[i] + 3.0 * w * w * innovation);
-            self.a_hat[i] += dt * w * w * w * innovation;
-        }
-        let (s, c) = math::sin_cos(m.pose[2]);
-        let ground = self.v_hat[0] * c + self.v_hat[1] * s;
+        let ground = self.ground.update(m, dt); // (I4)
         // (I5) with the wheel rates averaged over the window
         let window = ((self.gains.detect_window / dt).round() as usize).max(1);
         self.rates.push_back(m.wheel_rates);

@@ -18,7 +18,7 @@ pub use injection::SkidSlipInjection;
 pub use rapier::RapierPlant;
 
 use crate::robot::{Command, TrueState};
-use crate::scenario::{PlantKind, RobotConfig, Scenario, TerrainConfig};
+use crate::scenario::{PlantKind, RobotConfig, Scenario, Surface, TerrainConfig};
 
 /// How the rapier plant's friction solve (D10) fared: its work, and how often it missed its
 /// tolerance.
@@ -74,6 +74,8 @@ pub struct PlantTruth {
     pub slip_ratio: [Option<f64>; 4],
     /// tan α_i = σ_y,i of each wheel (K2), (K8).
     pub tan_alpha: [Option<f64>; 4],
+    /// The coefficient μ_c,i each wheel's law works under this step (N5).
+    pub mu_cap: [Option<f64>; 4],
 }
 
 /// The first of `values`, each (name, value, bound), that is not finite or beyond its bound.
@@ -123,6 +125,10 @@ pub struct WheelState {
     pub reference_speed: Option<f64>,
     /// Friction coefficient μ_i under the wheel (D2) (rapier plant only).
     pub mu: Option<f64>,
+    /// The coefficient its law worked under in the last step, μ_c,i (N5) (rapier plant only).
+    pub mu_cap: Option<f64>,
+    /// The surface under the wheel (N1) (rapier plant only).
+    pub surface: Option<Surface>,
     /// The wheel runs at its motor's free speed (H1).
     pub at_free_speed: bool,
 }

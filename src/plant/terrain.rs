@@ -1,10 +1,10 @@
-//! The ground's friction map: a default μ with an optional time schedule, and patches
-//! (docs/model.md D, "Terrain").
+//! The ground's friction map: a default μ or named surface with an optional time schedule, and
+//! patches (docs/model.md D, "Terrain", and N1).
 
 use crate::math;
-use crate::scenario::{PatchConfig, TerrainConfig};
+use crate::scenario::{PatchConfig, Surface, TerrainConfig};
 
-/// Friction coefficient at any point and time.
+/// Friction coefficient and surface at any point and time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
     config: TerrainConfig,
@@ -19,24 +19,39 @@ impl Terrain {
     }
 
     /// μ of the ground outside the patches at time `t`: the last schedule step with `t_i ≤ t`,
-    /// or `terrain.mu` before the first.
+    /// or before the first `terrain.mu` (a named surface's μ_peak).
     pub fn base_mu(&self, t: f64) -> f64 {
         self.config
             .mu_schedule
             .iter()
             .rev()
             .find(|step| step.t <= t)
-            .map_or(self.config.mu, |step| step.mu)
+            .map_or_else(
+                || {
+                    self.config
+                        .surface
+                        .preset()
+                        .map_or(self.config.mu, |s| s.mu_peak)
+                },
+                |step| step.mu,
+            )
     }
 
-    /// μ at world point `p` and time `t`: the last patch listed that contains `p`, else the ground.
+    /// μ at world point `p` and time `t`: the last patch listed that contains `p`, else the ground
+    /// (a named surface's μ_peak).
     pub fn mu_at(&self, p: [f64; 2], t: f64) -> f64 {
-        self.config
-            .patches
-            .iter()
-            .rev()
-            .find(|patch| contains(patch, p))
-            .map_or_else(|| self.base_mu(t), PatchConfig::mu)
+        self.surface_at(p, t).mu_peak
+    }
+
+    /// The surface at world point `p` and time `t` (N1): a patch's bare μ, a schedule step's
+    /// from its time on, else the ground's named surface or bare `terrain.mu`.
+    pub fn surface_at(&self, p: [f64; 2], t: f64) -> Surface {
+        let c = &self.config;
+        if let Some(patch) = c.patches.iter().rev().find(|patch| contains(patch, p)) {
+            return c.bare_surface(patch.mu());
+        }
+        let scheduled = c.mu_schedule.first().is_some_and(|step| step.t <= t);
+        c.surface_of(self.base_mu(t), !scheduled)
     }
 }
 

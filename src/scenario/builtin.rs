@@ -32,6 +32,9 @@ pub const BUILTIN: &[(&str, &str)] = builtin!(
     "lesson_turn_in_place",
     "lesson_same_slip",
     "lesson_soft_tyre",
+    "lesson_surfaces",
+    "lesson_abs",
+    "lesson_launch",
     "lesson_tune_worst_case",
 );
 

@@ -192,16 +192,19 @@ pub struct ControllerInfo {
     pub robots: &'static [RobotKind],
     /// It needs a fixed target (`Some(true)`), a moving reference (`Some(false)`), or either.
     pub regulation: Option<bool>,
+    /// It needs wheels on the ground (a plant with per-wheel contacts).
+    pub wheel_contacts: bool,
 }
 
 impl ControllerKind {
     /// Every controller kind, in the order menus list them.
-    pub const ALL: [ControllerKind; 5] = [
+    pub const ALL: [ControllerKind; 6] = [
         Self::Geso,
         Self::ComputedTorque,
         Self::Oscillator,
         Self::Kanayama,
         Self::OpenLoop,
+        Self::SlipControl,
     ];
 
     /// What this controller is.
@@ -213,22 +216,33 @@ impl ControllerKind {
                 output: Some(Signal::Torque),
                 robots: &[DiffDrive, SkidSteer],
                 regulation: Some(false),
+                wheel_contacts: false,
             },
             Self::Kanayama => ControllerInfo {
                 output: Some(Signal::Velocity),
                 robots: &[DiffDrive, SkidSteer],
                 regulation: Some(false),
+                wheel_contacts: false,
             },
             // docs/model.md B on the skid steer, B.9 on the diff drive.
             Self::Oscillator => ControllerInfo {
                 output: Some(Signal::Velocity),
                 robots: &[DiffDrive, SkidSteer],
                 regulation: Some(true),
+                wheel_contacts: false,
             },
             Self::OpenLoop => ControllerInfo {
                 output: None,
                 robots: &[DiffDrive, SkidSteer],
                 regulation: None,
+                wheel_contacts: false,
+            },
+            // docs/model.md N.3: it holds a slip, not a path; it needs wheels on the ground.
+            Self::SlipControl => ControllerInfo {
+                output: Some(Signal::Torque),
+                robots: &[DiffDrive, SkidSteer],
+                regulation: None,
+                wheel_contacts: true,
             },
         }
     }
@@ -239,6 +253,7 @@ impl ControllerKind {
         let info = self.info();
         let uses = plant.uses(robot);
         info.robots.contains(&robot)
+            && (!info.wheel_contacts || uses.wheel_contacts)
             && match info.output {
                 None => true,
                 Some(out) => uses.takes(out) || (out == Signal::Velocity && uses.servo),
@@ -257,6 +272,7 @@ pub fn kind_names(section: &str) -> &'static [&'static str] {
             "oscillator",
             "kanayama",
             "open_loop",
+            "slip_control",
         ],
         "reference" => &["ellipse", "circle", "line", "figure8", "point"],
         "sensors" => &["ideal", "onboard"],
@@ -300,18 +316,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_controller_fits_every_robot_on_every_plant() {
+    fn every_controller_fits_every_robot_on_every_plant_that_has_what_it_needs() {
         // The ideal plants apply velocities exactly (docs/model.md B.2, B.9) and rapier turns
         // them into torques through its servo; the GESO and computed torque run on both robots'
-        // models (A.8, O).
+        // models (A.8, O). Slip control needs wheels on the ground (N.3): rapier's.
         for robot in [RobotKind::DiffDrive, RobotKind::SkidSteer] {
-            for plant in [PlantKind::Ideal, PlantKind::Rapier] {
-                assert_eq!(
-                    controllers_for(robot, plant),
-                    ControllerKind::ALL,
-                    "{robot:?} on {plant:?}"
-                );
-            }
+            assert_eq!(
+                controllers_for(robot, PlantKind::Rapier),
+                ControllerKind::ALL,
+                "{robot:?}"
+            );
+            let ideal = controllers_for(robot, PlantKind::Ideal);
+            assert_eq!(ideal.len(), ControllerKind::ALL.len() - 1, "{robot:?}");
+            assert!(!ideal.contains(&ControllerKind::SlipControl));
         }
     }
 }

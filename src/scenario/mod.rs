@@ -12,6 +12,7 @@ mod kinds;
 mod overrides;
 pub mod params;
 mod schema;
+mod surface;
 mod switch;
 mod validate;
 
@@ -24,6 +25,7 @@ pub use kinds::{
 };
 pub use overrides::Override;
 pub use schema::*;
+pub use surface::{Surface, SurfaceName};
 
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.
 pub fn load(source: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {

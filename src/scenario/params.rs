@@ -18,6 +18,7 @@ use std::fmt::Write as _;
 
 use super::kinds::{Kinds, PlantUses, ReferenceKind, RobotKind};
 use super::schema::{ControllerKind, FrictionLawKind, PlantKind};
+use super::surface::SurfaceName;
 
 /// A value of the table: a default, or what a slider edits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,8 +220,8 @@ pub struct Param {
     pub controllers: &'static [ControllerKind],
     /// What the plant must model for it to matter.
     pub needs: Need,
-    /// The wheel law that reads it (`None`: either law).
-    pub law: Option<FrictionLawKind>,
+    /// The wheel law that reads it (empty: every law).
+    pub laws: &'static [FrictionLawKind],
 }
 
 /// Whether a row matters for a scenario.
@@ -255,7 +256,7 @@ const fn row(
         references: &[],
         controllers: &[],
         needs: Need::Nothing,
-        law: None,
+        laws: &[],
     }
 }
 
@@ -291,11 +292,8 @@ impl Param {
     const fn needs(self, needs: Need) -> Self {
         Self { needs, ..self }
     }
-    const fn under(self, law: FrictionLawKind) -> Self {
-        Self {
-            law: Some(law),
-            ..self
-        }
+    const fn under(self, laws: &'static [FrictionLawKind]) -> Self {
+        Self { laws, ..self }
     }
     const fn per(self, f: fn(Kinds) -> Value) -> Self {
         Self {
@@ -306,7 +304,7 @@ impl Param {
 
     /// True if the wheel law `law` reads it.
     pub fn read_under(&self, law: FrictionLawKind) -> bool {
-        self.law.is_none_or(|l| l == law)
+        self.laws.is_empty() || self.laws.contains(&law)
     }
 
     /// The section (`controller`) of the key.
@@ -408,7 +406,7 @@ impl Param {
     }
 }
 
-use ControllerKind::{ComputedTorque, Geso, Kanayama, OpenLoop, Oscillator};
+use ControllerKind::{ComputedTorque, Geso, Kanayama, OpenLoop, Oscillator, SlipControl};
 use ReferenceKind::{Circle, Ellipse, Figure8, Line, Point};
 use RobotKind::{DiffDrive, SkidSteer};
 use Value::{Choice, Flag, List, Number};
@@ -421,6 +419,8 @@ const DD: &[RobotKind] = &[DiffDrive];
 const BOTH: &[RobotKind] = &[DiffDrive, SkidSteer];
 const SS: &[RobotKind] = &[SkidSteer];
 const CURVES: &[ReferenceKind] = &[Ellipse, Circle, Figure8];
+/// The laws that read a slip stiffness and a reference speed: the slip law and the peak law.
+const SLIP_LAWS: &[FrictionLawKind] = &[FrictionLawKind::Slip, FrictionLawKind::Peak];
 
 // Lower bounds well above round-off: tiny lengths, masses or inertias make the models 0/0.
 const LENGTH: Range = Range::closed(1e-3, 100.0);
@@ -536,10 +536,14 @@ pub static PARAMS: &[Param] = &[
     row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
-    row("terrain.law", &["friction law"], "", "(D4) tanh of the slip velocity, or (K3) the slip law in slip ratio and slip angle, for the wheel contacts", Choice(&["tanh", "slip"]), FLAG).live().needs(Need::WheelContacts),
-    row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s); not read under terrain.law = slip", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction).under(FrictionLawKind::Tanh),
-    row("terrain.slip_stiffness", &["C"], "1/rad", "(K3) slip stiffness under terrain.law = slip: force per unit load per unit slip; small rubber wheels 5–20, large C tends to Coulomb", Number(10.0), Range::closed(0.5, 1000.0)).log_slider(0.5, 1000.0).live().needs(Need::WheelContacts).under(FrictionLawKind::Slip),
-    row("terrain.v_eps", &["v_ε"], "m/s", "(K1) floor of a wheel's reference speed V under terrain.law = slip; keep it below the lowest rim speed of interest", Number(1e-4), Range::closed(1e-6, 1.0)).log_slider(1e-6, 0.1).live().needs(Need::WheelContacts).under(FrictionLawKind::Slip),
+    row("terrain.surface", &["surface"], "", "(N1) named surface of the ground outside the patches (docs/model.md N.2), in place of terrain.mu: under peak its four numbers, under slip its C and μ_peak, under tanh its μ_peak", Choice(SurfaceName::NAMES), FLAG).live().needs(Need::WheelContacts),
+    row("terrain.law", &["friction law"], "", "(D4) tanh of the slip velocity, (K3) the slip law in slip ratio and slip angle, or (N3) the peak law, whose force falls past a peak, for the wheel contacts", Choice(&["tanh", "slip", "peak"]), FLAG).live().needs(Need::WheelContacts),
+    row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s); not read under terrain.law = slip", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction).under(&[FrictionLawKind::Tanh]),
+    row("terrain.slip_stiffness", &["C"], "1/rad", "(K3) slip stiffness of a bare μ under terrain.law = slip or peak (a named surface brings its own): force per unit load per unit slip; small rubber wheels 5–20, large C tends to Coulomb", Number(10.0), Range::closed(0.5, 1000.0)).log_slider(0.5, 1000.0).live().needs(Need::WheelContacts).under(SLIP_LAWS),
+    row("terrain.v_eps", &["v_ε"], "m/s", "(K1) floor of a wheel's reference speed V under terrain.law = slip or peak; keep it below the lowest rim speed of interest", Number(1e-4), Range::closed(1e-6, 1.0)).log_slider(1e-6, 0.1).live().needs(Need::WheelContacts).under(SLIP_LAWS),
+    row("terrain.slide_ratio", &["μ_slide / μ_peak"], "", "(N1) sliding over peak coefficient of a bare μ under terrain.law = peak; 1 gives the slip law, Burckhardt's surfaces have 0.63–0.70", Number(0.7), Range::positive(1.0)).slider(0.3, 1.0).live().needs(Need::WheelContacts).under(&[FrictionLawKind::Peak]),
+    row("terrain.peak_slip", &["σ_peak"], "", "(N1) slip at which a bare μ's force may start to fall under terrain.law = peak; the onset used is x_p = max(σ_peak, 3μ/C) (N2)", Number(0.15), Range::closed(0.01, 0.9)).slider(0.01, 0.9).live().needs(Need::WheelContacts).under(&[FrictionLawKind::Peak]),
+    row("terrain.v_static", &["v_static"], "m/s", "(N4) floor of the speed in the peak law's envelope slip: below it a contact keeps μ_peak (static friction); keep it above creep / σ_peak", Number(0.05), Range::closed(1e-3, 1.0)).log_slider(1e-3, 1.0).live().needs(Need::WheelContacts).under(&[FrictionLawKind::Peak]),
     row("terrain.k_rest", &["k_rest"], "s/m", "(H3b) law stiffness of a contact at rest, so that loads below breakaway do not creep; k_f switches it off; the cap on the slip law's gain (K4)", Number(1e4), Range::closed(1e-3, 1e6)).log_slider(10.0, 1e5).live().needs(Need::WheelContacts),
     row("terrain.g", &["g"], "m/s²", "(B7) gravity", Number(9.81), Range::closed(1e-3, 100.0)).needs(Need::Friction),
     row("terrain.slope_angle", &["slope α"], "rad", "(H5) tilt of the ground plane", Number(0.0), Range::closed(0.0, 1.2)).slider(0.0, 0.6).live().needs(Need::WheelContacts),
@@ -555,6 +559,7 @@ pub static PARAMS: &[Param] = &[
     row("sensors.seed", &["noise seed"], "", "seed of the generator that draws every noise sample", Number(0.0), Range::closed(0.0, 9_007_199_254_740_992.0)).needs(Need::WheelContacts),
     row("wheels.from", &["from"], "s", "when wheels.mode takes over from torque drive", Number(0.0), TIME).needs(Need::WheelContacts),
     row("wheels.rates", &["ω_right", "ω_left"], "rad/s", "prescribed wheel spin rates (wheels.mode = prescribed)", List(&[0.0, 0.0]), Range::closed(-10_000.0, 10_000.0)).needs(Need::WheelContacts),
+    row("wheels.slip_ratio", &["κ_right", "κ_left"], "", "(N9) slip ratios held under wheels.mode = slip: > 0 driving, < 0 braking", List(&[0.0, 0.0]), Range::closed(-0.999, 0.999)).needs(Need::WheelContacts),
     // The velocity servo, docs/model.md E.
     row("servo.rate_limiter", &["rate limiter (E2)"], "", "(E2) limit the commanded accelerations", Flag(true), FLAG).controllers(SERVOED).needs(Need::Servo),
     row("servo.a_max", &["a_max"], "m/s²", "(E2) acceleration limit of the rate limiter", Number(6.0), Range::positive(1000.0)).log_slider(0.1, 50.0).controllers(SERVOED).needs(Need::Servo),
@@ -594,7 +599,11 @@ pub static PARAMS: &[Param] = &[
     row("controller.slip_detect", &["s_det"], "m/s", "(I6) rim slip that raises the traction flag", Number(0.15), Range::closed(1e-3, 10.0)).log_slider(0.01, 1.0).controllers(&[Geso]),
     row("controller.slip_hold", &["t_hold"], "s", "(I6) how long the flag stays up after the slip falls", Number(0.3), Range::closed(0.0, 10.0)).slider(0.0, 2.0).controllers(&[Geso]),
     row("controller.estimate_decay", &["decay"], "1/s", "(I7) decay rate of f̂ and d̂ while the flag is up", Number(10.0), RATE).log_slider(1.0, 100.0).controllers(&[Geso]),
-    row("controller.omega_v", &["ω_v"], "rad/s", "(I4) bandwidth of the ground-speed observer on the pose fixes", Number(40.0), RATE).log_slider(1.0, 200.0).controllers(&[Geso]),
+    row("controller.omega_v", &["ω_v"], "rad/s", "(I4) bandwidth of the ground-speed observer on the pose fixes", Number(40.0), RATE).log_slider(1.0, 200.0).controllers(&[Geso, SlipControl]),
+    row("controller.slip_target", &["κ*_right", "κ*_left"], "", "(N.3) target slip ratio per side: > 0 drives (traction control), < 0 brakes (ABS); a surface's peak is at ±σ_peak", List(&[-0.13, -0.13]), Range::closed(-0.999, 0.999)).slider(-0.999, 0.999).controllers(&[SlipControl]),
+    row("controller.slip_kp", &["k_p,κ"], "N m", "(N.3) proportional gain of the slip PI, torque per unit of slip-ratio error", Number(30.0), Range::closed(0.0, 100_000.0)).log_slider(1.0, 1000.0).controllers(&[SlipControl]),
+    row("controller.slip_ki", &["k_i,κ"], "N m/s", "(N.3) integral gain of the slip PI", Number(20000.0), Range::closed(0.0, 1e7)).log_slider(10.0, 1e5).controllers(&[SlipControl]),
+    row("controller.slip_speed_floor", &["v_floor"], "m/s", "(N.3) floor of the speed the measured slip ratio is divided by; below it the slip reads small and the PI backs off", Number(0.1), Range::closed(1e-3, 10.0)).log_slider(0.01, 1.0).controllers(&[SlipControl]),
     row("controller.detect_window", &["T_detect"], "s", "(I5) window of the wheel rates for the rim slip; 0 = one control period", Number(0.0), Range::closed(0.0, 1.0)).slider(0.0, 0.1).controllers(&[Geso]),
     row("controller.k1", &["k1"], "1/s", "(B25) decay rate of z*", Number(4.0), Range::positive(1000.0)).slider(0.1, 20.0).controllers(OSCILLATOR),
     row("controller.k2", &["k2"], "1/s", "(B28) decay rate of z3", Number(4.0), Range::positive(1000.0)).slider(0.1, 20.0).controllers(OSCILLATOR),
@@ -884,6 +893,10 @@ mod tests {
             "sensors.seed",
             "robot.mu_wheel",
             "terrain.mu",
+            "terrain.surface",
+            "wheels.slip_ratio",
+            "terrain.slide_ratio",
+            "terrain.peak_slip",
             "servo.rate_limiter",
             "servo.outer_kp",
             "servo.chi",
@@ -894,6 +907,7 @@ mod tests {
             "controller.xi0",
             "controller.velocity_scaling",
             "controller.kinematic_level",
+            "controller.slip_target",
             "controller.skid_compensation",
             "controller.traction_rule",
             "controller.time_scaling",

@@ -7,6 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::surface::{Surface, SurfaceName};
+
 /// A complete simulation setup: robot, plant, terrain, reference, controller, disturbance,
 /// initial state and timing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -230,6 +232,8 @@ pub enum FrictionLawKind {
     Tanh,
     /// (K1)–(K4): tanh of the slip ratio and slip angle, with the slip stiffness C.
     Slip,
+    /// (N1)–(N6): the slip law under an envelope that falls past a peak to a sliding value.
+    Peak,
 }
 
 impl FrictionLawKind {
@@ -238,6 +242,7 @@ impl FrictionLawKind {
         match self {
             Self::Tanh => "tanh",
             Self::Slip => "slip",
+            Self::Peak => "peak",
         }
     }
 }
@@ -248,7 +253,10 @@ impl FrictionLawKind {
 pub struct TerrainConfig {
     /// Friction coefficient of the ground outside every patch.
     pub mu: f64,
-    /// The wheel contacts' law on the rapier plant: (D4) or the slip law (K3).
+    /// The named surface of the ground outside the patches (N.2), in place of `mu`.
+    #[serde(default)]
+    pub surface: SurfaceName,
+    /// The wheel contacts' law on the rapier plant: (D4), the slip law (K3) or the peak law (N3).
     pub law: FrictionLawKind,
     /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
     /// (ideal skid-steer 10, rapier 100).
@@ -257,6 +265,12 @@ pub struct TerrainConfig {
     pub slip_stiffness: f64,
     /// Floor v_eps of the slip law's reference speed (K1) [m/s].
     pub v_eps: f64,
+    /// μ_slide / μ_peak of a bare μ under the peak law (N1).
+    pub slide_ratio: f64,
+    /// σ_peak of a bare μ under the peak law (N1).
+    pub peak_slip: f64,
+    /// Floor v_static of the speed in the peak law's envelope slip (N4) [m/s].
+    pub v_static: f64,
     /// Law stiffness of a contact at rest, k_rest of (H3b) [s/m]; the slip law's cap (K4).
     pub k_rest: f64,
     /// Gravity [m/s²].
@@ -302,6 +316,28 @@ pub enum PatchConfig {
         /// At least three vertices.
         points: Vec<[f64; 2]>,
     },
+}
+
+impl TerrainConfig {
+    /// (N1): a bare μ (of the ground, a patch or a schedule step) as a surface, from the global
+    /// keys `slip_stiffness`, `peak_slip` and `slide_ratio`.
+    pub fn bare_surface(&self, mu: f64) -> Surface {
+        Surface {
+            stiffness: self.slip_stiffness,
+            mu_peak: mu,
+            peak_slip: self.peak_slip,
+            mu_slide: self.slide_ratio * mu,
+        }
+    }
+
+    /// The surface of a place whose μ is `mu`: the ground's named surface where `ground` is
+    /// true and one is set, else the bare μ.
+    pub fn surface_of(&self, mu: f64, ground: bool) -> Surface {
+        match self.surface.preset() {
+            Some(preset) if ground => preset,
+            _ => self.bare_surface(mu),
+        }
+    }
 }
 
 impl PatchConfig {
@@ -357,19 +393,24 @@ pub enum WheelMode {
     Locked,
     /// Spin held at `wheels.rates` from `wheels.from` on.
     Prescribed,
+    /// Spin held each step at the rate that gives the slip ratio `wheels.slip_ratio` (N9): the
+    /// ideal slip holder of the peak law's tests and lessons.
+    Slip,
 }
 
 /// Wheel drive mode on the rapier plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WheelsConfig {
-    /// Torque-driven, locked or prescribed.
+    /// Torque-driven, locked, prescribed or at a held slip.
     #[serde(default)]
     pub mode: WheelMode,
     /// When the mode takes over from torque drive [s].
     pub from: f64,
     /// Prescribed spin rates [right, left] [rad/s].
     pub rates: [f64; 2],
+    /// Held slip ratios κ [right, left] under `mode = "slip"`: > 0 driving, < 0 braking (N9).
+    pub slip_ratio: [f64; 2],
 }
 
 /// Gains of the cascade velocity servo (E1)–(E4). Unset values take the robot's defaults.
@@ -510,6 +551,8 @@ pub enum ControllerKind {
     Kanayama,
     /// Constant or piecewise-constant torques or velocities.
     OpenLoop,
+    /// A PI per side on the measured slip ratio: ABS and traction control (N.3).
+    SlipControl,
 }
 
 impl ControllerKind {
@@ -521,6 +564,7 @@ impl ControllerKind {
             Self::Oscillator => "oscillator",
             Self::Kanayama => "kanayama",
             Self::OpenLoop => "open_loop",
+            Self::SlipControl => "slip_control",
         }
     }
 
@@ -532,6 +576,7 @@ impl ControllerKind {
             Self::Oscillator => "the tunable oscillator",
             Self::Kanayama => "Kanayama's law",
             Self::OpenLoop => "the open loop",
+            Self::SlipControl => "the slip controller",
         }
     }
 }
@@ -675,8 +720,17 @@ pub struct ControllerConfig {
     pub slip_hold: f64,
     /// GESO: decay rate of the estimates while the flag is up [1/s] (I7).
     pub estimate_decay: f64,
-    /// GESO: bandwidth ω_v of the ground-speed observer on the pose fixes [rad/s] (I4).
+    /// GESO and slip control: bandwidth ω_v of the ground-speed observer on the pose fixes
+    /// [rad/s] (I4).
     pub omega_v: f64,
+    /// Slip control: target slip ratio per side [right, left], > 0 driving, < 0 braking (N.3).
+    pub slip_target: [f64; 2],
+    /// Slip control: proportional gain on the slip-ratio error [N m].
+    pub slip_kp: f64,
+    /// Slip control: integral gain on the slip-ratio error [N m/s].
+    pub slip_ki: f64,
+    /// Slip control: floor of the speed the measured slip ratio is divided by [m/s].
+    pub slip_speed_floor: f64,
     /// GESO: window of the wheel rates for the rim slip [s]; 0 = one control period (I5).
     pub detect_window: f64,
     /// Oscillator: decay rate k1 of z* (B25) [1/s].

@@ -460,5 +460,6 @@ fn make_row(
         gamma_used: out.gamma_used,
         slip_ratio: truth.slip_ratio,
         tan_alpha: truth.tan_alpha,
+        mu_cap: truth.mu_cap,
     }
 }

@@ -96,6 +96,10 @@ columns! {
     TanAlpha2 => "tan_alpha_2", "", "tan α_2 (K8)", "slip",
     TanAlpha3 => "tan_alpha_3", "", "tan α_3 (K8)", "slip",
     TanAlpha4 => "tan_alpha_4", "", "tan α_4 (K8)", "slip",
+    MuCap1 => "mu_cap_1", "", "the coefficient wheel 1's law worked under, μ_c (N5): mu_1 except past a peak", "wheels",
+    MuCap2 => "mu_cap_2", "", "μ_c of wheel 2 (N5)", "wheels",
+    MuCap3 => "mu_cap_3", "", "μ_c of wheel 3 (N5)", "wheels",
+    MuCap4 => "mu_cap_4", "", "μ_c of wheel 4 (N5)", "wheels",
 }
 
 impl Column {
@@ -164,6 +168,8 @@ pub struct Row {
     pub slip_ratio: [Option<f64>; 4],
     /// tan α_i = σ_y,i of each wheel (K2), (K8).
     pub tan_alpha: [Option<f64>; 4],
+    /// The coefficient μ_c,i each wheel's law worked under in the step (N5).
+    pub mu_cap: [Option<f64>; 4],
 }
 
 /// Yaw rates below this leave the ICR undefined in the telemetry [rad/s] (docs/model.md F).
@@ -192,6 +198,7 @@ impl Row {
         let [d1, d2, d3] = self.kinematic_estimate.map_or([None; 3], |d| d.map(Some));
         let [k1, k2, k3, k4] = self.slip_ratio;
         let [a1, a2, a3, a4] = self.tan_alpha;
+        let [c1, c2, c3, c4] = self.mu_cap;
         [
             Some(self.t),
             p0,
@@ -249,6 +256,10 @@ impl Row {
             a2,
             a3,
             a4,
+            c1,
+            c2,
+            c3,
+            c4,
         ]
     }
 
@@ -284,6 +295,7 @@ impl Row {
             gamma_used: c[47],
             slip_ratio: [c[48], c[49], c[50], c[51]],
             tan_alpha: [c[52], c[53], c[54], c[55]],
+            mu_cap: [c[56], c[57], c[58], c[59]],
         }
     }
 
@@ -308,7 +320,8 @@ mod tests {
              mu_1,mu_2,mu_3,mu_4,x_meas,y_meas,theta_meas,v_meas,omega_meas,v_slip,\
              d1_hat,d2_hat,d3_hat,traction_flag,gamma_used,\
              slip_ratio_1,slip_ratio_2,slip_ratio_3,slip_ratio_4,\
-             tan_alpha_1,tan_alpha_2,tan_alpha_3,tan_alpha_4"
+             tan_alpha_1,tan_alpha_2,tan_alpha_3,tan_alpha_4,\
+             mu_cap_1,mu_cap_2,mu_cap_3,mu_cap_4"
         );
     }
 

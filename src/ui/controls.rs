@@ -95,13 +95,23 @@ fn table_controls(
         };
         match (params::lookup(values, p.key), p.slider) {
             (Some(toml::Value::String(current)), _) => {
+                let names = p.names().unwrap_or_default();
                 ui.horizontal(|ui| {
                     ui.label(label).on_hover_text(&tip);
-                    for name in p.names().unwrap_or_default() {
-                        let response = ui.selectable_label(current == name, *name);
+                    let mut pick = |ui: &mut Ui, name: &str| {
+                        let response = ui.selectable_label(current == name, name);
                         if response.on_hover_text(&tip).clicked() && current != name {
                             edits.push(format!("{}={name}", p.key));
                         }
+                    };
+                    // A few names fit in a row; more (the surfaces) go in a menu, so that the
+                    // panel keeps its width.
+                    if names.len() <= 3 {
+                        names.iter().for_each(|name| pick(ui, name));
+                    } else {
+                        egui::ComboBox::from_id_salt(p.key)
+                            .selected_text(current.as_str())
+                            .show_ui(ui, |ui| names.iter().for_each(|name| pick(ui, name)));
                     }
                 });
             }

@@ -4,7 +4,6 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui, pos2, vec2};
 
 use crate::render::scene::grid_spacing;
 use crate::render::{Camera, palette};
-use crate::scenario::ControllerKind;
 use crate::sim::{SceneView, Session, SlopeView};
 
 /// Scale bar, legends and HUD inside `rect` (the scene's area, in points).
@@ -121,7 +120,14 @@ fn slope_arrow(painter: &egui::Painter, at: Pos2, slope: SlopeView, font: FontId
 fn state_box(ui: &Ui, rect: Rect, session: &Session, view: &SceneView) {
     let painter = ui.painter_at(rect);
     if let Some(row) = session.history().last() {
-        let tracks = session.sim().scenario().controller.kind != ControllerKind::OpenLoop;
+        let tracks = session
+            .sim()
+            .scenario()
+            .controller
+            .kind
+            .info()
+            .regulation
+            .is_some();
         let slips: Vec<f64> = view.robot.wheels.iter().map(|w| w.slip).collect();
         let text = state_lines(&row, tracks, &slips).join("\n");
         let galley = painter.layout_no_wrap(text, FontId::monospace(12.0), palette::INK);
@@ -194,7 +200,8 @@ pub fn help(ctx: &egui::Context, open: &mut bool) {
 
 /// The HUD's lines for `row`: velocities, the position error where the controller `tracks` a
 /// reference (an open loop follows none, so its distance from one means nothing), and each
-/// wheel's μ (from the telemetry: only plants with friction report it, D2) and slip.
+/// wheel's μ (from the telemetry: only plants with friction report it, D2), the μ_cap it works
+/// under past a peak (N5), and slip.
 fn state_lines(row: &crate::sim::Row, tracks: bool, slips: &[f64]) -> Vec<String> {
     let mut lines = vec![
         format!("v     {} m/s", signed(row.v, 3)),
@@ -205,12 +212,16 @@ fn state_lines(row: &crate::sim::Row, tracks: bool, slips: &[f64]) -> Vec<String
         lines.push(format!("e_pos {}", length(row.e_pos)));
     }
     for (i, slip) in slips.iter().enumerate() {
-        let mu = row
-            .mu
-            .get(i)
-            .copied()
-            .flatten()
-            .map_or(String::new(), |mu| format!("μ {mu:.2}  "));
+        // Past a peak (N5) the wheel works under less than μ: μ_cap says how much, where it
+        // shows at the HUD's two decimals.
+        let mu = match (
+            row.mu.get(i).copied().flatten(),
+            row.mu_cap.get(i).copied().flatten(),
+        ) {
+            (Some(mu), Some(cap)) if cap < mu - 0.005 => format!("μ {mu:.2} cap {cap:.2}  "),
+            (Some(mu), _) => format!("μ {mu:.2}  "),
+            _ => String::new(),
+        };
         lines.push(format!("wheel {}: {mu}ζ {} rad/s", i + 1, signed(*slip, 2)));
     }
     lines
@@ -261,6 +272,21 @@ mod tests {
             open_loop.iter().all(|l| !l.starts_with("e_pos")),
             "{open_loop:?}"
         );
+    }
+
+    #[test]
+    fn a_wheel_past_its_peak_shows_the_coefficient_it_works_under() {
+        let row = Row {
+            mu: [Some(0.8039), Some(0.8039), None, None],
+            mu_cap: [Some(0.51), Some(0.8039), None, None],
+            ..Row::default()
+        };
+        let lines = state_lines(&row, false, &[5.0, 0.0]);
+        assert!(
+            lines[3].starts_with("wheel 1: μ 0.80 cap 0.51"),
+            "{lines:?}"
+        );
+        assert!(lines[4].starts_with("wheel 2: μ 0.80  ζ"), "{lines:?}");
     }
 
     #[test]

@@ -2,13 +2,15 @@
 //! operating point moving on it live (docs/model.md D and K).
 //! - Law `slip`: |F| / μN = tanh((C/μ)|σ|) against |σ| = |s| / V, one curve per μ under a wheel.
 //! - Law `tanh`: |F| / μN = tanh(k_f |s|) against |s| [m/s], the same curve for every μ.
+//! - Law `peak`: |F| / μ_peak N = μ(|σ|) / μ_peak of (N3), one curve per surface under a wheel,
+//!   so that a wheel past its peak sits on the falling side.
 
 use egui::Color32;
 use egui_plot::{AxisHints, Line, Plot, PlotPoints, Points};
 
 use crate::plant::WheelState;
 use crate::render::{palette, ticks};
-use crate::scenario::{FrictionLawKind, TerrainConfig};
+use crate::scenario::{FrictionLawKind, Surface, TerrainConfig};
 
 /// Points along each curve.
 const CURVE_POINTS: usize = 120;
@@ -32,29 +34,41 @@ pub fn operating_point(law: FrictionLawKind, wheel: &WheelState) -> Option<[f64;
     let slip = slip[0].hypot(slip[1]);
     let x = match law {
         FrictionLawKind::Tanh => slip,
-        FrictionLawKind::Slip => slip / wheel.reference_speed?,
+        FrictionLawKind::Slip | FrictionLawKind::Peak => slip / wheel.reference_speed?,
     };
     Some([x, force[0].hypot(force[1]) / capacity])
 }
 
-/// |F| / μN of the law at slip `x` (|σ| or |s|) under friction coefficient `mu`.
-pub fn normalised_force(terrain: &TerrainConfig, mu: f64, x: f64) -> f64 {
+/// |F| / μN of the law at slip `x` (|σ| or |s|) on `surface` (μN: its μ_peak N).
+pub fn normalised_force(terrain: &TerrainConfig, surface: &Surface, x: f64) -> f64 {
+    let mu = surface.mu_peak;
     match terrain.law {
         FrictionLawKind::Tanh => (terrain.k_f * x).tanh(),
-        FrictionLawKind::Slip if mu > 0.0 => (terrain.slip_stiffness / mu * x).tanh(),
-        FrictionLawKind::Slip => 0.0,
+        _ if mu <= 0.0 => 0.0,
+        FrictionLawKind::Slip => (surface.stiffness / mu * x).tanh(),
+        FrictionLawKind::Peak => surface.curve(x) / mu,
     }
 }
 
-/// The distinct μ under the wheels, in the order of the wheels (one curve each for law `slip`).
-fn distinct_mu(wheels: &[WheelState]) -> Vec<f64> {
-    let mut out: Vec<f64> = Vec::new();
-    for mu in wheels.iter().filter_map(|w| w.mu) {
-        if !out.iter().any(|m| (m - mu).abs() < 1e-9) {
-            out.push(mu);
+/// The distinct surfaces under the wheels, in the order of the wheels (one curve each for laws
+/// `slip` and `peak`).
+fn distinct_surfaces(wheels: &[WheelState]) -> Vec<Surface> {
+    let mut out: Vec<Surface> = Vec::new();
+    for surface in wheels.iter().filter_map(|w| w.surface) {
+        if !out.contains(&surface) {
+            out.push(surface);
         }
     }
     out
+}
+
+/// How a curve is named in the legend: its μ, and under `peak` its sliding μ.
+fn curve_name(law: FrictionLawKind, s: &Surface) -> String {
+    match law {
+        FrictionLawKind::Tanh => "law".to_string(),
+        FrictionLawKind::Slip => format!("μ = {}", s.mu_peak),
+        FrictionLawKind::Peak => format!("μ = {}, μ_slide = {}", s.mu_peak, s.mu_slide),
+    }
 }
 
 /// Draws the plot, `height` points tall.
@@ -62,15 +76,18 @@ pub fn show(ui: &mut egui::Ui, terrain: &TerrainConfig, wheels: &[WheelState], h
     let law = terrain.law;
     let points: Vec<Option<[f64; 2]>> = wheels.iter().map(|w| operating_point(law, w)).collect();
     let curves = match law {
-        FrictionLawKind::Tanh => vec![terrain.mu],
-        FrictionLawKind::Slip => distinct_mu(wheels),
+        FrictionLawKind::Tanh => vec![terrain.bare_surface(terrain.mu)],
+        _ => distinct_surfaces(wheels),
     };
-    // Wide enough to see the curve bend over (tanh(3) = 0.995) and every wheel's point.
+    // Wide enough to see the curve bend over (tanh(3) = 0.995), a peak fall to its sliding
+    // value, and every wheel's point.
     let bend = curves
         .iter()
-        .map(|&mu| match law {
+        .map(|s| match law {
             FrictionLawKind::Tanh => 3.0 / terrain.k_f,
-            FrictionLawKind::Slip => 3.0 * mu.max(0.05) / terrain.slip_stiffness,
+            FrictionLawKind::Slip => 3.0 * s.mu_peak.max(0.05) / s.stiffness,
+            FrictionLawKind::Peak if s.mu_slide < s.mu_peak && s.onset() < 1.0 => 1.1,
+            FrictionLawKind::Peak => 3.0 * s.mu_peak.max(0.05) / s.stiffness,
         })
         .fold(0.0, f64::max);
     let reach = points.iter().flatten().map(|p| p[0]).fold(0.0, f64::max);
@@ -81,13 +98,24 @@ pub fn show(ui: &mut egui::Ui, terrain: &TerrainConfig, wheels: &[WheelState], h
             format!("law tanh (D4): tanh(k_f |s|), k_f = {} s/m", terrain.k_f),
         ),
         FrictionLawKind::Slip => {
-            let mus: Vec<String> = curves.iter().map(|mu| format!("{mu}")).collect();
+            let mus: Vec<String> = curves.iter().map(|s| format!("{}", s.mu_peak)).collect();
             (
                 "|σ| slip (slip ratio, tan α)",
                 format!(
                     "law slip (K3): tanh((C/μ) |σ|), C = {}; curves for μ = {} (steeper: lower μ)",
                     terrain.slip_stiffness,
                     mus.join(", ")
+                ),
+            )
+        }
+        FrictionLawKind::Peak => {
+            let names: Vec<String> = curves.iter().map(|s| curve_name(law, s)).collect();
+            (
+                "|σ| slip (slip ratio, tan α)",
+                format!(
+                    "law peak (N3): rises as the slip law, falls past the peak to μ_slide; \
+                     curves for {}",
+                    names.join(", ")
                 ),
             )
         }
@@ -125,19 +153,15 @@ pub fn show(ui: &mut egui::Ui, terrain: &TerrainConfig, wheels: &[WheelState], h
         .show(ui, |plot| {
             plot.set_plot_bounds_x(0.0..=x_max);
             plot.set_plot_bounds_y(0.0..=1.05);
-            for &mu in &curves {
+            for surface in &curves {
                 let curve: Vec<[f64; 2]> = (0..=CURVE_POINTS)
                     .map(|j| {
                         let x = x_max * j as f64 / CURVE_POINTS as f64;
-                        [x, normalised_force(terrain, mu, x)]
+                        [x, normalised_force(terrain, surface, x)]
                     })
                     .collect();
-                let name = match law {
-                    FrictionLawKind::Tanh => "law".to_string(),
-                    FrictionLawKind::Slip => format!("μ = {mu}"),
-                };
                 plot.line(
-                    Line::new(name, PlotPoints::from(curve))
+                    Line::new(curve_name(law, surface), PlotPoints::from(curve))
                         .color(palette::INK)
                         .width(1.5),
                 );
@@ -174,14 +198,22 @@ mod tests {
     #[test]
     fn the_curves_are_the_laws_of_k3_and_d4() {
         let slip = terrain("slip");
+        let half = slip.bare_surface(0.5);
         // (K3): small slip has the slope C / μ, and the curve saturates at 1.
         let x = 1e-6;
-        let slope = normalised_force(&slip, 0.5, x) / x;
+        let slope = normalised_force(&slip, &half, x) / x;
         assert!((slope - 8.0 / 0.5).abs() < 1e-6, "{slope}");
-        assert!((normalised_force(&slip, 0.5, 10.0) - 1.0).abs() < 1e-12);
+        assert!((normalised_force(&slip, &half, 10.0) - 1.0).abs() < 1e-12);
         let tanh = terrain("tanh");
-        let slope = normalised_force(&tanh, 0.5, x) / x;
+        let slope = normalised_force(&tanh, &half, x) / x;
         assert!((slope - tanh.k_f).abs() < 1e-6 * tanh.k_f, "{slope}");
+        // (N3): the same rise, then down to μ_slide / μ_peak = slide_ratio at |σ| = 1.
+        let peak = terrain("peak");
+        let bare = peak.bare_surface(0.5);
+        let slope = normalised_force(&peak, &bare, x) / x;
+        assert!((slope - 8.0 / 0.5).abs() < 1e-6, "{slope}");
+        let slid = normalised_force(&peak, &bare, 1.0);
+        assert!((slid - peak.slide_ratio).abs() < 1e-6, "{slid}");
     }
 
     #[test]
@@ -206,5 +238,9 @@ mod tests {
             ..wheel
         };
         assert_eq!(operating_point(FrictionLawKind::Slip, &unloaded), None);
+        assert_eq!(
+            operating_point(FrictionLawKind::Peak, &wheel),
+            Some([0.1, 0.5])
+        );
     }
 }

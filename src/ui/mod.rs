@@ -158,10 +158,14 @@ impl UiState {
 /// skid-steering one (and slips on rapier).
 pub fn default_plots(s: &Scenario) -> Vec<PlotKind> {
     use crate::scenario::ControllerKind;
-    use PlotKind::{Disturbance, Gamma, Icr, Kinematic, Slip, Torque, TrackingError, Velocity};
+    use PlotKind::{
+        Disturbance, FrictionLaw, Gamma, Icr, Kinematic, Slip, Torque, TrackingError, Velocity,
+    };
     match (&s.robot, s.plant.kind, s.controller.kind) {
         // An open loop tracks nothing: what the wheels and the robot do is the point.
         (_, PlantKind::Rapier, ControllerKind::OpenLoop) => vec![Velocity, Slip, Torque],
+        // Slip control (docs/model.md N.3): the wheels on the law's curve, and what it costs.
+        (_, _, ControllerKind::SlipControl) => vec![Velocity, Slip, FrictionLaw, Torque],
         // The baseline estimates nothing: on rapier what the wheels do is the story.
         (RobotConfig::DiffDrive(_), PlantKind::Rapier, ControllerKind::ComputedTorque) => {
             vec![TrackingError, Slip, Torque]

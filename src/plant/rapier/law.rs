@@ -6,13 +6,15 @@
 //! motion at the start of the step:
 //! - [`TanhLaw`]: k_f while the contact slides, blending to k_rest at rest ((D4), (H3b));
 //! - [`SlipLaw`]: k = min(C / (μ V), k_rest), which turns the law into one of slip ratio and slip
-//!   angle with the slip stiffness C ((K1)–(K4)).
+//!   angle with the slip stiffness C ((K1)–(K4));
+//! - [`PeakLaw`]: the slip law under a capacity μ_c N that falls past the surface's peak, read
+//!   from the contact's slip at the step's start ((N4), (N5)).
 
 use crate::math;
 use glam::{DMat2, DVec2};
 
 use super::friction::{ContactLaw, log_cosh};
-use crate::scenario::{FrictionLawKind, TerrainConfig};
+use crate::scenario::{FrictionLawKind, Surface, TerrainConfig};
 
 /// Ground speed over which (H3b) blends a contact's gain from k_rest to k_f, v_st [m/s].
 const REST_SPEED: f64 = 0.01;
@@ -63,8 +65,10 @@ pub struct ContactMotion {
     pub rim: f64,
     /// Friction capacity μ_i N_i [N].
     pub capacity: f64,
-    /// Friction coefficient μ_i under the contact.
+    /// Friction coefficient μ_i under the contact (its surface's μ_peak, (N1)).
     pub mu: f64,
+    /// The surface under the contact, scaled by the wheel's factor (N1).
+    pub surface: Surface,
 }
 
 impl ContactMotion {
@@ -132,25 +136,62 @@ impl FrictionLaw for TanhLaw {
 }
 
 /// The slip law (K1)–(K4): F = −μN tanh((C/μ)|σ|) σ̂ with σ = s / V, as (D4) with the gain
-/// k = min(C / (μ V), k_rest).
+/// k = min(C / (μ V), k_rest); the slip stiffness C is the contact's surface's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlipLaw {
-    /// Slip stiffness C: force per unit load per unit slip (K3) [1/rad].
-    pub stiffness: f64,
     /// Floor v_eps of the reference speed (K1) [m/s].
     pub v_eps: f64,
     /// Cap k_rest on the gain (K4) [s/m].
     pub k_rest: f64,
 }
 
-impl FrictionLaw for SlipLaw {
-    fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
+impl SlipLaw {
+    /// (K4) with the capacity `capacity` of coefficient `mu`: the gain min(C / (μ V), k_rest).
+    fn contact(&self, motion: &ContactMotion, capacity: f64, mu: f64) -> SmoothCoulomb {
         let v = motion.reference_speed(self.v_eps);
         // μ = 0 gives C / 0 = ∞ and the cap: a contact of no capacity, whatever its gain.
         SmoothCoulomb {
-            capacity: motion.capacity,
-            k: (self.stiffness / (motion.mu * v)).min(self.k_rest),
+            capacity,
+            k: (motion.surface.stiffness / (mu * v)).min(self.k_rest),
         }
+    }
+}
+
+impl FrictionLaw for SlipLaw {
+    /// A named surface brings its own C; a bare μ has `terrain.slip_stiffness` (N1).
+    fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
+        self.contact(motion, motion.capacity, motion.mu)
+    }
+}
+
+/// The peak law (N1)–(N5): the slip law with the capacity μ_c N, μ_c = M(σ_e) of the surface's
+/// envelope at the contact's slip when the step starts, σ_e = |s| / max(V, v_static).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakLaw {
+    /// The slip law it scales (K1)–(K4).
+    pub slip: SlipLaw,
+    /// Floor v_static of the speed in σ_e (N4) [m/s].
+    pub v_static: f64,
+}
+
+impl PeakLaw {
+    /// μ_c of (N5): the envelope at σ_e of (N4).
+    pub fn capacity_coefficient(&self, motion: &ContactMotion) -> f64 {
+        let speed = motion.reference_speed(self.slip.v_eps).max(self.v_static);
+        motion.surface.envelope(motion.slip().length() / speed)
+    }
+}
+
+impl FrictionLaw for PeakLaw {
+    fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
+        let mu_c = self.capacity_coefficient(motion);
+        // Where there is no fall M = μ_peak exactly, and this is (K4) bit for bit (N-T8).
+        let capacity = if mu_c == motion.mu {
+            motion.capacity
+        } else {
+            motion.capacity * (mu_c / motion.mu)
+        };
+        self.slip.contact(motion, capacity, mu_c)
     }
 }
 
@@ -170,11 +211,18 @@ pub fn of(terrain: &TerrainConfig) -> Box<dyn FrictionLaw> {
             k_f: terrain.k_f,
             k_rest: terrain.k_rest,
         }),
-        FrictionLawKind::Slip => Box::new(SlipLaw {
-            stiffness: terrain.slip_stiffness,
-            v_eps: terrain.v_eps,
-            k_rest: terrain.k_rest,
+        FrictionLawKind::Slip => Box::new(slip_law(terrain)),
+        FrictionLawKind::Peak => Box::new(PeakLaw {
+            slip: slip_law(terrain),
+            v_static: terrain.v_static,
         }),
+    }
+}
+
+fn slip_law(terrain: &TerrainConfig) -> SlipLaw {
+    SlipLaw {
+        v_eps: terrain.v_eps,
+        k_rest: terrain.k_rest,
     }
 }
 
@@ -221,5 +269,93 @@ mod tests {
                 "{s}"
             );
         }
+    }
+
+    /// A contact on `surface` with load `load`, moving at `ground` with rim speed `rim`.
+    fn motion(surface: Surface, load: f64, ground: DVec2, rim: f64) -> ContactMotion {
+        ContactMotion {
+            ground,
+            forward: DVec2::X,
+            rim,
+            capacity: surface.mu_peak * load,
+            mu: surface.mu_peak,
+            surface,
+        }
+    }
+
+    fn peak() -> PeakLaw {
+        PeakLaw {
+            slip: SlipLaw {
+                v_eps: 1e-4,
+                k_rest: 1e4,
+            },
+            v_static: 0.05,
+        }
+    }
+
+    /// Deterministic states over slips from rolling to locked and spinning, and side slip.
+    fn states() -> impl Iterator<Item = (DVec2, f64)> {
+        (0..4000).map(|i| {
+            let a = f64::from(i);
+            let speed = 0.06 + 3.0 * (0.37 * a).sin().abs();
+            let ground = speed * DVec2::from_angle(0.9 * (1.3 * a).sin());
+            let rim = speed * 2.2 * (0.71 * a).cos();
+            (ground, rim)
+        })
+    }
+
+    #[test]
+    fn without_a_fall_the_peak_law_freezes_to_the_slip_law_exactly() {
+        // N-T1: μ_slide = μ_peak gives (K4) bit for bit.
+        let flat = Surface {
+            stiffness: 21.6,
+            mu_peak: 0.8039,
+            peak_slip: 0.1307,
+            mu_slide: 0.8039,
+        };
+        let law = peak();
+        for (ground, rim) in states() {
+            let m = motion(flat, 122.6, ground, rim);
+            assert_eq!(law.freeze(&m), law.slip.freeze(&m), "{ground} {rim}");
+        }
+    }
+
+    #[test]
+    fn the_peak_law_stays_inside_its_circle_dissipates_and_is_n3_when_steady() {
+        // N-T1: |F| ≤ μ_c N ≤ μ_peak N, F·s ≤ 0, and with s⁺ = s the force is N μ(|σ|) of (N3).
+        let law = peak();
+        let load = 156.96;
+        for (_, surface) in crate::scenario::SurfaceName::presets() {
+            for (ground, rim) in states() {
+                let m = motion(surface, load, ground, rim);
+                let frozen = law.freeze(&m);
+                assert!(frozen.capacity <= m.capacity * (1.0 + 1e-15));
+                let s = m.slip();
+                let (force, _) = frozen.force(s);
+                assert!(force.length() <= frozen.capacity * (1.0 + 4e-16));
+                // The force on the chassis is −∇D: it opposes the slip.
+                assert!(-force.dot(s) <= 0.0);
+                let speed = m.reference_speed(1e-4);
+                if speed < law.v_static {
+                    continue; // (N6): more grip there, tested below
+                }
+                let steady = load * surface.curve(s.length() / speed);
+                assert!(
+                    (force.length() - steady).abs() <= 1e-12 * steady.max(1e-300),
+                    "{surface:?} at {s}: {} against {steady}",
+                    force.length()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn below_v_static_a_contact_keeps_more_grip() {
+        // (N6): a creeping contact reads the envelope at |s| / v_static < |σ|.
+        let wet = crate::scenario::SurfaceName::WetAsphalt.preset().unwrap();
+        let creeping = motion(wet, 100.0, DVec2::new(0.01, 0.0), 0.0);
+        let mu_c = peak().capacity_coefficient(&creeping);
+        assert!((mu_c - wet.envelope(0.2)).abs() < 1e-15, "{mu_c}");
+        assert!(mu_c > wet.envelope(1.0));
     }
 }

@@ -32,7 +32,7 @@ use super::{
 use crate::robot::DiffDriveModel;
 use crate::robot::{Command, TrueState};
 use crate::scenario::{
-    ObstacleConfig, RobotConfig, Scenario, TerrainConfig, WheelMode, WheelsConfig,
+    ObstacleConfig, RobotConfig, Scenario, Surface, TerrainConfig, WheelMode, WheelsConfig,
 };
 
 /// Wheel spin rates beyond this count as diverged [rad/s].
@@ -50,6 +50,10 @@ pub struct WheelForce {
     pub slip: DVec2,
     /// Friction coefficient under the wheel μ_i (D2).
     pub mu: f64,
+    /// The coefficient the step's law worked under, μ_c,i (N5): μ_i except past a peak.
+    pub mu_cap: f64,
+    /// The surface under the wheel (N1).
+    pub surface: Surface,
     /// The reference speed V_i of (K1) at the start of the step [m/s].
     pub reference_speed: f64,
     /// σ_i = s_i⁺ / V_i (K2) in the wheel's axes of the solve: x = −κ, y = tan α.
@@ -103,6 +107,7 @@ impl Default for Contacts {
             rim: 0.0,
             capacity: 0.0,
             mu: 0.0,
+            surface: Surface::NONE,
         };
         Self {
             list: [none; MAX_CONTACTS],
@@ -143,6 +148,10 @@ pub struct RapierPlant {
     v_eps: f64,
     dt: f64,
     wheels_mode: WheelsConfig,
+    /// The ground speeds v_px of the last step a slip was held in, for (N9)'s prediction.
+    held_ground_speeds: Option<[f64; SPINS]>,
+    /// v_static of (N4), the floor of (N9)'s driving speed [m/s].
+    v_static: f64,
     motors: Motors,
     spins: [f64; SPINS],
     /// Unwrapped heading θ (rapier's angle is wrapped to (−π, π]).
@@ -235,6 +244,8 @@ impl RapierPlant {
             slope: Slope::of(&s.terrain),
             dt: s.dt,
             wheels_mode: s.wheels.clone(),
+            held_ground_speeds: None,
+            v_static: s.terrain.v_static,
             motors: Motors::new(&layout, s.dt),
             spins,
             heading: theta,
@@ -296,7 +307,42 @@ impl RapierPlant {
             _ if t < w.from => None,
             WheelMode::Locked => Some([0.0; SPINS]),
             WheelMode::Prescribed => Some(w.rates),
+            WheelMode::Slip => Some(self.slip_holding_spins()),
         }
+    }
+
+    /// Each spin state's ground speed along the rolling direction now, v_px: the mean over the
+    /// wheels it turns [m/s].
+    fn ground_speeds(&self) -> [f64; SPINS] {
+        let (origin, rotation) = self.pose();
+        let body = &self.world.bodies[self.body];
+        let (mut sum, mut count) = ([0.0f64; SPINS], [0.0f64; SPINS]);
+        for w in &self.layout.wheels {
+            let point = origin + rotation.rotate(w.position);
+            sum[w.spin] += body.velocity_at_point(point).dot(rotation);
+            count[w.spin] += 1.0;
+        }
+        std::array::from_fn(|j| sum[j] / count[j].max(1.0))
+    }
+
+    /// (N9): the spins that give each side the slip ratio κ of `wheels.slip_ratio` if the ground
+    /// speed changes as in the last step: braking r w = max(v̂ + κ v, 0), driving
+    /// r w = b / (1 − κ) − (b − v̂), b = max(v̂, v_static), with v̂ = 2 v_n − v_(n−1).
+    fn slip_holding_spins(&self) -> [f64; SPINS] {
+        let now = self.ground_speeds();
+        let before = self.held_ground_speeds.unwrap_or(now);
+        let v_static = self.v_static;
+        std::array::from_fn(|j| {
+            let kappa = self.wheels_mode.slip_ratio[j];
+            let (v, predicted) = (now[j], 2.0 * now[j] - before[j]);
+            let rim = if kappa < 0.0 {
+                (predicted + kappa * v).max(0.0)
+            } else {
+                let b = predicted.max(v_static);
+                b / (1.0 - kappa) - (b - predicted)
+            };
+            rim / self.layout.radius
+        })
     }
 
     fn commanded(command: &Command) -> [f64; SPINS] {
@@ -318,16 +364,23 @@ impl RapierPlant {
         let body = &self.world.bodies[self.body];
         let com = body.center_of_mass();
         let load = self.slope.load_factor;
+        // (N4): a held spin enters with the rate the step holds it at.
+        let spins = self.fixed_spins(t).unwrap_or(self.spins);
         let mut out = Contacts::default();
         for w in &layout.wheels {
             let point = origin + rotation.rotate(w.position);
-            let mu = self.terrain.mu_at(point.to_array(), t) * w.mu_factor;
+            let surface = self
+                .terrain
+                .surface_at(point.to_array(), t)
+                .scaled(w.mu_factor);
+            let mu = surface.mu_peak;
             let motion = ContactMotion {
                 ground: body.velocity_at_point(point),
                 forward: rotation,
-                rim: layout.radius * self.spins[w.spin],
+                rim: layout.radius * spins[w.spin],
                 capacity: mu * w.normal * load,
                 mu,
+                surface,
             };
             let contact = Contact {
                 offset: point - com,
@@ -348,6 +401,7 @@ impl RapierPlant {
                 rim: 0.0,
                 capacity: layout.drive.rolling_resistance * normal * load,
                 mu: 0.0,
+                surface: Surface::NONE,
             };
             let contact = Contact {
                 offset: point - com,
@@ -409,10 +463,12 @@ impl RapierPlant {
         let mut mu = [None; 4];
         let mut slip_ratio = [None; 4];
         let mut tan_alpha = [None; 4];
+        let mut mu_caps = [None; 4];
         for (i, w) in self.layout.wheels.iter().enumerate() {
             let motion = &contacts.motions[i];
             wheel_rates[i] = Some(self.spins[w.spin]);
             mu[i] = Some(motion.mu);
+            mu_caps[i] = Some(mu_cap(&contacts.list[i], motion));
             // (K8): κ = −σ_x, tan α = σ_y. The slip now is the last solve's s⁺ in that solve's
             // axes, the slip its law acted on (read in the axes a step later it would be off by
             // ω dt, as v_lat would); before the first step, the state's own.
@@ -432,7 +488,18 @@ impl RapierPlant {
             mu,
             slip_ratio,
             tan_alpha,
+            mu_cap: mu_caps,
         }
+    }
+}
+
+/// μ_c of a contact's law over the step (N5): μ × (the frozen capacity / μN), μ itself unless a
+/// peak fell.
+fn mu_cap(contact: &Contact<SmoothCoulomb>, motion: &ContactMotion) -> f64 {
+    if contact.law.capacity == motion.capacity {
+        motion.mu
+    } else {
+        motion.mu * (contact.law.capacity / motion.capacity)
     }
 }
 
@@ -458,6 +525,9 @@ impl Plant for RapierPlant {
         let (velocity, omega) = self.body_velocity();
         self.previous = Some((DVec2::new(velocity.x, omega), DVec2::from(tau)));
         let fixed = self.fixed_spins(t);
+        if fixed.is_some() && self.wheels_mode.mode == WheelMode::Slip {
+            self.held_ground_speeds = Some(self.ground_speeds());
+        }
         let contacts = found.contacts();
         let layout = &self.layout;
         // (D9): u* = u_n + dt M⁻¹ [m g sin α ψ̂ (H5), 0, τ_j − β w_j]
@@ -517,12 +587,15 @@ impl Plant for RapierPlant {
             if i < layout.wheels.len() {
                 let slip = solution.slips[i];
                 let reference_speed = motion.reference_speed(self.v_eps);
+                let mu_cap = mu_cap(c, motion);
                 self.forces.push(WheelForce {
                     point,
                     force: impulse / dt,
                     capacity: motion.capacity,
                     slip,
                     mu: motion.mu,
+                    mu_cap,
+                    surface: motion.surface,
                     reference_speed,
                     slip_ratios: DVec2::new(slip.dot(c.forward), slip.dot(c.forward.perp()))
                         / reference_speed,
@@ -571,6 +644,7 @@ impl Plant for RapierPlant {
         self.law = law::of(terrain);
         self.caster_law = law::caster(terrain);
         self.v_eps = terrain.v_eps;
+        self.v_static = terrain.v_static;
     }
 
     fn wheels(&self) -> Vec<WheelState> {
@@ -589,6 +663,8 @@ impl Plant for RapierPlant {
                     slip_velocity: force.map(|f| f.slip.to_array()),
                     reference_speed: force.map(|f| f.reference_speed),
                     mu: force.map(|f| f.mu),
+                    mu_cap: force.map(|f| f.mu_cap),
+                    surface: force.map(|f| f.surface),
                     at_free_speed: self.motors.at_free_speed(self.spins[w.spin]),
                 }
             })
