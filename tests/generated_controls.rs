@@ -100,7 +100,8 @@ fn a_patch_painted_while_paused_shows_at_once() {
     let mut session = Session::new(s.clone());
     let mut patches = s.terrain.patches.clone();
     patches.push(scenario::PatchConfig::Circle {
-        mu: 0.05,
+        mu: Some(0.05),
+        surface: None,
         center: [0.0, 0.0],
         radius: 1.0,
     });

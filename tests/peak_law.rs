@@ -180,6 +180,122 @@ fn with_no_fall_the_peak_law_is_the_slip_law_bit_for_bit() {
     }
 }
 
+/// `brake_test` from 2.5 m/s on wet asphalt with `more` overrides, stopped at rest.
+fn stop_with(more: &[&str]) -> f64 {
+    let mut overrides = vec![
+        "terrain.law=peak",
+        "terrain.surface=wet_asphalt",
+        "initial.v=2.5",
+        "duration=8",
+    ];
+    overrides.extend_from_slice(more);
+    stopping_distance(&run("brake_test", &overrides))
+}
+
+#[test]
+fn a_patch_a_schedule_step_and_a_users_surface_bring_their_own_sliding_coefficient() {
+    // N-T2's distances v0² / (2 μ_slide g), on the place that names the surface.
+    let on_wet = stop_with(&[]);
+    assert!((on_wet / 0.6246 - 1.0).abs() < 1e-3, "{on_wet}");
+    let snow_patch = stop_with(&[
+        r#"terrain.patches=[{shape="rect", surface="snow", min=[-1.0, -1.0], max=[10.0, 1.0]}]"#,
+    ]);
+    assert!(
+        (snow_patch / 2.4503 - 1.0).abs() < 1e-3,
+        "snow patch: {snow_patch}"
+    );
+    // A patch beside the path changes nothing.
+    let beside = stop_with(&[
+        r#"terrain.patches=[{shape="rect", surface="snow", min=[-1.0, 2.0], max=[10.0, 3.0]}]"#,
+    ]);
+    assert_eq!(beside, on_wet);
+    // A user's surface, from the first step by the schedule: 2.5² / (2 · 0.4 · 9.81) m.
+    let mine = stop_with(&[
+        "terrain.surfaces.rubber_on_tile={mu_peak=0.6, mu_slide=0.4, peak_slip=0.15, slip_stiffness=15.0}",
+        r#"terrain.mu_schedule=[{t=0.0, surface="rubber_on_tile"}]"#,
+    ]);
+    let expected = 2.5 * 2.5 / (2.0 * 0.4 * 9.81);
+    assert!(
+        (mine / expected - 1.0).abs() < 1e-3,
+        "{mine} against {expected}"
+    );
+    // The same user surface on the ground: the same stop, bit for bit.
+    let ground = stop_with(&[
+        "terrain.surfaces.rubber_on_tile={mu_peak=0.6, mu_slide=0.4, peak_slip=0.15, slip_stiffness=15.0}",
+        "terrain.surface=rubber_on_tile",
+    ]);
+    assert_eq!(ground, mine);
+}
+
+#[test]
+fn a_place_gives_a_mu_or_a_surface_and_a_users_surface_is_checked() {
+    let check = |sets: &[&str]| {
+        let mut args = vec!["check", "brake_test", "--set", "terrain.law=peak"];
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        let out = common::skidpad(&args);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+        )
+    };
+    let (code, err, _) = check(&[
+        r#"terrain.patches=[{shape="circle", mu=0.3, surface="snow", center=[0.0, 0.0], radius=1.0}]"#,
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("terrain.patches[0]") && err.contains("not both"),
+        "{err}"
+    );
+    let (code, err, _) = check(&[r#"terrain.mu_schedule=[{t=1.0}]"#]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("terrain.mu_schedule[0]") && err.contains("needs mu"),
+        "{err}"
+    );
+    let (code, err, _) = check(&[r#"terrain.mu_schedule=[{t=1.0, surface="gravel"}]"#]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("terrain.mu_schedule[0].surface")
+            && err.contains("wet_asphalt")
+            && err.contains("terrain.surfaces"),
+        "{err}"
+    );
+    let (code, err, _) = check(&[
+        "terrain.surfaces.snow={mu_peak=0.6, mu_slide=0.7, peak_slip=0.15, slip_stiffness=15.0}",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("terrain.surfaces.snow: \"snow\" is a preset"),
+        "{err}"
+    );
+    assert!(
+        err.contains("terrain.surfaces.snow.mu_slide") && err.contains("(0, mu_peak = 0.6]"),
+        "{err}"
+    );
+    // `check` lists every place's surface with its onset.
+    let (code, _, out) = check(&[
+        "terrain.surfaces.tile={mu_peak=0.6, mu_slide=0.4, peak_slip=0.15, slip_stiffness=15.0}",
+        r#"terrain.patches=[{shape="circle", surface="tile", center=[0.0, 0.0], radius=1.0}]"#,
+        r#"terrain.mu_schedule=[{t=1.0, surface="snow"}]"#,
+    ]);
+    assert_eq!(code, Some(0));
+    assert!(
+        out.contains("terrain.patches[0], tile: C = 15 1/rad, μ_peak = 0.6"),
+        "{out}"
+    );
+    assert!(
+        out.contains("terrain.mu_schedule[0] from 1 s, snow: C = 13 1/rad"),
+        "{out}"
+    );
+    assert!(
+        out.contains("terrain.surfaces.tile:") && out.contains("onset x_p = 0.1500"),
+        "{out}"
+    );
+}
+
 #[test]
 fn a_surface_and_the_peak_law_are_keys_that_check_lists_and_refuses_out_of_range() {
     let ok = common::skidpad(&[
@@ -474,6 +590,49 @@ fn abs_stop(set: &[&str]) -> f64 {
 }
 
 #[test]
+fn the_tuner_finds_slip_gains_that_beat_locked_wheels_on_every_surface() {
+    // Issue: the tuner takes the slip controller's gains over surfaces. The check is what the
+    // plant did with the gains it wrote: each surface's stop, against locked wheels there.
+    let dir = std::env::temp_dir().join(format!("skidpad-abs-tune-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("abs_tuned.toml");
+    let tuned = common::skidpad(&[
+        "tune",
+        "lesson_abs",
+        "--param",
+        "controller.slip_kp=1:300:log",
+        "--param",
+        "controller.slip_ki=100:100000:log",
+        "--over",
+        "terrain.surface=wet_asphalt,dry_asphalt,snow",
+        "--metric",
+        "final_e_pos",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        tuned.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tuned.stderr)
+    );
+    let file = out.to_str().unwrap();
+    for (surface, locked) in [
+        ("wet_asphalt", 0.6246),
+        ("dry_asphalt", 0.4191),
+        ("snow", 2.4503),
+    ] {
+        let set = format!("terrain.surface={surface}");
+        let rows = run(file, &[&set, "duration=6"]);
+        let stop = rows.last().unwrap().pose[0];
+        // Measured 0.41, 0.31 and 1.75 m: about 0.7 of the locked stop on each.
+        assert!(
+            stop < 0.8 * locked,
+            "{surface}: {stop} m against locked {locked} m"
+        );
+    }
+}
+
+#[test]
 fn lesson_abs_the_slip_controller_stops_near_the_ideal_holder_and_without_the_peak_abs_wins_nothing()
  {
     let locked = abs_stop(&["wheels.mode=locked"]);
@@ -489,6 +648,16 @@ fn lesson_abs_the_slip_controller_stops_near_the_ideal_holder_and_without_the_pe
     assert!(
         controlled < ideal + 0.1 * (locked - ideal),
         "{controlled} m"
+    );
+    // A brake only resists its wheel's turning: once stopped the robot stays where it stopped
+    // (before that rule the PI, still asking for κ* = −0.13, drove it backwards to −13 m/s).
+    let rows = run("lesson_abs", &["duration=4"]);
+    let end = rows.last().unwrap();
+    assert!(end.v.abs() < 1e-3, "creeps at {} m/s", end.v);
+    assert!(
+        (end.pose[0] - controlled).abs() < 2e-3,
+        "ends at {} m",
+        end.pose[0]
     );
     // The cause removed: the same μ_peak and C with no fall. Locked wheels slide at μ_peak then,
     // and the three stop within 15 mm of one another (measured 0.3963, 0.3970, 0.4112 m).

@@ -279,6 +279,50 @@ fn k_t5_without_the_cause_a_rigid_tyre_has_no_yaw_amplification() {
     assert!((measured - 1.0).abs() < 5e-4, "{measured}");
 }
 
+#[test]
+fn n_t9_small_slips_are_the_slip_law_under_the_peak_law_bit_for_bit() {
+    // N-T9: K-T5's circles (C = 10 and 20) and K-T4's below the fold never pass the onset of a
+    // bare μ = 0.5 (x_p = max(0.15, 3 μ / C)), so the peak law with its fall (slide_ratio 0.7)
+    // gives the slip law's motion exactly.
+    for (v, c, duration, ratio) in [
+        (0.5, 10.0, 20.0, 1.03290),
+        (0.5, 20.0, 20.0, 1.01619),
+        (0.97 * V_FOLD, 10.0, 30.0, 1.9286),
+    ] {
+        let stiffness = format!("terrain.slip_stiffness={c}");
+        let (slip, ..) = dd_circle(v, duration, &[&stiffness]);
+        let (peak, ..) = dd_circle(
+            v,
+            duration,
+            &[&stiffness, "terrain.law=peak", "terrain.slide_ratio=0.7"],
+        );
+        let motion = |r: &Row| (r.pose, r.v, r.v_lat, r.omega, r.slip_ratio, r.tan_alpha);
+        assert!(
+            slip.iter().map(motion).eq(peak.iter().map(motion)),
+            "v = {v}, C = {c}: the laws part"
+        );
+        let measured = peak.last().unwrap().omega / (v / 5.0);
+        assert!(
+            (measured - ratio).abs() < 5e-4,
+            "v = {v}, C = {c}: {measured}"
+        );
+        // Why they agree: every wheel's slip stays short of the onset, where the envelope is
+        // still μ_peak (the telemetry's μ_cap says so).
+        let onset = 0.15_f64.max(3.0 * 0.5 / c);
+        let largest = peak
+            .iter()
+            .flat_map(|r| r.slip_ratio.iter().take(2).chain(&r.tan_alpha[..2]))
+            .flatten()
+            .fold(0.0_f64, |m, s| m.max(s.abs()));
+        assert!(largest < onset, "v = {v}, C = {c}: |σ| reached {largest}");
+        assert!(
+            peak.iter()
+                .all(|r| r.mu_cap[..2].iter().all(|cap| *cap == Some(0.5))),
+            "v = {v}, C = {c}: an envelope fell"
+        );
+    }
+}
+
 // ---------------------------------------------------------------- K-T6, K-T7: braking and holding
 
 #[test]

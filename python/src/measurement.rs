@@ -50,6 +50,55 @@ impl Measurement {
 
 #[pymethods]
 impl Measurement {
+    /// A measurement of one's own, for testing a controller away from the plant:
+    /// `Measurement(t, pose, v, omega, wheel_rates=(0, 0), applied_torque=None)`, in the units
+    /// of its fields.
+    #[new]
+    #[pyo3(signature = (t, pose, v, omega, wheel_rates=(0.0, 0.0), applied_torque=None))]
+    fn new(
+        t: f64,
+        pose: (f64, f64, f64),
+        v: f64,
+        omega: f64,
+        wheel_rates: (f64, f64),
+        applied_torque: Option<(f64, f64)>,
+    ) -> Self {
+        Self {
+            inner: control::Measurement {
+                t,
+                pose: pose.into(),
+                v,
+                omega,
+                wheel_rates: wheel_rates.into(),
+                applied_torque: applied_torque.map(Into::into),
+            },
+        }
+    }
+
+    /// Pickles and copies as its fields: `pickle`, `copy.deepcopy` and process pools.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let m = &slf.get().inner;
+        let args = (
+            m.t,
+            (m.pose[0], m.pose[1], m.pose[2]),
+            m.v,
+            m.omega,
+            (m.wheel_rates[0], m.wheel_rates[1]),
+            m.applied_torque.map(|[r, l]| (r, l)),
+        );
+        Ok((
+            slf.get_type().into_any(),
+            args.into_pyobject(slf.py())?.into_any(),
+        ))
+    }
+
+    /// Equal when every field is (bit for bit: NaN is not equal to itself).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
     /// Time of the sample [s].
     #[getter]
     fn t(&self) -> f64 {
@@ -146,6 +195,47 @@ pub const REFERENCE_FIELDS: [&str; 8] = [
 
 #[pymethods]
 impl ReferenceSample {
+    /// A reference sample of one's own, for testing a controller away from the plant:
+    /// `ReferenceSample(t, pose, v, omega, v_dot=0, omega_dot=0)`, in the units of its fields.
+    #[new]
+    #[pyo3(signature = (t, pose, v, omega, v_dot=0.0, omega_dot=0.0))]
+    fn new(t: f64, pose: (f64, f64, f64), v: f64, omega: f64, v_dot: f64, omega_dot: f64) -> Self {
+        Self {
+            t,
+            inner: control::ReferenceSample {
+                pose: pose.into(),
+                v,
+                omega,
+                v_dot,
+                omega_dot,
+            },
+        }
+    }
+
+    /// Pickles and copies as its fields.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (t, r) = (slf.get().t, &slf.get().inner);
+        let args = (
+            t,
+            (r.pose[0], r.pose[1], r.pose[2]),
+            r.v,
+            r.omega,
+            r.v_dot,
+            r.omega_dot,
+        );
+        Ok((
+            slf.get_type().into_any(),
+            args.into_pyobject(slf.py())?.into_any(),
+        ))
+    }
+
+    /// Equal when every field is.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .is_ok_and(|o| o.get().t == self.t && o.get().inner == self.inner)
+    }
+
     /// Time [s].
     #[getter]
     fn t(&self) -> f64 {

@@ -78,6 +78,36 @@ impl Scenario {
         guard(|| self.inner.to_toml().map_err(scenario_error))
     }
 
+    /// The scenario as versioned text: what its file and edits wrote and which keys the user
+    /// set, for another process. `Scenario.from_state` reads it back; pickling uses it.
+    fn to_state(&self) -> PyResult<String> {
+        guard(|| self.inner.to_state().map_err(scenario_error))
+    }
+
+    /// The scenario that `to_state` wrote, equal to it, edits included. Text of another
+    /// skidpad version raises `ScenarioError`, which says to pass `to_toml()` instead.
+    #[staticmethod]
+    fn from_state(state: &str) -> PyResult<Self> {
+        guard(|| {
+            let inner = scenario::Scenario::from_state(state).map_err(scenario_error)?;
+            Ok(Self { inner })
+        })
+    }
+
+    /// Pickles (and deep-copies) as its state text: Ray, Dask, joblib and `multiprocessing`
+    /// take a Scenario as an argument.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_state = slf.get_type().getattr("from_state")?;
+        Ok((from_state, (slf.get().to_state()?,)))
+    }
+
+    /// Equal when every value that runs, the file's keys and the user's edits are.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
     /// Its name.
     #[getter]
     fn name(&self) -> String {

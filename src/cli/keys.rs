@@ -99,10 +99,17 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
         );
     }
     if rows.iter().any(|p| p.key == "terrain.surface") {
-        emit!("\nterrain.surface names (docs/model.md N.2):");
+        emit!(
+            "\nsurface names for terrain.surface, a patch's surface and a schedule step's \
+             surface (docs/model.md N.2):"
+        );
         for (name, surface) in SurfaceName::presets() {
             emit!("  {:<12}  {}", name.name(), surface.describe());
         }
+        emit!(
+            "  or a scenario's own: terrain.surfaces.NAME = {{mu_peak, mu_slide, peak_slip, \
+             slip_stiffness [1/rad]}}, mu_slide in (0, mu_peak]"
+        );
     }
     Ok(())
 }

@@ -219,18 +219,34 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let t = &s.terrain;
     if s.plant.kind == scenario::PlantKind::Rapier && t.law == scenario::FrictionLawKind::Peak {
         emit!("  surfaces under the peak law (docs/model.md N):");
-        let ground = match t.surface {
-            scenario::SurfaceName::None => format!("ground, bare μ = {}", t.mu),
-            named => format!("ground, {}", named.name()),
+        let name = |mu: Option<f64>, surface: Option<&str>| match (surface, mu) {
+            (Some(name), _) => name.to_string(),
+            (None, mu) => format!("bare μ = {}", mu.unwrap_or(t.mu)),
         };
-        emit!("    {ground}: {}", t.surface_of(t.mu, true).describe());
-        for (i, patch) in t.patches.iter().enumerate() {
-            let bare = t.bare_surface(patch.mu());
+        let ground = name(
+            Some(t.mu),
+            Some(t.surface.as_str()).filter(|n| *n != "none"),
+        );
+        emit!("    ground, {ground}: {}", t.ground_surface().describe());
+        for (i, step) in t.mu_schedule.iter().enumerate() {
+            let place = t.place_surface(step.mu, step.surface.as_deref());
             emit!(
-                "    terrain.patches[{i}], bare μ = {}: {}",
-                patch.mu(),
-                bare.describe()
+                "    terrain.mu_schedule[{i}] from {} s, {}: {}",
+                step.t,
+                name(step.mu, step.surface.as_deref()),
+                place.describe()
             );
+        }
+        for (i, patch) in t.patches.iter().enumerate() {
+            let (mu, surface) = patch.ground();
+            emit!(
+                "    terrain.patches[{i}], {}: {}",
+                name(mu, surface),
+                t.patch_surface(patch).describe()
+            );
+        }
+        for (user, surface) in &t.surfaces {
+            emit!("    terrain.surfaces.{user}: {}", surface.describe());
         }
     }
     Ok(())

@@ -69,10 +69,15 @@ impl SlipControl {
         }
     }
 
+    /// The encoder rates of each side [right, left] [rad/s].
+    fn side_rates(&self, m: &Measurement) -> [f64; 2] {
+        let [a, b] = m.wheel_rates;
+        if self.left_first { [b, a] } else { [a, b] }
+    }
+
     /// The measured slip ratio κ̂ of each side [right, left] at ground speed `ground` [m/s].
     fn measured_slip(&self, m: &Measurement, ground: f64) -> [f64; 2] {
-        let [a, b] = m.wheel_rates;
-        let rates = if self.left_first { [b, a] } else { [a, b] };
+        let rates = self.side_rates(m);
         let yaw = self.half_track * m.omega;
         let sides = [ground + yaw, ground - yaw];
         std::array::from_fn(|j| {
@@ -89,14 +94,24 @@ impl Controller for SlipControl {
         let kappa = self.measured_slip(m, ground);
         let g = self.gains;
         let limit = self.torque_limit;
+        let rates = self.side_rates(m);
         let torque: [f64; 2] = std::array::from_fn(|j| {
             let error = g.target[j] - kappa[j];
             let asked = g.kp * error + g.ki * self.integral[j];
+            // A brake (κ* < 0) only resists its wheel's turning (N.3): it slows the wheel to
+            // rest and never spins it backwards, so a stopped robot stays stopped.
+            let (lo, hi) = match (g.target[j] < 0.0, rates[j]) {
+                (false, _) => (-limit, limit),
+                (true, w) if w > 0.0 => (-limit, 0.0),
+                (true, w) if w < 0.0 => (0.0, limit),
+                (true, _) => (0.0, 0.0),
+            };
+            let out = asked.clamp(lo, hi);
             // Integrate only while the motor can still act on the error (no wind-up).
-            if asked.abs() < limit || asked.signum() != error.signum() {
+            if out == asked || asked.signum() != error.signum() {
                 self.integral[j] += error * dt;
             }
-            asked.clamp(-limit, limit)
+            out
         });
         ControlOutput::command(Command::Torque(torque))
     }

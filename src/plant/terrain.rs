@@ -18,40 +18,39 @@ impl Terrain {
         }
     }
 
-    /// μ of the ground outside the patches at time `t`: the last schedule step with `t_i ≤ t`,
-    /// or before the first `terrain.mu` (a named surface's μ_peak).
-    pub fn base_mu(&self, t: f64) -> f64 {
-        self.config
-            .mu_schedule
+    /// The surface of the ground outside the patches at time `t`: the last schedule step with
+    /// `t_i ≤ t`, or before the first `terrain.surface` or the bare `terrain.mu`.
+    pub fn base_surface(&self, t: f64) -> Surface {
+        let c = &self.config;
+        c.mu_schedule
             .iter()
             .rev()
             .find(|step| step.t <= t)
             .map_or_else(
-                || {
-                    self.config
-                        .surface
-                        .preset()
-                        .map_or(self.config.mu, |s| s.mu_peak)
-                },
-                |step| step.mu,
+                || c.ground_surface(),
+                |step| c.place_surface(step.mu, step.surface.as_deref()),
             )
     }
 
+    /// μ of the ground outside the patches at time `t` (a surface's μ_peak).
+    pub fn base_mu(&self, t: f64) -> f64 {
+        self.base_surface(t).mu_peak
+    }
+
     /// μ at world point `p` and time `t`: the last patch listed that contains `p`, else the ground
-    /// (a named surface's μ_peak).
+    /// (a surface's μ_peak).
     pub fn mu_at(&self, p: [f64; 2], t: f64) -> f64 {
         self.surface_at(p, t).mu_peak
     }
 
-    /// The surface at world point `p` and time `t` (N1): a patch's bare μ, a schedule step's
-    /// from its time on, else the ground's named surface or bare `terrain.mu`.
+    /// The surface at world point `p` and time `t` (N1): the last patch listed that contains
+    /// `p`, else the ground's at `t`.
     pub fn surface_at(&self, p: [f64; 2], t: f64) -> Surface {
         let c = &self.config;
-        if let Some(patch) = c.patches.iter().rev().find(|patch| contains(patch, p)) {
-            return c.bare_surface(patch.mu());
+        match c.patches.iter().rev().find(|patch| contains(patch, p)) {
+            Some(patch) => c.patch_surface(patch),
+            None => self.base_surface(t),
         }
-        let scheduled = c.mu_schedule.first().is_some_and(|step| step.t <= t);
-        c.surface_of(self.base_mu(t), !scheduled)
     }
 }
 
@@ -94,21 +93,28 @@ mod tests {
             mu: 1.0,
             patches: vec![
                 PatchConfig::Rect {
-                    mu: 0.15,
+                    mu: Some(0.15),
+                    surface: None,
                     min: [-3.0, 4.5],
                     max: [3.0, 7.5],
                 },
                 PatchConfig::Circle {
-                    mu: 0.5,
+                    mu: Some(0.5),
+                    surface: None,
                     center: [3.0, 6.0],
                     radius: 1.0,
                 },
                 PatchConfig::Polygon {
-                    mu: 0.3,
+                    mu: Some(0.3),
+                    surface: None,
                     points: vec![[10.0, 0.0], [12.0, 0.0], [11.0, 2.0]],
                 },
             ],
-            mu_schedule: vec![MuStep { t: 5.0, mu: 0.8 }],
+            mu_schedule: vec![MuStep {
+                t: 5.0,
+                mu: Some(0.8),
+                surface: None,
+            }],
             ..Default::default()
         })
     }
@@ -133,5 +139,42 @@ mod tests {
         assert_eq!(t.mu_at([0.0, 0.0], 4.999), 1.0);
         assert_eq!(t.mu_at([0.0, 0.0], 5.0), 0.8);
         assert_eq!(t.mu_at([0.0, 6.0], 6.0), 0.15, "patches keep their μ");
+    }
+
+    #[test]
+    fn patches_and_steps_may_name_a_surface_a_preset_or_the_users() {
+        let mine = Surface {
+            stiffness: 8.0,
+            mu_peak: 0.3,
+            peak_slip: 0.2,
+            mu_slide: 0.25,
+        };
+        let mut config = TerrainConfig {
+            mu: 1.0,
+            surfaces: [("gravel".to_string(), mine)].into(),
+            ..Default::default()
+        };
+        config.patches.push(PatchConfig::Circle {
+            mu: None,
+            surface: Some("snow".to_string()),
+            center: [0.0, 5.0],
+            radius: 1.0,
+        });
+        config.mu_schedule.push(MuStep {
+            t: 2.0,
+            mu: None,
+            surface: Some("gravel".to_string()),
+        });
+        let t = Terrain::new(&config);
+        let snow = crate::scenario::SurfaceName::Snow.preset().unwrap();
+        assert_eq!(t.surface_at([0.0, 5.0], 0.0), snow);
+        assert_eq!(t.surface_at([0.0, 0.0], 1.0), config.bare_surface(1.0));
+        assert_eq!(t.surface_at([0.0, 0.0], 2.0), mine);
+        assert_eq!(t.mu_at([0.0, 0.0], 3.0), 0.3);
+        assert_eq!(
+            t.surface_at([0.0, 5.0], 3.0),
+            snow,
+            "the patch outlasts the step"
+        );
     }
 }

@@ -90,8 +90,8 @@ pub fn paint(
         DVec2::new(view.x, view.y + view.height),
     ];
     mesh.convex(&corners, palette::mu_color(world.base_mu));
-    for patch in &world.patches {
-        paint_patch(mesh, patch, camera, view);
+    for (patch, &mu) in world.patches.iter().zip(&world.patch_mu) {
+        paint_patch(mesh, patch, mu, camera, view);
     }
     paint_grid(mesh, camera, view);
     match world.reference.as_ref() {
@@ -152,9 +152,9 @@ fn paint_grid(mesh: &mut Mesh, camera: &Camera, view: &Viewport) {
     }
 }
 
-fn paint_patch(mesh: &mut Mesh, patch: &PatchConfig, camera: &Camera, view: &Viewport) {
+fn paint_patch(mesh: &mut Mesh, patch: &PatchConfig, mu: f64, camera: &Camera, view: &Viewport) {
     let to_screen = |p: [f64; 2]| camera.to_screen(p, view);
-    let fill = palette::mu_color(patch.mu());
+    let fill = palette::mu_color(mu);
     let edge = palette::BLUE.gamma_multiply(0.5);
     let outline: Vec<DVec2> = match patch {
         PatchConfig::Rect { min, max, .. } => vec![

@@ -12,6 +12,7 @@ mod kinds;
 mod overrides;
 pub mod params;
 mod schema;
+mod state;
 mod surface;
 mod switch;
 mod validate;
@@ -25,6 +26,7 @@ pub use kinds::{
 };
 pub use overrides::Override;
 pub use schema::*;
+pub use state::STATE_VERSION;
 pub use surface::{Surface, SurfaceName};
 
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.

@@ -536,7 +536,7 @@ pub static PARAMS: &[Param] = &[
     row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
     row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
-    row("terrain.surface", &["surface"], "", "(N1) named surface of the ground outside the patches (docs/model.md N.2), in place of terrain.mu: under peak its four numbers, under slip its C and μ_peak, under tanh its μ_peak", Choice(SurfaceName::NAMES), FLAG).live().needs(Need::WheelContacts),
+    row("terrain.surface", &["surface"], "", "(N1) named surface of the ground outside the patches, a preset of docs/model.md N.2 or a name of terrain.surfaces, in place of terrain.mu: under peak its four numbers, under slip its C and μ_peak, under tanh its μ_peak", Choice(SurfaceName::NAMES), FLAG).live().needs(Need::WheelContacts),
     row("terrain.law", &["friction law"], "", "(D4) tanh of the slip velocity, (K3) the slip law in slip ratio and slip angle, or (N3) the peak law, whose force falls past a peak, for the wheel contacts", Choice(&["tanh", "slip", "peak"]), FLAG).live().needs(Need::WheelContacts),
     row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s); not read under terrain.law = slip", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction).under(&[FrictionLawKind::Tanh]),
     row("terrain.slip_stiffness", &["C"], "1/rad", "(K3) slip stiffness of a bare μ under terrain.law = slip or peak (a named surface brings its own): force per unit load per unit slip; small rubber wheels 5–20, large C tends to Coulomb", Number(10.0), Range::closed(0.5, 1000.0)).log_slider(0.5, 1000.0).live().needs(Need::WheelContacts).under(SLIP_LAWS),
@@ -683,6 +683,7 @@ pub type Modelled = fn(PlantUses) -> bool;
 pub const STRUCTURE: &[(&str, Modelled)] = &[
     ("terrain.patches", |u| u.patches),
     ("terrain.mu_schedule", |u| u.patches),
+    ("terrain.surfaces", |u| u.wheel_contacts),
     ("obstacles", |u| u.obstacles),
     ("wheels.mode", |u| u.wheel_contacts),
     ("sensors.kind", |u| u.wheel_contacts),

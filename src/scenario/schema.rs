@@ -5,6 +5,8 @@
 //! so these structs hold no defaults of their own and every value in them is the one that runs.
 //! A switch of kind puts aside the keys the new kinds do not read ([`super::switch`]).
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use super::surface::{Surface, SurfaceName};
@@ -253,9 +255,13 @@ impl FrictionLawKind {
 pub struct TerrainConfig {
     /// Friction coefficient of the ground outside every patch.
     pub mu: f64,
-    /// The named surface of the ground outside the patches (N.2), in place of `mu`.
-    #[serde(default)]
-    pub surface: SurfaceName,
+    /// The named surface of the ground outside the patches (N.2 or `surfaces`), in place of
+    /// `mu`; `"none"` reads `mu`.
+    #[serde(default = "no_surface")]
+    pub surface: String,
+    /// A user's own surfaces by name (N1), for `surface`, a patch or a schedule step.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub surfaces: BTreeMap<String, Surface>,
     /// The wheel contacts' law on the rapier plant: (D4), the slip law (K3) or the peak law (N3).
     pub law: FrictionLawKind,
     /// Smoothing gain of the friction law tanh(k_f s) [s/m]; unset means the plant's default
@@ -293,8 +299,12 @@ pub struct TerrainConfig {
 pub enum PatchConfig {
     /// Axis-aligned rectangle between two corners.
     Rect {
-        /// Friction coefficient inside.
-        mu: f64,
+        /// Friction coefficient inside, a bare μ (N1); a patch gives this or `surface`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        mu: Option<f64>,
+        /// Named surface inside (N.2 or `terrain.surfaces`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        surface: Option<String>,
         /// Corner with the smaller coordinates.
         min: [f64; 2],
         /// Corner with the larger coordinates.
@@ -302,8 +312,12 @@ pub enum PatchConfig {
     },
     /// Disc.
     Circle {
-        /// Friction coefficient inside.
-        mu: f64,
+        /// Friction coefficient inside, a bare μ (N1); a patch gives this or `surface`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        mu: Option<f64>,
+        /// Named surface inside (N.2 or `terrain.surfaces`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        surface: Option<String>,
         /// Centre.
         center: [f64; 2],
         /// Radius.
@@ -311,11 +325,19 @@ pub enum PatchConfig {
     },
     /// Simple polygon, vertices in order.
     Polygon {
-        /// Friction coefficient inside.
-        mu: f64,
+        /// Friction coefficient inside, a bare μ (N1); a patch gives this or `surface`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        mu: Option<f64>,
+        /// Named surface inside (N.2 or `terrain.surfaces`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        surface: Option<String>,
         /// At least three vertices.
         points: Vec<[f64; 2]>,
     },
+}
+
+fn no_surface() -> String {
+    "none".to_string()
 }
 
 impl TerrainConfig {
@@ -330,33 +352,78 @@ impl TerrainConfig {
         }
     }
 
-    /// The surface of a place whose μ is `mu`: the ground's named surface where `ground` is
-    /// true and one is set, else the bare μ.
-    pub fn surface_of(&self, mu: f64, ground: bool) -> Surface {
-        match self.surface.preset() {
-            Some(preset) if ground => preset,
-            _ => self.bare_surface(mu),
+    /// The surface a name stands for: a user's own (`surfaces`) or a preset of N.2; `None` for
+    /// `"none"` and for a name neither has (validation reports that).
+    pub fn named(&self, name: &str) -> Option<Surface> {
+        self.surfaces
+            .get(name)
+            .copied()
+            .or_else(|| SurfaceName::preset_named(name))
+    }
+
+    /// The surface of a place that gives a bare μ or a surface's name (N1). A place with
+    /// neither, which validation refuses, reads as no friction.
+    pub fn place_surface(&self, mu: Option<f64>, surface: Option<&str>) -> Surface {
+        match (surface.and_then(|name| self.named(name)), mu) {
+            (Some(named), _) => named,
+            (None, Some(mu)) => self.bare_surface(mu),
+            (None, None) => Surface::NONE,
         }
+    }
+
+    /// The surface of the ground outside the patches before any schedule step.
+    pub fn ground_surface(&self) -> Surface {
+        self.place_surface(Some(self.mu), Some(&self.surface))
+    }
+
+    /// The surface inside a patch.
+    pub fn patch_surface(&self, patch: &PatchConfig) -> Surface {
+        let (mu, surface) = patch.ground();
+        self.place_surface(mu, surface)
+    }
+
+    /// Every surface name a scenario may give: `"none"`, the presets of N.2, then the user's.
+    pub fn surface_names(&self) -> Vec<String> {
+        SurfaceName::NAMES
+            .iter()
+            .map(|n| n.to_string())
+            .chain(self.surfaces.keys().cloned())
+            .collect()
     }
 }
 
 impl PatchConfig {
-    /// The patch's friction coefficient.
-    pub fn mu(&self) -> f64 {
+    /// The patch's bare μ and surface name, one of which it gives.
+    pub fn ground(&self) -> (Option<f64>, Option<&str>) {
         match self {
-            Self::Rect { mu, .. } | Self::Circle { mu, .. } | Self::Polygon { mu, .. } => *mu,
+            Self::Rect { mu, surface, .. }
+            | Self::Circle { mu, surface, .. }
+            | Self::Polygon { mu, surface, .. } => (*mu, surface.as_deref()),
+        }
+    }
+
+    /// The patch's bare μ and surface name, to edit.
+    pub fn ground_mut(&mut self) -> (&mut Option<f64>, &mut Option<String>) {
+        match self {
+            Self::Rect { mu, surface, .. }
+            | Self::Circle { mu, surface, .. }
+            | Self::Polygon { mu, surface, .. } => (mu, surface),
         }
     }
 }
 
-/// From time `t` on, the ground outside the patches has friction `mu`.
+/// From time `t` on, the ground outside the patches has friction `mu` or the surface `surface`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MuStep {
     /// Start of this step [s].
     pub t: f64,
-    /// Friction coefficient from `t` on.
-    pub mu: f64,
+    /// Friction coefficient from `t` on, a bare μ (N1); a step gives this or `surface`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu: Option<f64>,
+    /// Named surface from `t` on (N.2 or `terrain.surfaces`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<String>,
 }
 
 /// A wall or obstacle: a fixed rapier collider.
@@ -809,7 +876,7 @@ pub struct InitialConfig {
 
 /// What the edits of a scenario have done: which keys the user set, and what kind switches put
 /// aside (the rules are in [`super::switch`]).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Edits {
     /// The keys the user set, as vector or section keys (`controller.k`, `reference.rate`).
     pub user: std::collections::BTreeSet<String>,

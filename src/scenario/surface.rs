@@ -6,10 +6,12 @@ use serde::{Deserialize, Serialize};
 use crate::math;
 
 /// One contact's surface (N1): its slip stiffness, peak and sliding coefficients, and the slip at
-/// which the fall starts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// which the fall starts. A user's own surface in `terrain.surfaces.NAME` is one of these.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Surface {
     /// Slip stiffness C: force per unit load per unit slip at zero slip [1/rad].
+    #[serde(rename = "slip_stiffness")]
     pub stiffness: f64,
     /// Peak friction coefficient μ_peak.
     pub mu_peak: f64,
@@ -71,6 +73,13 @@ impl SurfaceName {
     /// The name a scenario file uses.
     pub fn name(self) -> &'static str {
         Self::NAMES[self as usize]
+    }
+
+    /// The preset a scenario file names, or `None` for `"none"` and for a name that N.2 lacks.
+    pub fn preset_named(name: &str) -> Option<Surface> {
+        Self::presets()
+            .find(|(n, _)| n.name() == name)
+            .map(|(_, s)| s)
     }
 
     /// Every named surface with its preset.

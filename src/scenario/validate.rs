@@ -50,7 +50,7 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
             format!("{} s is longer than duration = {} s", s.dt, s.duration),
         );
     }
-    check_terrain(&mut c, &s.terrain);
+    check_terrain(&mut c, &s.terrain, Kinds::of(s));
     check_obstacles(&mut c, &s.obstacles);
     check_controller(&mut c, &s.controller, s.dt, Kinds::of(s));
     check_timing(&mut c, s);
@@ -60,10 +60,15 @@ pub fn validate(s: &Scenario) -> Vec<Problem> {
     c.problems
 }
 
-fn check_terrain(c: &mut Checker, t: &TerrainConfig) {
+fn check_terrain(c: &mut Checker, t: &TerrainConfig, kinds: Kinds) {
+    check_surfaces(c, t, kinds);
+    if t.surface != "none" {
+        check_surface_name(c, t, "terrain.surface", &t.surface);
+    }
     for (i, patch) in t.patches.iter().enumerate() {
         let key = format!("terrain.patches[{i}]");
-        c.number(&format!("{key}.mu"), patch.mu(), MU, "");
+        let (mu, surface) = patch.ground();
+        check_place(c, t, &key, mu, surface, "a patch");
         match patch {
             PatchConfig::Rect { min, max, .. } => {
                 c.numbers(&format!("{key}.min"), min, COORD, "m");
@@ -105,9 +110,100 @@ fn check_terrain(c: &mut Checker, t: &TerrainConfig) {
             Allowed::closed(0.0, 86_400.0),
             "s",
         );
-        c.number(&format!("{key}.mu"), step.mu, MU, "");
+        check_place(
+            c,
+            t,
+            &key,
+            step.mu,
+            step.surface.as_deref(),
+            "a schedule step",
+        );
         if i > 0 && step.t <= t.mu_schedule[i - 1].t {
             c.fail(&format!("{key}.t"), "schedule times must increase strictly");
+        }
+    }
+}
+
+/// A place (a patch or a schedule step) gives a bare μ or a surface's name, not both (N1).
+fn check_place(
+    c: &mut Checker,
+    t: &TerrainConfig,
+    key: &str,
+    mu: Option<f64>,
+    surface: Option<&str>,
+    what: &str,
+) {
+    match (mu, surface) {
+        (Some(mu), None) => c.number(&format!("{key}.mu"), mu, MU, ""),
+        (None, Some(name)) => check_surface_name(c, t, &format!("{key}.surface"), name),
+        (Some(_), Some(_)) => c.fail(
+            key,
+            format!("{what} gives mu or surface, not both: the surface brings its own μ"),
+        ),
+        (None, None) => c.fail(
+            key,
+            format!("{what} needs mu (a bare friction coefficient) or surface (a name)"),
+        ),
+    }
+}
+
+/// A surface's name is a preset of docs/model.md N.2 or a key of `terrain.surfaces`.
+fn check_surface_name(c: &mut Checker, t: &TerrainConfig, key: &str, name: &str) {
+    if t.named(name).is_none() {
+        let quoted = |names: Vec<&str>| {
+            let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+            quoted.join(", ")
+        };
+        let presets = quoted(super::SurfaceName::NAMES[1..].to_vec());
+        let own = match t.surfaces.keys().map(String::as_str).collect::<Vec<_>>() {
+            own if own.is_empty() => "none yet".to_string(),
+            own => quoted(own),
+        };
+        c.fail(
+            key,
+            format!(
+                "{name:?} is not a surface: allowed a preset of docs/model.md N.2 ({presets}) or \
+                 a name defined in terrain.surfaces ({own})"
+            ),
+        );
+    }
+}
+
+/// A user's surfaces (N1): a name of their own, and the four numbers in the ranges of the bare
+/// μ's keys, with μ_slide ≤ μ_peak.
+fn check_surfaces(c: &mut Checker, t: &TerrainConfig, kinds: Kinds) {
+    let range = |key: &str| params::find(key, kinds).map_or(MU, |p| p.range);
+    for (name, s) in &t.surfaces {
+        let key = format!("terrain.surfaces.{name}");
+        if name == "none" || super::SurfaceName::preset_named(name).is_some() {
+            c.fail(
+                &key,
+                format!(
+                    "{name:?} is a preset of docs/model.md N.2: give your surface another name"
+                ),
+            );
+        }
+        c.number(&format!("{key}.mu_peak"), s.mu_peak, MU, "");
+        c.number(
+            &format!("{key}.slip_stiffness"),
+            s.stiffness,
+            range("terrain.slip_stiffness"),
+            "1/rad",
+        );
+        c.number(
+            &format!("{key}.peak_slip"),
+            s.peak_slip,
+            range("terrain.peak_slip"),
+            "",
+        );
+        if !(s.mu_slide > 0.0 && s.mu_slide <= s.mu_peak) {
+            c.fail(
+                &format!("{key}.mu_slide"),
+                format!(
+                    "{} is out of range: allowed (0, mu_peak = {}]",
+                    s.mu_slide, s.mu_peak
+                ),
+            );
         }
     }
 }

@@ -260,6 +260,9 @@ impl Sim {
             reference_now: self.reference.sample(t).pose,
             base_mu: Terrain::new(&self.scenario.terrain).base_mu(t),
             patches: self.scenario.terrain.patches.clone(),
+            patch_mu: (self.scenario.terrain.patches.iter())
+                .map(|p| self.scenario.terrain.patch_surface(p).mu_peak)
+                .collect(),
             obstacles: self.scenario.obstacles.clone(),
             slope: SlopeView::of(&self.scenario.terrain),
             mu_map: Kinds::of(&self.scenario).plant_uses().patches,

@@ -54,6 +54,8 @@ pub struct SceneView {
     pub base_mu: f64,
     /// Friction patches.
     pub patches: Vec<PatchConfig>,
+    /// The μ (a surface's μ_peak) inside each patch, in the order of `patches`.
+    pub patch_mu: Vec<f64>,
     /// Walls and obstacles.
     pub obstacles: Vec<ObstacleConfig>,
     /// The ground's tilt, where it has one.

@@ -95,7 +95,16 @@ fn table_controls(
         };
         match (params::lookup(values, p.key), p.slider) {
             (Some(toml::Value::String(current)), _) => {
-                let names = p.names().unwrap_or_default();
+                // The ground's surface may also be one the scenario defines.
+                let names: Vec<String> = match p.key {
+                    "terrain.surface" => s.terrain.surface_names(),
+                    _ => p
+                        .names()
+                        .unwrap_or_default()
+                        .iter()
+                        .map(|n| n.to_string())
+                        .collect(),
+                };
                 ui.horizontal(|ui| {
                     ui.label(label).on_hover_text(&tip);
                     let mut pick = |ui: &mut Ui, name: &str| {
@@ -549,25 +558,27 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, valu
     let mut patches = t.patches.clone();
     let mut changed = false;
     let mut remove = None;
+    let names = t.surface_names();
     for (i, patch) in patches.iter_mut().enumerate() {
         ui.horizontal(|ui| {
-            let mu = match patch {
-                PatchConfig::Rect { mu, .. }
-                | PatchConfig::Circle { mu, .. }
-                | PatchConfig::Polygon { mu, .. } => mu,
-            };
-            if let Some(v) = slider(
-                ui,
-                &format!("μ patch {}", i + 1),
-                *mu,
-                0.0..=2.0,
-                "",
-                &format!(
-                    "friction coefficient inside this patch; allowed {}",
-                    MU.describe("")
-                ),
-                false,
-            ) {
+            let (mu, surface) = patch.ground_mut();
+            if let Some(name) = surface {
+                ui.label(format!("patch {}", i + 1));
+                changed |= surface_menu(ui, ("patch surface", i), name, &names[1..]);
+            } else if let Some(mu) = mu
+                && let Some(v) = slider(
+                    ui,
+                    &format!("μ patch {}", i + 1),
+                    *mu,
+                    0.0..=2.0,
+                    "",
+                    &format!(
+                        "friction coefficient inside this patch; allowed {}",
+                        MU.describe("")
+                    ),
+                    false,
+                )
+            {
                 *mu = v;
                 changed = true;
             }
@@ -594,9 +605,37 @@ fn terrain_section(ui: &mut Ui, state: &mut UiState, session: &mut Session, valu
         ui.selectable_value(&mut state.paint, PaintTool::Circle, "circle");
     });
     if state.paint != PaintTool::None {
-        ui.add(egui::Slider::new(&mut state.paint_mu, 0.0..=2.0).text("μ of new patch"));
+        ui.horizontal(|ui| {
+            ui.label("new patch");
+            surface_menu(ui, "paint surface", &mut state.paint_surface, &names);
+        });
+        if state.paint_surface == "none" {
+            ui.add(egui::Slider::new(&mut state.paint_mu, 0.0..=2.0).text("μ of new patch"));
+        }
         ui.label(egui::RichText::new("drag in the scene to paint").small());
     }
+}
+
+/// A menu of surface names (docs/model.md N.2 and the scenario's own); true when `current`
+/// changed.
+fn surface_menu(
+    ui: &mut Ui,
+    id: impl std::hash::Hash + std::fmt::Debug,
+    current: &mut String,
+    names: &[String],
+) -> bool {
+    let mut changed = false;
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(current.as_str())
+        .show_ui(ui, |ui| {
+            for name in names {
+                if ui.selectable_label(current == name, name).clicked() && current != name {
+                    *current = name.clone();
+                    changed = true;
+                }
+            }
+        });
+    changed
 }
 
 /// The drive train and the sensors (docs/model.md H): edits that take effect at the next reset (R).

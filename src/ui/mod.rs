@@ -64,6 +64,9 @@ pub struct UiState {
     pub paint: PaintTool,
     /// μ of a newly painted patch.
     pub paint_mu: f64,
+    /// The surface of the next painted patch (docs/model.md N.2 or the scenario's own); `"none"`
+    /// paints `paint_mu`.
+    pub paint_surface: String,
     /// World point, and screen point, where the current paint drag started.
     paint_start: Option<(DVec2, egui::Pos2)>,
     /// Where "Save" writes.
@@ -131,6 +134,7 @@ impl UiState {
             window: TimeWindow::Last(10.0),
             paint: PaintTool::None,
             paint_mu: 0.15,
+            paint_surface: "none".to_string(),
             paint_start: None,
             save_path: format!("{}_edited.toml", scenario.name),
             message: None,
@@ -536,15 +540,20 @@ fn paint(
             (state.paint_start.take(), response.interact_pointer_pos())
     {
         let end = world(p);
-        let mu = state.paint_mu;
+        let (mu, surface) = match state.paint_surface.as_str() {
+            "none" => (Some(state.paint_mu), None),
+            name => (None, Some(name.to_string())),
+        };
         let patch = match tool {
             PaintTool::Rect => PatchConfig::Rect {
                 mu,
+                surface,
                 min: start.min(end).to_array(),
                 max: start.max(end).to_array(),
             },
             _ => PatchConfig::Circle {
                 mu,
+                surface,
                 center: start.to_array(),
                 radius: (end - start).length(),
             },

@@ -125,7 +125,7 @@ impl TunePanel {
                 .terrain
                 .patches
                 .iter()
-                .map(|p| format!("{}", p.mu()))
+                .map(|p| p.ground().0.map_or_else(String::new, |mu| format!("{mu}")))
                 .collect();
         }
         let now = (s.name.clone(), s.controller.kind.name());
@@ -165,8 +165,12 @@ impl TunePanel {
     fn conditions(&self, s: &Scenario) -> Result<Vec<Over>, String> {
         let mut axes = Vec::new();
         for (i, (patch, text)) in s.terrain.patches.iter().zip(&self.patch_mu).enumerate() {
+            // A patch that names a surface keeps it: the search varies bare μ only.
+            let Some(mu) = patch.ground().0 else {
+                continue;
+            };
             let over = Over::parse(&format!("terrain.patches.{i}.mu={}", text.trim()))?;
-            if over.values.len() > 1 || over.values[0] != format!("{}", patch.mu()) {
+            if over.values.len() > 1 || over.values[0] != format!("{mu}") {
                 axes.push(over);
             }
         }
@@ -355,7 +359,16 @@ fn body(ui: &mut Ui, panel: &mut TunePanel, session: &mut Session) {
                 ui.end_row();
             }
         });
-        for (i, text) in panel.patch_mu.iter_mut().enumerate() {
+        for (i, (text, patch)) in panel
+            .patch_mu
+            .iter_mut()
+            .zip(&s.terrain.patches)
+            .enumerate()
+        {
+            if let (_, Some(surface)) = patch.ground() {
+                ui.label(format!("patch {}: {surface}, kept", i + 1));
+                continue;
+            }
             ui.horizontal(|ui| {
                 ui.label(format!("μ patch {}", i + 1));
                 ui.text_edit_singleline(text)
