@@ -22,6 +22,21 @@ class RunResult:
     def __getitem__(self, column: str) -> np.ndarray:
         return self.columns[column]
 
+    def __eq__(self, other: object) -> bool:
+        """The same run: equal summaries but for the wall-clock time it took (``wall_s``), and
+        equal columns, value for value (NaN equal to NaN: a column that does not apply matches
+        itself)."""
+        if not isinstance(other, RunResult):
+            return NotImplemented
+        untimed = lambda s: {k: v for k, v in s.items() if k != "wall_s"}  # noqa: E731
+        return (
+            untimed(self.summary) == untimed(other.summary)
+            and self.columns.keys() == other.columns.keys()
+            and all(np.array_equal(v, other.columns[k], equal_nan=True) for k, v in self.columns.items())
+        )
+
+    __hash__ = None  # mutable, like the dict and arrays it holds
+
     def __len__(self) -> int:
         first = next(iter(self.columns.values()), None)
         return 0 if first is None else len(first)

@@ -51,6 +51,12 @@ class Scenario:
     def with_set(self, set: Mapping[str, Any]) -> "Scenario":
         """A copy with more overrides."""
     def to_toml(self) -> str: ...
+    def to_state(self) -> str:
+        """Versioned text of the scenario and its edits, for another process; pickling uses it."""
+    @staticmethod
+    def from_state(state: str) -> "Scenario":
+        """The scenario to_state wrote, equal to it; another version raises ScenarioError."""
+    def __eq__(self, other: object) -> bool: ...
     @property
     def name(self) -> str: ...
     @property
@@ -70,6 +76,16 @@ class Scenario:
 class Measurement:
     """What the sensors give at one control sample: never the truth."""
 
+    def __init__(
+        self,
+        t: float,
+        pose: Tuple[float, float, float],
+        v: float,
+        omega: float,
+        wheel_rates: Tuple[float, float] = (0.0, 0.0),
+        applied_torque: Optional[Tuple[float, float]] = None,
+    ) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
     @property
     def t(self) -> float:
         """[s]"""
@@ -94,6 +110,16 @@ class Measurement:
 class ReferenceSample:
     """The reference at one control sample."""
 
+    def __init__(
+        self,
+        t: float,
+        pose: Tuple[float, float, float],
+        v: float,
+        omega: float,
+        v_dot: float = 0.0,
+        omega_dot: float = 0.0,
+    ) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
     @property
     def t(self) -> float: ...
     @property
