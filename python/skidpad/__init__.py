@@ -23,6 +23,7 @@ from ._skidpad import (
     Scenario,
     ScenarioError,
     Sim,
+    SimState,
     keys,
     scenarios,
 )
@@ -46,6 +47,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Sim",
+    "SimState",
     "keys",
     "open",
     "run",

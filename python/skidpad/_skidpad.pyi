@@ -151,6 +151,12 @@ class Sim:
         record: bool = True,
     ) -> None: ...
     def reset(self) -> Measurement: ...
+    def snapshot(self) -> SimState:
+        """The whole state now: plant, controller, sensors and their streams, clock, log position."""
+    def restore(self, state: SimState) -> None:
+        """Back (or on) to state: the same commands then give the same rows, bit for bit."""
+    def copy(self) -> "Sim":
+        """An independent copy in the same state, with a copy of the log."""
     def measurement(self) -> Measurement: ...
     def reference(self) -> ReferenceSample: ...
     def step(self, command: Optional[Command] = None) -> Measurement:
@@ -174,6 +180,18 @@ class Sim:
         """Control period [s]."""
     @property
     def scenario(self) -> Scenario: ...
+
+class SimState:
+    """The whole state of a Sim at one control sample; pickles as versioned bytes."""
+
+    @property
+    def t(self) -> float:
+        """Time of the next step [s]."""
+    def to_bytes(self) -> bytes:
+        """The scenario, the live edits and the external law's commands, to replay elsewhere."""
+    @staticmethod
+    def from_bytes(data: bytes) -> "SimState":
+        """The state to_bytes wrote, the run replayed; another version raises ScenarioError."""
 
 class _Batch:
     def __init__(

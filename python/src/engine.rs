@@ -1,11 +1,12 @@
 //! One run as Python drives it: the library's [`skidpad::sim::Sim`], stepped one control
 //! period at a time, with its telemetry table and summary kept as the CLI keeps them.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use skidpad::control::CommandSlot;
 use skidpad::scenario::{Scenario, Signal};
-use skidpad::sim::{self, ColumnTable, Divergence, Row, Selection, Summary};
+use skidpad::sim::{self, ColumnTable, Divergence, Row, Selection, Summary, TableMark};
 
 /// Steps between two looks at whether a whole run should stop (a few ms of simulation).
 pub const CHECK_EVERY: u64 = 1024;
@@ -22,6 +23,94 @@ pub struct Runner {
     diverged: Option<Divergence>,
     /// Wall time spent stepping [s].
     wall: f64,
+    /// The external law's commands so far, one per control period.
+    history: History,
+}
+
+/// The commands an external law gave, one per control period, newest first. Snapshots taken
+/// along the way share it, so that taking one copies nothing; a restore goes back to an
+/// earlier list, which nothing changes.
+#[derive(Clone, Default)]
+pub struct History {
+    newest: Option<Arc<Given>>,
+    len: usize,
+}
+
+/// One command and the ones before it.
+struct Given {
+    command: [f64; 2],
+    before: Option<Arc<Given>>,
+}
+
+impl Drop for Given {
+    /// Unlinks the list one entry at a time: a recursive drop of a long run's list would
+    /// overflow the stack.
+    fn drop(&mut self) {
+        let mut next = self.before.take();
+        while let Some(entry) = next {
+            next = match Arc::try_unwrap(entry) {
+                Ok(mut only) => only.before.take(),
+                Err(_) => None,
+            };
+        }
+    }
+}
+
+impl History {
+    fn push(&mut self, command: [f64; 2]) {
+        self.newest = Some(Arc::new(Given {
+            command,
+            before: self.newest.take(),
+        }));
+        self.len += 1;
+    }
+
+    /// The commands, oldest first.
+    pub fn to_vec(&self) -> Vec<[f64; 2]> {
+        let mut out = Vec::with_capacity(self.len);
+        let mut at = self.newest.as_deref();
+        while let Some(given) = at {
+            out.push(given.command);
+            at = given.before.as_deref();
+        }
+        out.reverse();
+        out
+    }
+}
+
+/// A run's whole state at one control sample: what [`Runner::restore`] goes back to.
+pub struct RunnerState {
+    sim: sim::Sim,
+    log: Option<TableMark>,
+    /// The log itself, where the state brings its rows along (one rebuilt by a replay), so
+    /// that it restores into a Sim that lacks them.
+    rows: Option<ColumnTable>,
+    summary: Summary,
+    last_row: Option<Row>,
+    diverged: Option<Divergence>,
+    history: History,
+}
+
+impl RunnerState {
+    /// Time of the next step [s].
+    pub fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Plant steps taken.
+    pub fn steps(&self) -> u64 {
+        self.sim.step_index()
+    }
+
+    /// The live edits made so far, each with the step before which it took effect.
+    pub fn edits(&self) -> &[(u64, String)] {
+        self.sim.edits()
+    }
+
+    /// The external law's commands so far, oldest first.
+    pub fn commands(&self) -> Vec<[f64; 2]> {
+        self.history.to_vec()
+    }
 }
 
 impl Runner {
@@ -52,7 +141,116 @@ impl Runner {
             last_row: None,
             diverged: None,
             wall: 0.0,
+            history: History::default(),
         }
+    }
+
+    /// The whole state now: plant, controller, sensors and their random streams, the clock,
+    /// the summary and the log position. Fails where the law cannot be copied.
+    pub fn snapshot(&self) -> Result<RunnerState, String> {
+        Ok(RunnerState {
+            sim: self.sim.try_clone()?,
+            log: self.log.as_ref().map(ColumnTable::mark),
+            rows: None,
+            summary: self.summary.clone(),
+            last_row: self.last_row,
+            diverged: self.diverged.clone(),
+            history: self.history.clone(),
+        })
+    }
+
+    /// The state now with the log's rows along: one that restores into any run of its kind.
+    pub fn into_state(self) -> Result<RunnerState, String> {
+        let mut state = self.snapshot()?;
+        state.rows = self.log;
+        Ok(state)
+    }
+
+    /// Goes back (or on) to `state`, which stays as it is for another restore. The log drops
+    /// its rows after the state's, or takes the state's own; a state past this log's rows
+    /// (an earlier restore dropped them, or another run's) is refused unless it brings them.
+    pub fn restore(&mut self, state: &RunnerState) -> Result<(), String> {
+        let sim = state.sim.try_clone()?;
+        if let (Some(log), Some(mark)) = (self.log.as_mut(), &state.log) {
+            match &state.rows {
+                Some(rows) => *log = rows.clone(),
+                None if log.rewind(mark) => {}
+                None => {
+                    return Err(format!(
+                        "this state (t = {} s) is past this Sim's log, which holds its rows to \
+                         t = {} s only (an earlier restore dropped the rest, or the state is \
+                         another Sim's): restore states in the order you come back to them, \
+                         or pass the state through pickle, which brings its rows",
+                        state.time(),
+                        self.sim.time()
+                    ));
+                }
+            }
+        }
+        self.slot = sim.command_slot();
+        self.sim = sim;
+        self.summary = state.summary.clone();
+        self.last_row = state.last_row;
+        self.diverged = state.diverged.clone();
+        self.history = state.history.clone();
+        Ok(())
+    }
+
+    /// An independent run in the same state, with a copy of the log.
+    pub fn try_clone(&self) -> Result<Runner, String> {
+        let sim = self.sim.try_clone()?;
+        Ok(Runner {
+            slot: sim.command_slot(),
+            sim,
+            signal: self.signal,
+            log: self.log.clone(),
+            summary: self.summary.clone(),
+            last_row: self.last_row,
+            diverged: self.diverged.clone(),
+            wall: self.wall,
+            history: self.history.clone(),
+        })
+    }
+
+    /// The run of `scenario` brought to `steps` plant steps again: the `edits` applied at their
+    /// steps and, with an external law, one of `commands` per control period. What a state
+    /// carried to another process is rebuilt from.
+    pub fn replay(
+        scenario: &Scenario,
+        external: Option<Signal>,
+        selection: Option<&Selection>,
+        commands: &[[f64; 2]],
+        edits: &[(u64, String)],
+        steps: u64,
+    ) -> Result<Runner, String> {
+        let mut runner = Runner::new(scenario, external, selection);
+        let mut edits = edits.iter().peekable();
+        let mut commands = commands.iter();
+        loop {
+            let now = runner.sim.step_index();
+            while let Some((_, edit)) = edits.next_if(|(at, _)| *at <= now) {
+                runner
+                    .sim
+                    .apply_edit(edit)
+                    .map_err(|e| format!("the edit {edit:?} no longer applies: {e}"))?;
+            }
+            if now >= steps || runner.done() {
+                break;
+            }
+            let command = match external {
+                Some(_) => Some(*commands.next().ok_or("the state has too few commands")?),
+                None => None,
+            };
+            // A divergence is part of the state: the replay ends where the run did.
+            let _ = runner.step(command);
+        }
+        if runner.sim.step_index() != steps {
+            return Err(format!(
+                "the replay reached step {} of {steps}",
+                runner.sim.step_index()
+            ));
+        }
+        Ok(runner)
     }
 
     /// The library's run.
@@ -100,6 +298,7 @@ impl Runner {
     pub fn step(&mut self, command: Option<[f64; 2]>) -> Result<(), Divergence> {
         if let (Some(slot), Some(command)) = (&self.slot, command) {
             slot.set(command);
+            self.history.push(command);
         }
         let started = Instant::now();
         let outcome = loop {

@@ -10,6 +10,7 @@ mod run;
 mod scenario;
 mod signals;
 mod sim;
+mod state;
 mod values;
 mod window;
 
@@ -37,6 +38,7 @@ fn _skidpad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<measurement::Measurement>()?;
     m.add_class::<measurement::ReferenceSample>()?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<state::SimState>()?;
     m.add_class::<batch::Batch>()?;
     m.add_function(wrap_pyfunction!(scenario::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::keys, m)?)?;

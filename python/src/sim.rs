@@ -15,6 +15,7 @@ use crate::engine::Runner;
 use crate::errors::{diverged, guard, scenario_error, warn_all};
 use crate::measurement::{Measurement, ReferenceSample};
 use crate::scenario::Scenario;
+use crate::state::{RunKind, SimState};
 use crate::values::{json_to_python, override_of};
 
 /// The law of a run from `controller=` and `command=`: `None` for the scenario's own, or the
@@ -73,6 +74,13 @@ pub fn signal_named(name: &str, what: &str) -> PyResult<Signal> {
     }
 }
 
+/// ", with the external law in torques" or the like, or "" for the scenario's own law.
+fn describe_law(external: Option<Signal>) -> String {
+    external.map_or_else(String::new, |s| {
+        format!(" with an external law in {}", signal_name(s))
+    })
+}
+
 /// The `command_kind` of a signal.
 pub fn signal_name(signal: Signal) -> &'static str {
     match signal {
@@ -110,9 +118,7 @@ pub fn command_of(value: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
 /// `Measurement`; `truth()`, `row()` and `log()` are for plots and checks, not for control.
 #[pyclass(module = "skidpad")]
 pub struct Sim {
-    scenario: skidpad::scenario::Scenario,
-    external: Option<Signal>,
-    record: bool,
+    kind: RunKind,
     runner: Mutex<Runner>,
 }
 
@@ -122,12 +128,7 @@ impl Sim {
     }
 
     fn fresh(&self) -> Runner {
-        let selection = Selection::default();
-        Runner::new(
-            &self.scenario,
-            self.external,
-            self.record.then_some(&selection),
-        )
+        self.kind.runner()
     }
 }
 
@@ -142,19 +143,65 @@ impl Sim {
         record: bool,
     ) -> PyResult<Self> {
         guard(|| {
-            let external = external_signal(&scenario.inner, controller, command)?;
-            let selection = Selection::default();
-            Ok(Self {
-                runner: Mutex::new(Runner::new(
-                    &scenario.inner,
-                    external,
-                    record.then_some(&selection),
-                )),
+            let kind = RunKind {
+                external: external_signal(&scenario.inner, controller, command)?,
                 scenario: scenario.inner.clone(),
-                external,
                 record,
+            };
+            Ok(Self {
+                runner: Mutex::new(kind.runner()),
+                kind,
             })
         })
+    }
+
+    /// The whole state now, at this control sample: plant, controller, sensors and their
+    /// random streams, clock, summary and log position. `restore(state)` comes back to it, as
+    /// often as wanted; it pickles (versioned bytes). Taking and restoring one costs a few
+    /// microseconds on `ellipse_ice`.
+    fn snapshot(&self) -> PyResult<SimState> {
+        guard(|| SimState::of(&self.kind, &self.runner()))
+    }
+
+    /// Goes back (or on) to `state`: the same commands then give the same rows, bit for bit.
+    /// The log drops the rows after the state's. A state of another scenario, or one whose
+    /// rows an earlier restore dropped, raises `ScenarioError`.
+    fn restore(&self, state: &SimState) -> PyResult<()> {
+        guard(|| {
+            if state.kind != self.kind {
+                return Err(scenario_error(format!(
+                    "restore: this state belongs to a Sim of {:?}{}, not this one of {:?}{}: \
+                     restore a state into a Sim made as the one it was taken from",
+                    state.kind.scenario.name,
+                    describe_law(state.kind.external),
+                    self.kind.scenario.name,
+                    describe_law(self.kind.external),
+                )));
+            }
+            self.runner()
+                .restore(&state.state())
+                .map_err(|e| scenario_error(format!("restore: {e}")))
+        })
+    }
+
+    /// An independent copy in the same state, with a copy of the log: stepping one leaves
+    /// the other as it was.
+    fn copy(&self) -> PyResult<Self> {
+        guard(|| {
+            let runner = self.runner().try_clone().map_err(scenario_error)?;
+            Ok(Self {
+                kind: self.kind.clone(),
+                runner: Mutex::new(runner),
+            })
+        })
+    }
+
+    fn __copy__(&self) -> PyResult<Self> {
+        self.copy()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> PyResult<Self> {
+        self.copy()
     }
 
     /// Starts again at t = 0 (the edits made with `set` are dropped) and returns the first
@@ -200,7 +247,7 @@ impl Sim {
     #[pyo3(signature = (command=None))]
     fn step(&self, py: Python<'_>, command: Option<&Bound<'_, PyAny>>) -> PyResult<Measurement> {
         guard(|| {
-            let command = match (self.external.is_some(), command) {
+            let command = match (self.kind.external.is_some(), command) {
                 (true, Some(c)) => Some(command_of(c)?),
                 (true, None) => {
                     return Err(PyTypeError::new_err(
@@ -354,7 +401,7 @@ impl Sim {
     /// The control period [s]: how long one command is held.
     #[getter]
     fn period(&self) -> f64 {
-        self.scenario.control_period()
+        self.kind.scenario.control_period()
     }
 
     /// The scenario as it runs now, with the live edits made so far.
@@ -369,14 +416,14 @@ impl Sim {
         let runner = self.runner();
         format!(
             "Sim({:?}, controller={:?}, t={} s of {} s)",
-            self.scenario.name,
+            self.kind.scenario.name,
             if runner.is_external() {
                 "external"
             } else {
                 "scenario"
             },
             runner.sim().time(),
-            self.scenario.duration
+            self.kind.scenario.duration
         )
     }
 }

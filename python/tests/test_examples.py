@@ -55,3 +55,15 @@ def test_the_random_agent_runs_its_episodes(tmp_path):
     episodes = re.findall(r"episode (\d): return (-?[\d.]+) over (\d+) steps", out)
     assert [e[0] for e in episodes] == ["0", "1"]
     assert all(float(r) < 0 and int(n) > 0 for _, r, n in episodes)
+
+
+def test_the_shooting_mpc_wins_over_its_prior_by_planning_from_restored_snapshots(tmp_path):
+    out = run_example("mpc_shooting.py", "--duration", "8", cwd=tmp_path)
+    found = re.search(r"shooting MPC ([\d.]+) mm, its prior alone ([\d.]+) mm, GESO ([\d.]+) mm", out)
+    assert found, out
+    mpc, prior, geso = map(float, found.groups())
+    # The figures of docs/guide/python.md (deterministic): over 5–8 s, across the ice. The cause of
+    # the gain is the planning: the same law without it (the prior alone) tracks three times worse.
+    assert mpc == pytest.approx(1.02, abs=0.01) and prior == pytest.approx(3.06, abs=0.01)
+    assert geso == pytest.approx(0.68, abs=0.01)
+    assert mpc < prior / 2

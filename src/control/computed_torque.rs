@@ -27,6 +27,10 @@ impl ComputedTorque {
 }
 
 impl Controller for ComputedTorque {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        super::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, _dt: f64) -> ControlOutput {
         let track = tracking_command(m, r, self.gains);
         let (z_c, z_c_dot) = (DVec2::from(track.z_c), DVec2::from(track.z_c_dot));

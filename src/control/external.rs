@@ -22,11 +22,16 @@ impl CommandSlot {
     pub fn get(&self) -> [f64; 2] {
         *self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
+
+    /// A new slot holding the same command, shared with nothing.
+    fn detached(&self) -> Self {
+        Self(Arc::new(Mutex::new(self.get())))
+    }
 }
 
 /// A law whose every command comes from its [`CommandSlot`]; it holds the last one given
-/// (zeros before the first).
-#[derive(Debug, Clone)]
+/// (zeros before the first). A copy gets a slot of its own (see [`Controller::command_slot`]).
+#[derive(Debug)]
 pub struct External {
     signal: Signal,
     slot: CommandSlot,
@@ -47,6 +52,17 @@ impl External {
 }
 
 impl Controller for External {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        Some(Box::new(Self {
+            signal: self.signal,
+            slot: self.slot.detached(),
+        }))
+    }
+
+    fn command_slot(&self) -> Option<CommandSlot> {
+        Some(self.slot.clone())
+    }
+
     fn control(&mut self, _m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
         let value = self.slot.get();
         match self.signal {

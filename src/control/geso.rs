@@ -182,6 +182,10 @@ impl Geso {
 }
 
 impl Controller for Geso {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        super::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput {
         // (I4)–(I6): is a wheel sliding? Then the estimates decay instead of integrating (I7).
         let sliding = match (self.levels.traction, self.traction.as_mut()) {

@@ -103,6 +103,10 @@ impl Kanayama {
 }
 
 impl Controller for Kanayama {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        super::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, _dt: f64) -> ControlOutput {
         let z_c = tracking_command(m, r, self.gains).z_c;
         ControlOutput {

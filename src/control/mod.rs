@@ -82,6 +82,21 @@ pub trait Controller: Send {
     fn failure(&mut self) -> Option<String> {
         None
     }
+    /// An independent copy in the same state (observer, integrators, phase), or `None` for a
+    /// law that cannot be copied (one whose state lives outside skidpad, such as a Python
+    /// object's).
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        None
+    }
+    /// Where an external law takes its commands (a copy's is its own); `None` for every other.
+    fn command_slot(&self) -> Option<CommandSlot> {
+        None
+    }
+}
+
+/// [`Controller::boxed_clone`] of a law that is `Clone`.
+pub fn cloned<T: Controller + Clone + 'static>(law: &T) -> Option<Box<dyn Controller>> {
+    Some(Box::new(law.clone()))
 }
 
 /// Builds the controller a (validated) scenario names. Where the plant has a velocity servo

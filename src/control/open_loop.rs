@@ -41,6 +41,10 @@ impl OpenLoop {
 }
 
 impl Controller for OpenLoop {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        super::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, _r: &ReferenceSample, _dt: f64) -> ControlOutput {
         let value = self.value_at(m.t);
         match self.signal {

@@ -227,6 +227,20 @@ impl Controller for Servoed {
     fn failure(&mut self) -> Option<String> {
         self.inner.failure()
     }
+
+    fn command_slot(&self) -> Option<super::CommandSlot> {
+        self.inner.command_slot()
+    }
+
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        Some(Box::new(Self {
+            inner: self.inner.boxed_clone()?,
+            rate_limiter: self.rate_limiter,
+            limits: self.limits,
+            limited: self.limited,
+            velocity_loop: self.velocity_loop.clone(),
+        }))
+    }
 }
 
 #[cfg(test)]

@@ -89,6 +89,10 @@ impl SlipControl {
 }
 
 impl Controller for SlipControl {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        super::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, _r: &ReferenceSample, dt: f64) -> ControlOutput {
         let ground = self.ground.update(m, dt);
         let kappa = self.measured_slip(m, ground);

@@ -122,6 +122,10 @@ impl IdealDiffDrive {
 }
 
 impl Plant for IdealDiffDrive {
+    fn boxed_clone(&self) -> Box<dyn Plant> {
+        Box::new(self.clone())
+    }
+
     fn state(&self, t: f64) -> TrueState {
         let z = self.body_velocity(t);
         let z_w = DVec2::new(self.state[3], self.state[4]);

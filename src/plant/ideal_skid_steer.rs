@@ -111,6 +111,10 @@ impl IdealSkidSteer {
 }
 
 impl Plant for IdealSkidSteer {
+    fn boxed_clone(&self) -> Box<dyn Plant> {
+        Box::new(self.clone())
+    }
+
     fn state(&self, _t: f64) -> TrueState {
         TrueState {
             pose: [self.state[0], self.state[1], self.state[2]],

@@ -106,6 +106,8 @@ pub trait Plant: Send {
     fn solver_report(&self) -> SolverReport {
         SolverReport::default()
     }
+    /// An independent copy in the same state, which steps exactly as this one would.
+    fn boxed_clone(&self) -> Box<dyn Plant>;
 }
 
 /// One wheel as the scene draws it.

@@ -7,14 +7,15 @@ use crate::scenario::{PatchConfig, Surface, TerrainConfig};
 /// Friction coefficient and surface at any point and time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
-    config: TerrainConfig,
+    /// Shared: a copy of the plant shares its terrain until an edit brings another.
+    config: std::sync::Arc<TerrainConfig>,
 }
 
 impl Terrain {
     /// The terrain of a scenario's `[terrain]` section.
     pub fn new(config: &TerrainConfig) -> Self {
         Self {
-            config: config.clone(),
+            config: std::sync::Arc::new(config.clone()),
         }
     }
 

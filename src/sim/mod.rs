@@ -14,7 +14,7 @@ mod view;
 
 use crate::math;
 pub use clock::Clock;
-pub use export::{ColumnTable, CsvWriter, McapWriter, Selection};
+pub use export::{ColumnTable, CsvWriter, McapWriter, Selection, TableMark};
 pub use history::{History, RECENT_ROWS, Series, decimate};
 pub use record::{RecordedEdit, SessionRecord};
 pub use run_log::RunLog;
@@ -77,7 +77,7 @@ impl fmt::Display for Divergence {
 /// the [`Measurement`] and the controller computes a command, which acts from the sample time plus
 /// the actuation latency and is held until the next one takes over.
 pub struct Sim {
-    scenario: Scenario,
+    scenario: std::sync::Arc<Scenario>,
     plant: Box<dyn Plant>,
     /// The plant's true state at the next sample, taken once per step.
     state: TrueState,
@@ -165,6 +165,42 @@ impl Sim {
         Self::with_plant(scenario, plant::build(scenario), make)
     }
 
+    /// An independent copy of the run in its state now (plant, controller, sensors and their
+    /// random streams, pending commands, clock), which steps exactly as this one would. Fails,
+    /// saying why, where the controller cannot be copied (a law whose state lives outside
+    /// skidpad). An external law's copy takes its commands from a slot of its own, holding the
+    /// same command: [`Sim::command_slot`] gives it.
+    pub fn try_clone(&self) -> Result<Sim, String> {
+        let controller = self.controller.boxed_clone().ok_or_else(|| {
+            "this run's controller keeps its state outside skidpad and cannot be copied".to_string()
+        })?;
+        Ok(Sim {
+            scenario: self.scenario.clone(),
+            plant: self.plant.boxed_clone(),
+            state: self.state,
+            sensors: self.sensors.clone(),
+            controller,
+            steps_per_sample: self.steps_per_sample,
+            latency_steps: self.latency_steps,
+            pending: self.pending.clone(),
+            acting: self.acting,
+            latest: self.latest,
+            measured: self.measured,
+            applied_sum: self.applied_sum,
+            reference: self.reference.clone(),
+            clock: self.clock,
+            step_index: self.step_index,
+            total_steps: self.total_steps,
+            path: self.path.clone(),
+            edits: self.edits.clone(),
+        })
+    }
+
+    /// Where an external law in this run takes its commands; `None` for a built-in law.
+    pub fn command_slot(&self) -> Option<control::CommandSlot> {
+        self.controller.command_slot()
+    }
+
     /// Builds the run with an external law in the place of the scenario's own, giving `signal`
     /// (one that [`control::accepts`]) through the servo where one runs, and taking each command
     /// from the returned slot.
@@ -193,7 +229,7 @@ impl Sim {
         };
         Self {
             path: std::sync::Arc::new(sample_path(scenario, &reference)),
-            scenario: scenario.clone(),
+            scenario: std::sync::Arc::new(scenario.clone()),
             plant,
             state: initial,
             sensors,
@@ -233,7 +269,7 @@ impl Sim {
         if updated.terrain != self.scenario.terrain {
             self.plant.set_terrain(&updated.terrain);
         }
-        self.scenario = updated;
+        self.scenario = std::sync::Arc::new(updated);
         self.edits.push((self.step_index, edit.to_string()));
         Ok(EditEffect::Live)
     }

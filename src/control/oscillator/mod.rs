@@ -88,6 +88,10 @@ impl Oscillator {
 }
 
 impl Controller for Oscillator {
+    fn boxed_clone(&self) -> Option<Box<dyn Controller>> {
+        crate::control::cloned(self)
+    }
+
     fn control(&mut self, m: &Measurement, r: &ReferenceSample, dt: f64) -> ControlOutput {
         let g = self.gains;
         let theta = m.pose[2];

@@ -103,6 +103,14 @@ impl ContactMotion {
 pub trait FrictionLaw: Send + Sync + std::fmt::Debug {
     /// The law of a contact moving as `motion` over the next step (K5).
     fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb;
+    /// A copy of the law, for a copy of the plant.
+    fn boxed_clone(&self) -> Box<dyn FrictionLaw>;
+}
+
+impl Clone for Box<dyn FrictionLaw> {
+    fn clone(&self) -> Self {
+        self.boxed_clone()
+    }
 }
 
 /// (D4) with the rest stiffness of (H3b): the gain is k_f while the contact slides and rises to
@@ -127,6 +135,10 @@ impl TanhLaw {
 }
 
 impl FrictionLaw for TanhLaw {
+    fn boxed_clone(&self) -> Box<dyn FrictionLaw> {
+        Box::new(*self)
+    }
+
     fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
         SmoothCoulomb {
             capacity: motion.capacity,
@@ -158,6 +170,10 @@ impl SlipLaw {
 }
 
 impl FrictionLaw for SlipLaw {
+    fn boxed_clone(&self) -> Box<dyn FrictionLaw> {
+        Box::new(*self)
+    }
+
     /// A named surface brings its own C; a bare μ has `terrain.slip_stiffness` (N1).
     fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
         self.contact(motion, motion.capacity, motion.mu)
@@ -183,6 +199,10 @@ impl PeakLaw {
 }
 
 impl FrictionLaw for PeakLaw {
+    fn boxed_clone(&self) -> Box<dyn FrictionLaw> {
+        Box::new(*self)
+    }
+
     fn freeze(&self, motion: &ContactMotion) -> SmoothCoulomb {
         let mu_c = self.capacity_coefficient(motion);
         // Where there is no fall M = μ_peak exactly, and this is (K4) bit for bit (N-T8).

@@ -134,8 +134,9 @@ impl Contacts {
 }
 
 /// A robot on the rapier plant.
+#[derive(Clone)]
 pub struct RapierPlant {
-    world: PhysicsWorld,
+    world: World,
     body: RigidBodyHandle,
     layout: Layout,
     terrain: Terrain,
@@ -166,6 +167,43 @@ pub struct RapierPlant {
     solver: SolverReport,
 }
 
+/// Rapier's world, with a copy that takes its state (bodies, colliders, islands, the broad and
+/// narrow phases with their contact impulses) and starts fresh pipelines, which are workspace.
+struct World(PhysicsWorld);
+
+impl Clone for World {
+    fn clone(&self) -> Self {
+        let w = &self.0;
+        Self(PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ccd_solver: w.ccd_solver.clone(),
+            ..PhysicsWorld::new()
+        })
+    }
+}
+
+impl std::ops::Deref for World {
+    type Target = PhysicsWorld;
+    fn deref(&self) -> &PhysicsWorld {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for World {
+    fn deref_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.0
+    }
+}
+
 impl RapierPlant {
     /// Builds the world of a validated scenario: the chassis at `initial.pose`, moving at
     /// `initial.v`, `initial.omega` with rolling wheels, and the obstacles as fixed colliders.
@@ -181,7 +219,7 @@ impl RapierPlant {
                 Some(DiffDriveModel::of_scenario(s)),
             ),
         };
-        let mut world = PhysicsWorld::new();
+        let mut world = World(PhysicsWorld::new());
         // Gravity's in-plane pull on a slope is an impulse of this plant's (H5), so that the
         // friction solve sees it.
         world.gravity = Vector::ZERO;
@@ -213,7 +251,8 @@ impl RapierPlant {
         let (body, _) = world.insert(body, chassis);
         // A new body has the collider's centre as its centre of mass and no mass until rapier's
         // first step; the first friction impulse must see the true ones.
-        world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
+        let w = &mut world.0;
+        w.bodies[body].recompute_mass_properties_from_colliders(&w.colliders);
         for obstacle in &s.obstacles {
             let collider = match obstacle {
                 ObstacleConfig::Box {
@@ -504,6 +543,10 @@ fn mu_cap(contact: &Contact<SmoothCoulomb>, motion: &ContactMotion) -> f64 {
 }
 
 impl Plant for RapierPlant {
+    fn boxed_clone(&self) -> Box<dyn Plant> {
+        Box::new(self.clone())
+    }
+
     fn state(&self, _t: f64) -> TrueState {
         let (origin, _) = self.pose();
         let (velocity, omega) = self.body_velocity();

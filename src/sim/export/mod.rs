@@ -9,7 +9,7 @@ mod table;
 
 pub use self::csv::CsvWriter;
 pub use self::mcap::McapWriter;
-pub use self::table::ColumnTable;
+pub use self::table::{ColumnTable, TableMark};
 
 use super::{COLUMNS, Column, Row};
 

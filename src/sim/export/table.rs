@@ -12,6 +12,13 @@ pub struct ColumnTable {
     values: Vec<Vec<f64>>,
 }
 
+/// A place in a [`ColumnTable`]: its row count and where its thinning stood.
+#[derive(Debug, Clone)]
+pub struct TableMark {
+    rows: usize,
+    thinning: Thinning,
+}
+
 impl ColumnTable {
     /// An empty table of `selection`'s columns and rows.
     pub fn new(selection: &Selection) -> Self {
@@ -30,6 +37,25 @@ impl ColumnTable {
                 values.push(cells[*column as usize].unwrap_or(f64::NAN));
             }
         }
+    }
+
+    /// Where the table is now, to come back to with [`Self::rewind`].
+    pub fn mark(&self) -> TableMark {
+        TableMark {
+            rows: self.values.first().map_or(0, Vec::len),
+            thinning: self.thinning.clone(),
+        }
+    }
+
+    /// Drops the rows pushed since `mark`; false (and nothing changed) where the table holds
+    /// fewer rows than the mark, because an earlier rewind dropped them.
+    pub fn rewind(&mut self, mark: &TableMark) -> bool {
+        if self.values.first().map_or(0, Vec::len) < mark.rows {
+            return false;
+        }
+        self.values.iter_mut().for_each(|v| v.truncate(mark.rows));
+        self.thinning = mark.thinning.clone();
+        true
     }
 
     /// The columns and the values kept so far (without a last row the thinning holds back).
