@@ -15,6 +15,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
+from . import _skidpad
 from ._batch import Batch
 from ._result import _scenario
 from ._skidpad import Diverged, Scenario, Sim
@@ -73,9 +74,13 @@ class SkidpadEnv(gym.Env):
       at the scenario's duration.
     - ``reset(seed=...)`` seeds ``sensors.seed``: the same seed gives the same episode, another
       seed another noise (on scenarios whose sensors are noisy).
+    - ``render_mode="rgb_array"``: ``render()`` returns the frame ``skidpad shot`` draws, an
+      (H, W, 3) uint8 array of ``render_size`` = (W, H) pixels [px], the scene with its trail,
+      and the overlay with its plots where ``render_plots``. ``metadata["render_fps"]`` is the
+      control rate, real time; pass ``fps=`` to ``RecordVideo`` for a slower film.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 1000}
 
     def __init__(
         self,
@@ -84,9 +89,18 @@ class SkidpadEnv(gym.Env):
         theta_weight: float = 0.1,
         torque_cost: float = 0.01,
         render_mode: Optional[str] = None,
+        render_size: tuple = (640, 480),
+        render_plots: bool = False,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError("render_mode: skidpad's environments do not render (use skidpad.open)")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"render_mode: {render_mode!r} is not one of None, 'rgb_array' "
+                "(for a window on a scenario, skidpad.open(scenario, controller=...))"
+            )
+        self.render_mode = render_mode
+        self._render_size = (int(render_size[0]), int(render_size[1]))
+        self._render_plots = bool(render_plots)
+        self._frames = _skidpad._Frames() if render_mode == "rgb_array" else None
         self._base = _scenario(scenario)
         # Checks that the plant takes torques, and fails here rather than in reset.
         Sim(self._base, controller="external", command="torque", record=False)
@@ -95,6 +109,7 @@ class SkidpadEnv(gym.Env):
         self._theta_weight = float(theta_weight)
         self._torque_cost = float(torque_cost)
         self._dt = self._base.control_period
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self._dt)}
         self.observation_space, self.action_space = _spaces()
         self._sim: Optional[Sim] = None
 
@@ -104,6 +119,8 @@ class SkidpadEnv(gym.Env):
         scenario = self._base.with_set({"sensors.seed": sensor_seed})
         self._sim = Sim(scenario, controller="external", command="torque", record=False)
         m = self._sim.reset()
+        if self._frames is not None:
+            self._frames.clear()
         return observe(m.array(), self._sim.reference().array()), {"sensors_seed": sensor_seed}
 
     def step(self, action: Any):
@@ -118,6 +135,8 @@ class SkidpadEnv(gym.Env):
             m = self._sim.measurement()
             diverged = True
             info["diverged"] = str(e)
+        if self._frames is not None:
+            self._frames.keep(self._sim)
         row = self._sim.row()
         e_pos, e_theta = row["e_pos"], row["e_theta"]
         reward = -(e_pos**2 + self._theta_weight * e_theta**2) * self._dt - self._torque_cost * float(a @ a) * self._dt
@@ -125,6 +144,15 @@ class SkidpadEnv(gym.Env):
         truncated = self._sim.done and not terminated
         obs = observe(m.array(), self._sim.reference().array())
         return obs, float(reward), bool(terminated), bool(truncated), info
+
+    def render(self) -> Optional[np.ndarray]:
+        """The frame now under ``render_mode="rgb_array"`` (None without a render mode)."""
+        if self._frames is None:
+            return None
+        if self._sim is None:
+            raise RuntimeError("render() before reset()")
+        width, height = self._render_size
+        return self._frames.render(self._sim, width, height, self._render_plots)
 
 
 class TrackingEnv(SkidpadEnv):

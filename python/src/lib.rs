@@ -5,6 +5,7 @@
 mod batch;
 mod engine;
 mod errors;
+mod frames;
 mod measurement;
 mod run;
 mod scenario;
@@ -40,6 +41,7 @@ fn _skidpad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::Sim>()?;
     m.add_class::<state::SimState>()?;
     m.add_class::<batch::Batch>()?;
+    m.add_class::<frames::Frames>()?;
     m.add_function(wrap_pyfunction!(scenario::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::keys, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;

@@ -123,7 +123,8 @@ pub struct Sim {
 }
 
 impl Sim {
-    fn runner(&self) -> MutexGuard<'_, Runner> {
+    /// The run, locked.
+    pub fn runner(&self) -> MutexGuard<'_, Runner> {
         self.runner.lock().unwrap_or_else(PoisonError::into_inner)
     }
 

@@ -92,3 +92,81 @@ def test_the_vector_env_steps_a_batch_and_resets_what_ended():
     assert (rewards[terminated] == 0).all()
     assert not terminated.any(), "the ended envs were reset, not stepped"
     single.close()
+
+
+def test_rgb_array_frames_are_what_skidpad_shot_draws(tmp_path):
+    # The same run drawn both ways: the scenario's own GESO stepped from Python to the row at
+    # t = 2 s, against `skidpad shot --at 2`, compared as the screenshot tests compare.
+    import subprocess
+
+    from PIL import Image
+
+    from conftest import cli
+    from skidpad import _skidpad
+
+    sim = skidpad.Sim(skidpad.Scenario("ellipse_ice"))
+    frames = _skidpad._Frames()
+    while sim.row() is None or sim.row()["t"] < 2.0 - 1e-9:
+        sim.step()
+        frames.keep(sim)
+    for plots, flag in ((False, ["--no-ui"]), (True, [])):
+        frame = frames.render(sim, 640, 480, plots)
+        assert frame.shape == (480, 640, 3) and frame.dtype == np.uint8
+        Image.fromarray(frame).save(tmp_path / "python.png")
+        shot = [cli(), "shot", "ellipse_ice", "--at", "2", "--size", "640x480", "--out", str(tmp_path / "cli.png"), *flag]
+        subprocess.run(shot, check=True, capture_output=True)
+        compared = subprocess.run([cli(), "compare", str(tmp_path / "python.png"), "--expect", str(tmp_path / "cli.png")], capture_output=True, text=True)
+        assert compared.returncode == 0, compared.stdout + compared.stderr
+
+
+def test_the_env_renders_its_episode_and_refuses_other_modes():
+    env = gym.make("skidpad/Tracking-v0", render_mode="rgb_array", render_size=(320, 240))
+    env.reset(seed=0)
+    first = env.render()
+    for _ in range(200):
+        env.step(np.array([0.3, -0.3], dtype=np.float32))
+    later = env.render()
+    assert first.shape == later.shape == (240, 320, 3) and first.dtype == np.uint8
+    # The robot turned on the spot and its trail grew: the frames differ, in a few places.
+    changed = np.any(first != later, axis=-1).mean()
+    assert 0.0005 < changed < 0.2, changed
+    assert env.metadata["render_fps"] == 1000
+    plain = gym.make("skidpad/Tracking-v0")
+    plain.reset(seed=0)
+    assert plain.render() is None
+    # (gym.make wraps an rgb_array env in its HumanRendering for "human", where pygame is.)
+    from skidpad.gym import TrackingEnv
+
+    with pytest.raises(ValueError, match="'human' is not one of None, 'rgb_array'.*skidpad.open"):
+        TrackingEnv(render_mode="human")
+
+
+def test_record_video_writes_every_frame_of_an_episode(tmp_path):
+    pytest.importorskip("moviepy")
+    from gymnasium.wrappers import RecordVideo
+
+    sc = skidpad.Scenario("ellipse_ice_noisy", set={"duration": 0.1})
+    env = RecordVideo(
+        gym.make("skidpad/Tracking-v0", scenario=sc, render_mode="rgb_array", render_size=(320, 240)),
+        str(tmp_path),
+        episode_trigger=lambda episode: True,
+        fps=25,
+        disable_logger=True,
+    )
+    env.reset(seed=0)
+    steps = 0
+    while True:
+        _, _, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
+        steps += 1
+        if terminated or truncated:
+            break
+    env.close()
+    videos = sorted(tmp_path.glob("*.mp4"))
+    assert len(videos) == 1, list(tmp_path.iterdir())
+    from moviepy import VideoFileClip
+
+    with VideoFileClip(str(videos[0])) as clip:
+        frames = sum(1 for _ in clip.iter_frames())
+        assert clip.size == [320, 240]
+    # The reset's frame and one a step (101 rows from t = 0 to 0.1 s).
+    assert frames == steps + 1 and steps == 101, (frames, steps)

@@ -102,8 +102,32 @@ impl Session {
     /// a comparison's variant runs the scenario's own.
     pub fn with_user_law(scenario: Scenario, user: Option<Arc<dyn UserLaw>>) -> Self {
         let track = RunLog::new(&scenario);
-        let mut session = Self {
-            sim: make_sim(&scenario, user.as_deref()),
+        let sim = make_sim(&scenario, user.as_deref());
+        let mut session = Self::assemble(scenario, sim, track, user);
+        session.sample();
+        session
+    }
+
+    /// A paused session over a run already under way: `sim`, with what `track` kept of its
+    /// rows (an environment's episode, of which a frame is drawn).
+    pub fn resume(sim: Sim, track: RunLog) -> Self {
+        let scenario = sim.scenario().clone();
+        let mut session = Self::assemble(scenario, sim, track, None);
+        session.horizon = session.sim.time();
+        if session.sim.is_finished() {
+            session.status = Status::Finished;
+        }
+        session
+    }
+
+    fn assemble(
+        scenario: Scenario,
+        sim: Sim,
+        track: RunLog,
+        user: Option<Arc<dyn UserLaw>>,
+    ) -> Self {
+        Self {
+            sim,
             knobs_at_start: knob_values(user.as_deref()),
             user,
             start: scenario.clone(),
@@ -122,9 +146,7 @@ impl Session {
             measured_rtf: 0.0,
             owed: 0.0,
             horizon: 0.0,
-        };
-        session.sample();
-        session
+        }
     }
 
     /// The running simulation.
