@@ -1,5 +1,5 @@
-"""Gymnasium environments on skidpad's plant: ``skidpad/Tracking-v0`` and
-``skidpad/Regulation-v0``, registered when ``skidpad`` is imported (where gymnasium is
+"""Gymnasium environments on skidpad's plant: ``skidpad/Tracking-v0``,
+``skidpad/Regulation-v0`` and ``skidpad/SkidSteerTracking-v0``, registered when ``skidpad`` is imported (where gymnasium is
 installed), and a vector environment over :class:`skidpad.Batch`.
 
 Both are pure Python on top of :class:`skidpad.Sim`: the physics, the sensors and their noise
@@ -164,7 +164,8 @@ class TrackingEnv(SkidpadEnv):
         super().__init__(scenario, **kwargs)
 
 
-#: The onboard sensors of ``Regulation-v0``: those of ``ellipse_ice_noisy`` (docs/model.md H).
+#: The onboard sensors of ``Regulation-v0`` and ``SkidSteerTracking-v0``: those of
+#: ``ellipse_ice_noisy`` (docs/model.md H).
 REGULATION_SENSORS = {
     "sensors.kind": "onboard",
     "sensors.encoder_cpr": 4096,
@@ -182,6 +183,17 @@ class RegulationEnv(SkidpadEnv):
     def __init__(self, scenario: Union[Scenario, str, None] = None, **kwargs: Any) -> None:
         if scenario is None:
             scenario = Scenario("ssmr_rapier_gamma8", set=REGULATION_SENSORS)
+        super().__init__(scenario, **kwargs)
+
+
+class SkidSteerTrackingEnv(SkidpadEnv):
+    """``skidpad/SkidSteerTracking-v0``: the four-wheel skid steer on the rapier plant tracking an
+    ellipse of its own size across an ice patch (the built-in ``ssmr_track_ice``) by side
+    torques, with the noisy onboard sensors of ``REGULATION_SENSORS``."""
+
+    def __init__(self, scenario: Union[Scenario, str, None] = None, **kwargs: Any) -> None:
+        if scenario is None:
+            scenario = Scenario("ssmr_track_ice", set=REGULATION_SENSORS)
         super().__init__(scenario, **kwargs)
 
 
@@ -248,10 +260,12 @@ class SkidpadVectorEnv(VectorEnv):
 
 
 def register_envs() -> None:
-    """Registers ``skidpad/Tracking-v0`` and ``skidpad/Regulation-v0`` (once)."""
+    """Registers ``skidpad/Tracking-v0``, ``skidpad/Regulation-v0`` and
+    ``skidpad/SkidSteerTracking-v0`` (once)."""
     for env_id, entry in (
         ("skidpad/Tracking-v0", "skidpad.gym:TrackingEnv"),
         ("skidpad/Regulation-v0", "skidpad.gym:RegulationEnv"),
+        ("skidpad/SkidSteerTracking-v0", "skidpad.gym:SkidSteerTrackingEnv"),
     ):
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point=entry)

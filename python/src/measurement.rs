@@ -15,6 +15,21 @@ pub struct Measurement {
     pub inner: control::Measurement,
 }
 
+/// What `__reduce__` answers for a class that its constructor rebuilds from `args`.
+fn rebuilt_by_calling<'py, T, A>(
+    slf: &Bound<'py, T>,
+    args: A,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)>
+where
+    T: pyo3::PyClass,
+    A: IntoPyObject<'py>,
+    PyErr: From<A::Error>,
+{
+    use pyo3::BoundObject;
+    let args = args.into_pyobject(slf.py())?.into_any().into_bound();
+    Ok((slf.as_any().get_type().into_any(), args))
+}
+
 /// The names of [`Measurement::array`]'s entries, in order.
 pub const MEASUREMENT_FIELDS: [&str; 10] = [
     "t",
@@ -86,10 +101,7 @@ impl Measurement {
             (m.wheel_rates[0], m.wheel_rates[1]),
             m.applied_torque.map(|[r, l]| (r, l)),
         );
-        Ok((
-            slf.get_type().into_any(),
-            args.into_pyobject(slf.py())?.into_any(),
-        ))
+        rebuilt_by_calling(slf, args)
     }
 
     /// Equal when every field is (bit for bit: NaN is not equal to itself).
@@ -223,10 +235,7 @@ impl ReferenceSample {
             r.v_dot,
             r.omega_dot,
         );
-        Ok((
-            slf.get_type().into_any(),
-            args.into_pyobject(slf.py())?.into_any(),
-        ))
+        rebuilt_by_calling(slf, args)
     }
 
     /// Equal when every field is.

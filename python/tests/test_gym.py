@@ -14,7 +14,7 @@ import skidpad  # noqa: F401 - registers the environments
 from skidpad.gym import SkidpadVectorEnv
 
 
-@pytest.mark.parametrize("env_id", ["skidpad/Tracking-v0", "skidpad/Regulation-v0"])
+@pytest.mark.parametrize("env_id", ["skidpad/Tracking-v0", "skidpad/Regulation-v0", "skidpad/SkidSteerTracking-v0"])
 def test_check_env_passes_without_warnings(env_id):
     env = gym.make(env_id)
     with warnings.catch_warnings():
@@ -34,7 +34,7 @@ def episode(env, seed, steps=400):
     return np.array(trace), info
 
 
-@pytest.mark.parametrize("env_id", ["skidpad/Tracking-v0", "skidpad/Regulation-v0"])
+@pytest.mark.parametrize("env_id", ["skidpad/Tracking-v0", "skidpad/Regulation-v0", "skidpad/SkidSteerTracking-v0"])
 def test_the_noise_follows_the_seed(env_id):
     env = gym.make(env_id)
     a, info_a = episode(env, seed=3)
