@@ -18,7 +18,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from . import _skidpad
 from ._batch import Batch
 from ._result import _scenario
-from ._skidpad import Diverged, Scenario, Sim
+from ._skidpad import Scenario, Sim
 
 #: The observation's entries, in order.
 OBSERVATION_FIELDS = (
@@ -109,6 +109,7 @@ class SkidpadEnv(gym.Env):
         self._theta_weight = float(theta_weight)
         self._torque_cost = float(torque_cost)
         self._dt = self._base.control_period
+        self._rules = _skidpad._EnvRules(self._tau_max, self._error_limit, self._theta_weight, self._torque_cost, self._dt)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self._dt)}
         self.observation_space, self.action_space = _spaces()
         self._sim: Optional[Sim] = None
@@ -126,24 +127,11 @@ class SkidpadEnv(gym.Env):
     def step(self, action: Any):
         if self._sim is None:
             raise RuntimeError("step() before reset()")
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
-        info: dict = {}
-        try:
-            m = self._sim.step((a[0] * self._tau_max, a[1] * self._tau_max))
-            diverged = False
-        except Diverged as e:
-            m = self._sim.measurement()
-            diverged = True
-            info["diverged"] = str(e)
+        # The rules of docs/model.md J.3 in one Rust call: the observation, the reward, termination.
+        obs, reward, terminated, truncated, diverged = self._sim._env_step(action, self._rules)
         if self._frames is not None:
             self._frames.keep(self._sim)
-        row = self._sim.row()
-        e_pos, e_theta = row["e_pos"], row["e_theta"]
-        reward = -(e_pos**2 + self._theta_weight * e_theta**2) * self._dt - self._torque_cost * float(a @ a) * self._dt
-        terminated = diverged or not np.isfinite(e_pos) or e_pos > self._error_limit
-        truncated = self._sim.done and not terminated
-        obs = observe(m.array(), self._sim.reference().array())
-        return obs, float(reward), bool(terminated), bool(truncated), info
+        return obs, reward, terminated, truncated, {} if diverged is None else {"diverged": diverged}
 
     def render(self) -> Optional[np.ndarray]:
         """The frame now under ``render_mode="rgb_array"`` (None without a render mode)."""
@@ -239,22 +227,12 @@ class SkidpadVectorEnv(VectorEnv):
     def step(self, actions: Any):
         if self._batch is None:
             raise RuntimeError("step() before reset()")
-        a = np.clip(np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2), -1.0, 1.0)
-        for i in np.flatnonzero(self._ended):
-            self._batch.reset_one(i, self._scenario_for())
-        stepping = ~self._ended
-        m = self._batch.step(a * self._single._tau_max, active=stepping)
-        rows = self._batch.rows(["e_pos", "e_theta"])
-        dt = self._single._dt
-        reward = -(rows[:, 0] ** 2 + self._single._theta_weight * rows[:, 1] ** 2) * dt
-        reward -= self._single._torque_cost * np.einsum("ij,ij->i", a, a) * dt
-        diverged = np.array([d is not None for d in self._batch.diverged])
-        terminated = diverged | ~np.isfinite(rows[:, 0]) | (rows[:, 0] > self._single._error_limit)
-        truncated = self._batch.done & ~terminated
-        obs = observe(m, self._batch.reference())
-        reward = np.where(stepping, np.nan_to_num(reward), 0.0)
-        terminated &= stepping
-        truncated &= stepping
+        a = np.ascontiguousarray(np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2))
+        # The autoreset (NEXT_STEP): the runs that ended start again, with new noise.
+        resets = [(int(i), self._scenario_for()) for i in np.flatnonzero(self._ended)]
+        obs, reward, terminated, truncated = self._batch._inner.env_step(a, self._single._rules, resets)
+        for i, scenario in resets:
+            self._batch.scenarios[i] = scenario
         self._ended = terminated | truncated
         return obs, reward, terminated, truncated, {}
 

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use skidpad::sim::Selection;
 
 use crate::engine::Runner;
+use crate::env::{Outcome, Rules, observation};
 use crate::errors::guard;
 use crate::measurement::{MEASUREMENT_FIELDS, Measurement, REFERENCE_FIELDS, ReferenceSample};
 use crate::run::result_of;
@@ -21,6 +22,14 @@ use crate::scenario::Scenario;
 use crate::signals::interruptible;
 use crate::sim::{external_signal, signal_name};
 use skidpad::scenario::Signal;
+
+/// What `_Batch.env_step` returns.
+type VectorStep<'py> = (
+    Bound<'py, numpy::PyArray2<f32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+);
 
 /// N runs on a pool of Rust threads.
 #[pyclass(module = "skidpad._skidpad", name = "_Batch")]
@@ -200,6 +209,97 @@ impl Batch {
                 });
             });
             Ok(Self::measurements(py, &runners))
+        })
+    }
+
+    /// One step of a vector environment (`skidpad.gym.SkidpadVectorEnv`) in one call, the GIL
+    /// released: the runs in `resets` start again with their new scenarios (the autoreset),
+    /// every other run takes its row of the normalised `actions` (N, 2) under `rules`. Returns
+    /// the observations (N, 9) float32, rewards (N,), terminated (N,) and truncated (N,); a
+    /// run that was reset reads its first observation, reward 0 and neither flag.
+    fn env_step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+        rules: &Rules,
+        resets: Vec<(usize, PyRef<'py, Scenario>)>,
+    ) -> PyResult<VectorStep<'py>> {
+        guard(|| {
+            let n = self.scenarios.len();
+            let u = actions.as_array();
+            if u.shape() != [n, 2] || self.external != Some(Signal::Torque) {
+                return Err(PyValueError::new_err(format!(
+                    "env_step: actions of shape ({n}, 2) for a batch of torque-driven runs, got \
+                     {:?}",
+                    u.shape()
+                )));
+            }
+            let mut fresh = vec![false; n];
+            for (i, scenario) in &resets {
+                if *i >= n {
+                    return Err(PyIndexError::new_err(format!(
+                        "reset {i}: the batch has {n} runs"
+                    )));
+                }
+                self.scenarios[*i] = scenario.inner.clone();
+                fresh[*i] = true;
+            }
+            let actions: Vec<[f64; 2]> = u.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+            let (scenarios, external, rules) = (&self.scenarios, self.external, *rules);
+            let mut runners = self.runners();
+            let runners_ref: &mut Vec<Runner> = &mut runners;
+            let outcomes: Vec<Outcome> = py.detach(|| {
+                self.pool.install(|| {
+                    runners_ref
+                        .par_iter_mut()
+                        .enumerate()
+                        .map(|(i, r)| {
+                            if fresh[i] {
+                                *r = Runner::new(&scenarios[i], external, None);
+                                let sim = r.sim();
+                                return Outcome {
+                                    observation: observation(
+                                        sim.measurement(),
+                                        &sim.reference_now(),
+                                    ),
+                                    reward: 0.0,
+                                    terminated: false,
+                                    truncated: false,
+                                };
+                            }
+                            let mut outcome = rules.step(r, actions[i]).0;
+                            // As NumPy's nan_to_num: a vector env's rewards stay finite.
+                            outcome.reward = match outcome.reward {
+                                x if x.is_nan() => 0.0,
+                                x => x.clamp(f64::MIN, f64::MAX),
+                            };
+                            outcome
+                        })
+                        .collect()
+                })
+            });
+            let observations: Vec<f32> = outcomes.iter().flat_map(|o| o.observation).collect();
+            let observations = Array2::from_shape_vec((n, 9), observations)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+                .into_pyarray(py);
+            Ok((
+                observations,
+                outcomes
+                    .iter()
+                    .map(|o| o.reward)
+                    .collect::<Vec<_>>()
+                    .into_pyarray(py),
+                outcomes
+                    .iter()
+                    .map(|o| o.terminated)
+                    .collect::<Vec<_>>()
+                    .into_pyarray(py),
+                outcomes
+                    .iter()
+                    .map(|o| o.truncated)
+                    .collect::<Vec<_>>()
+                    .into_pyarray(py),
+            ))
         })
     }
 

@@ -4,6 +4,7 @@
 
 mod batch;
 mod engine;
+mod env;
 mod errors;
 mod frames;
 mod measurement;
@@ -42,6 +43,7 @@ fn _skidpad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<state::SimState>()?;
     m.add_class::<batch::Batch>()?;
     m.add_class::<frames::Frames>()?;
+    m.add_class::<env::Rules>()?;
     m.add_function(wrap_pyfunction!(scenario::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::keys, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;

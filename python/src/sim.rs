@@ -12,6 +12,7 @@ use skidpad::scenario::Signal;
 use skidpad::sim::{COLUMNS, EditEffect, Selection};
 
 use crate::engine::Runner;
+use crate::env::{Rules, action_of, observation_array};
 use crate::errors::{diverged, guard, scenario_error, warn_all};
 use crate::measurement::{Measurement, ReferenceSample};
 use crate::scenario::Scenario;
@@ -72,6 +73,29 @@ pub fn signal_named(name: &str, what: &str) -> PyResult<Signal> {
             "{what}{other:?}: allowed \"torque\" or \"velocity\""
         ))),
     }
+}
+
+/// What `Sim._env_step` returns.
+type EnvStep<'py> = (
+    Bound<'py, numpy::PyArray1<f32>>,
+    f64,
+    bool,
+    bool,
+    Option<String>,
+);
+
+/// Refuses a step of a run that is over: a divergence raises it again, the end says so.
+fn ready(py: Python<'_>, runner: &Runner) -> PyResult<()> {
+    if let Some(d) = runner.diverged() {
+        return Err(diverged(py, d));
+    }
+    if runner.done() {
+        return Err(PyRuntimeError::new_err(format!(
+            "the run is over (t = {} s): reset() starts it again",
+            runner.sim().scenario().duration
+        )));
+    }
+    Ok(())
 }
 
 /// ", with the external law in torques" or the like, or "" for the scenario's own law.
@@ -264,15 +288,7 @@ impl Sim {
                 (false, None) => None,
             };
             let mut runner = self.runner();
-            if let Some(d) = runner.diverged() {
-                return Err(diverged(py, d));
-            }
-            if runner.done() {
-                return Err(PyRuntimeError::new_err(format!(
-                    "the run is over (t = {} s): reset() starts it again",
-                    runner.sim().scenario().duration
-                )));
-            }
+            ready(py, &runner)?;
             let runner = &mut *runner;
             let outcome = if runner.sim().steps_per_sample() > 1 {
                 py.detach(|| runner.step(command))
@@ -283,6 +299,29 @@ impl Sim {
             Ok(Measurement {
                 inner: *runner.sim().measurement(),
             })
+        })
+    }
+
+    /// One step of a Gymnasium environment (`skidpad.gym`): the normalised `action` under
+    /// `rules`; (observation, reward, terminated, truncated, the divergence's message or None).
+    fn _env_step<'py>(
+        &self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+        rules: &Rules,
+    ) -> PyResult<EnvStep<'py>> {
+        guard(|| {
+            let action = action_of(action)?;
+            let mut runner = self.runner();
+            ready(py, &runner)?;
+            let (outcome, diverged) = rules.step(&mut runner, action);
+            Ok((
+                observation_array(py, &outcome.observation),
+                outcome.reward,
+                outcome.terminated,
+                outcome.truncated,
+                diverged,
+            ))
         })
     }
 

@@ -148,7 +148,7 @@ def test_record_video_writes_every_frame_of_an_episode(tmp_path):
     sc = skidpad.Scenario("ellipse_ice_noisy", set={"duration": 0.1})
     env = RecordVideo(
         gym.make("skidpad/Tracking-v0", scenario=sc, render_mode="rgb_array", render_size=(320, 240)),
-        str(tmp_path),
+        str(tmp_path / "videos"),
         episode_trigger=lambda episode: True,
         fps=25,
         disable_logger=True,
@@ -161,8 +161,8 @@ def test_record_video_writes_every_frame_of_an_episode(tmp_path):
         if terminated or truncated:
             break
     env.close()
-    videos = sorted(tmp_path.glob("*.mp4"))
-    assert len(videos) == 1, list(tmp_path.iterdir())
+    videos = sorted((tmp_path / "videos").glob("*.mp4"))
+    assert len(videos) == 1, list((tmp_path / "videos").iterdir())
     from moviepy import VideoFileClip
 
     with VideoFileClip(str(videos[0])) as clip:
@@ -170,3 +170,71 @@ def test_record_video_writes_every_frame_of_an_episode(tmp_path):
         assert clip.size == [320, 240]
     # The reset's frame and one a step (101 rows from t = 0 to 0.1 s).
     assert frames == steps + 1 and steps == 101, (frames, steps)
+
+
+def _reference_step(sim, a, tau_max, theta_weight=0.1, torque_cost=0.01, error_limit=2.0):
+    """docs/model.md J.3 written out in NumPy, as the environments computed it before their rules
+    moved to Rust: the observation, the reward and the flags of one step."""
+    from skidpad.gym import observe
+
+    a = np.clip(np.asarray(a, dtype=np.float64).reshape(2), -1.0, 1.0)
+    try:
+        m = sim.step((a[0] * tau_max, a[1] * tau_max))
+        diverged = False
+    except skidpad.Diverged:
+        m, diverged = sim.measurement(), True
+    row = sim.row()
+    e_pos, e_theta = row["e_pos"], row["e_theta"]
+    dt = sim.period
+    reward = -(e_pos**2 + theta_weight * e_theta**2) * dt - torque_cost * float(a @ a) * dt
+    terminated = diverged or not np.isfinite(e_pos) or e_pos > error_limit
+    return observe(m.array(), sim.reference().array()), reward, terminated, sim.done and not terminated
+
+
+@pytest.mark.parametrize("env_id", ["skidpad/Tracking-v0", "skidpad/SkidSteerTracking-v0"])
+def test_the_rust_rules_give_the_episode_the_numpy_rules_give(env_id):
+    env = gym.make(env_id, scenario=None) if env_id.endswith("SkidSteerTracking-v0") else gym.make(env_id)
+    _, info = env.reset(seed=5)
+    base = env.unwrapped._base.with_set({"sensors.seed": info["sensors_seed"]})
+    sim = skidpad.Sim(base, controller="external", command="torque", record=False)
+    sim.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(600):
+        a = rng.uniform(-1.2, 1.2, 2).astype(np.float32)
+        obs, reward, terminated, truncated, _ = env.step(a)
+        want = _reference_step(sim, a, env.unwrapped._tau_max)
+        assert np.array_equal(obs, want[0]) and obs.dtype == np.float32
+        assert reward == pytest.approx(want[1], rel=1e-15, abs=1e-300)
+        assert (terminated, truncated) == want[2:]
+
+
+def test_the_vector_env_gives_each_run_the_single_rules_and_autoresets_with_new_noise():
+    sc = skidpad.Scenario("ellipse_ice_noisy", set={"duration": 0.05})
+    venv = SkidpadVectorEnv(3, scenario=sc, threads=2)
+    venv.reset(seed=11)
+    # The sensor seeds the vector env draws, in its order: three at reset, then one per ended run.
+    rng, _ = gym.utils.seeding.np_random(11)
+    seeds = lambda k: [int(rng.integers(0, 2**31)) for _ in range(k)]  # noqa: E731
+    sims = [skidpad.Sim(sc.with_set({"sensors.seed": s}), controller="external", command="torque", record=False) for s in seeds(3)]
+    ended = np.zeros(3, dtype=bool)
+    actions = np.random.default_rng(1).uniform(-1, 1, (130, 3, 2))
+    resets = 0
+    for a in actions:
+        obs, reward, terminated, truncated, _ = venv.step(a)
+        for i in range(3):
+            if ended[i]:
+                new = sc.with_set({"sensors.seed": seeds(1)[0]})
+                sims[i] = skidpad.Sim(new, controller="external", command="torque", record=False)
+                first = sims[i].reset()
+                from skidpad.gym import observe
+
+                assert np.array_equal(obs[i], observe(first.array(), sims[i].reference().array()))
+                assert (reward[i], terminated[i], truncated[i]) == (0.0, False, False)
+                resets += 1
+                continue
+            want = _reference_step(sims[i], a[i], venv._single._tau_max)
+            assert np.array_equal(obs[i], want[0])
+            assert reward[i] == pytest.approx(want[1], rel=1e-15)
+            assert (terminated[i], truncated[i]) == want[2:]
+        ended = terminated | truncated
+    assert resets >= 3, "every run ended and came back at least once"

@@ -1,0 +1,78 @@
+"""Benchmarks of the Gymnasium environments against the plant they wrap, in one run, on this
+machine (the figures of docs/guide/python.md):
+
+1. `env.step` of `skidpad/Tracking-v0` (through `gym.make`'s wrappers, and unwrapped) against
+   `Sim.step` with a constant command on the same scenario (`ellipse_ice_noisy`).
+2. `SkidpadVectorEnv(64)` on 2 threads: the cost per environment step against the cost per row
+   of `skidpad.run` on the same scenario.
+
+    python python/benches/bench_env.py [--repeats N] [--steps N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import skidpad
+from skidpad.gym import SkidpadVectorEnv
+
+
+def sim_step_us(sc: skidpad.Scenario, steps: int) -> float:
+    sim = skidpad.Sim(sc, controller="external", command="torque", record=False)
+    start = time.perf_counter()
+    for _ in range(steps):
+        sim.step((0.5, 0.5))
+    return (time.perf_counter() - start) / steps * 1e6
+
+
+def env_step_us(env, steps: int) -> float:
+    env.reset(seed=0)
+    action = np.full(2, 0.1, dtype=np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        env.step(action)
+    return (time.perf_counter() - start) / steps * 1e6
+
+
+def run_row_us(sc: skidpad.Scenario) -> float:
+    start = time.perf_counter()
+    result = skidpad.run(sc, columns=["t"])
+    return (time.perf_counter() - start) / len(result) * 1e6
+
+
+def vector_step_us(n: int, steps: int) -> float:
+    venv = SkidpadVectorEnv(n, threads=2)
+    venv.reset(seed=0)
+    actions = np.full((n, 2), 0.1, dtype=np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        venv.step(actions)
+    return (time.perf_counter() - start) / (steps * n) * 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=5000)
+    args = parser.parse_args()
+    sc = skidpad.Scenario("ellipse_ice_noisy")
+    median = lambda f: statistics.median(f() for _ in range(args.repeats))  # noqa: E731
+    sim = median(lambda: sim_step_us(sc, args.steps))
+    wrapped = median(lambda: env_step_us(gym.make("skidpad/Tracking-v0"), args.steps))
+    bare = median(lambda: env_step_us(gym.make("skidpad/Tracking-v0").unwrapped, args.steps))
+    row = median(lambda: run_row_us(sc))
+    vector = median(lambda: vector_step_us(64, max(1, args.steps // 20)))
+    print(f"ellipse_ice_noisy, one control period a step (median of {args.repeats}):")
+    print(f"  Sim.step           {sim:.2f} µs")
+    print(f"  env.step           {wrapped:.2f} µs ({wrapped / sim:.2f}× Sim.step; {bare:.2f} µs unwrapped, {bare / sim:.2f}×)")
+    print(f"  skidpad.run        {row:.2f} µs a row")
+    print(f"  vector env of 64   {vector:.2f} µs an env step on 2 threads ({vector / row:.2f}× a row of skidpad.run)")
+
+
+if __name__ == "__main__":
+    main()
