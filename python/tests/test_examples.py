@@ -67,3 +67,58 @@ def test_the_shooting_mpc_wins_over_its_prior_by_planning_from_restored_snapshot
     assert mpc == pytest.approx(1.02, abs=0.01) and prior == pytest.approx(3.06, abs=0.01)
     assert geso == pytest.approx(0.68, abs=0.01)
     assert mpc < prior / 2
+
+
+def _sweep_table(path) -> dict:
+    """A sweep CSV (skidpad sweep's, or an example's) as {mu: {column: value}}; comment lines
+    skipped."""
+    import csv
+
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return {float(r["terrain.patches.0.mu"]): r for r in rows}
+
+
+def _cli_sweep(tmp_path) -> dict:
+    from conftest import cli
+
+    out = tmp_path / "cli.csv"
+    subprocess.run(
+        [cli(), "sweep", "ellipse_ice", "--vary", "terrain.patches.0.mu=0.05,0.08,0.15,0.3,1.0", "--metric-from", "5", "--out", str(out), "--quiet"],
+        check=True,
+        capture_output=True,
+    )
+    return _sweep_table(out)
+
+
+@pytest.mark.parametrize("engine, module", [("ray_sweep.py", "ray"), ("dask_sweep.py", "distributed")])
+def test_a_cluster_sweep_of_scenario_objects_equals_skidpad_sweeps_table(tmp_path, engine, module):
+    pytest.importorskip(module)
+    run_example(engine, "--out", str(tmp_path / "cluster.csv"), cwd=tmp_path)
+    ours, cli_table = _sweep_table(tmp_path / "cluster.csv"), _cli_sweep(tmp_path)
+    assert ours.keys() == cli_table.keys() == {0.05, 0.08, 0.15, 0.3, 1.0}
+    for mu, row in ours.items():
+        for column in ("rms_e_pos", "max_e_pos", "final_e_pos", "saturation_pct", "max_v_omega"):
+            assert float(row[column]) == float(cli_table[mu][column]), (mu, column)
+        assert row["diverged"].lower() == cli_table[mu]["diverged"].lower()
+
+
+def test_ray_tune_searches_the_robust_problem_beside_skidpad_tune(tmp_path):
+    pytest.importorskip("ray.tune")
+    pytest.importorskip("optuna")
+    import json
+
+    import skidpad
+
+    out = run_example("ray_tune.py", "--samples", "6", cwd=tmp_path)
+    answer = json.loads(out.strip().splitlines()[-1])
+    # What Ray Tune reports is what the plant gives at its gains: the worst of the three ice runs.
+    base = skidpad.Scenario("ellipse_ice")
+    gains = {"controller.omega_o": answer["config"]["omega_o"], "controller.lambda": [answer["config"]["lambda"]] * 2}
+    worst = max(
+        skidpad.run(base.with_set({**gains, "terrain.patches.0.mu": mu}), metric_from=5.0).summary["rms_e_pos_m"]
+        for mu in (0.08, 0.15, 0.3)
+    )
+    assert worst == answer["ray_tune_m"]
+    # Both searches end near the tuning guide's figures (grid optimum 58.14 mm, start 62.21 mm).
+    assert 0.055 < answer["skidpad_tune_m"] < 0.0623 and 0.055 < answer["ray_tune_m"] < 0.1
