@@ -27,7 +27,14 @@ fn table_sliders(s: &scenario::Scenario) -> usize {
 fn every_parameter_slider_comes_from_the_table() {
     for (name, _) in BUILTIN {
         let s = scenario::load(name, &[]).unwrap();
-        let expected = table_sliders(&s) + 2 + s.terrain.patches.len();
+        // One μ slider per patch that gives a bare μ (a surface patch has a menu instead).
+        let bare = s
+            .terrain
+            .patches
+            .iter()
+            .filter(|p| p.ground().0.is_some())
+            .count();
+        let expected = table_sliders(&s) + 2 + bare;
         let mut session = Session::new(s.clone());
         let mut state = UiState::new(&s);
         let mut harness = Harness::builder()
@@ -167,4 +174,41 @@ fn the_friction_law_is_switched_from_the_terrain_controls_and_acts_at_once() {
     );
     assert!(harness.query_all_by_label("C").count() > 0);
     assert_eq!(harness.query_all_by_label("k_f").count(), 0);
+}
+
+#[test]
+fn a_named_surface_greys_the_ground_mu_and_a_surface_patch_has_a_menu_for_its_slider() {
+    let snow_patch = r#"terrain.patches=[{shape="rect", surface="snow", min=[1.0, -1.0], max=[2.0, 1.0]}, {shape="circle", mu=0.3, center=[-1.0, 0.0], radius=0.5}]"#;
+    for (surface, greyed) in [("dry_asphalt", true), ("none", false)] {
+        let set = format!("terrain.surface={surface}");
+        let (mut harness, _) = drawn("lesson_surfaces", &[&set, snow_patch], [1280.0, 4000.0]);
+        harness.run();
+        let ground = harness
+            .query_all_by_role(Role::Slider)
+            .find(|n| {
+                n.accesskit_node()
+                    .label()
+                    .is_some_and(|l| l.contains("μ ground"))
+            })
+            .expect("the ground's μ slider is drawn");
+        assert_eq!(
+            ground.accesskit_node().is_disabled(),
+            greyed,
+            "terrain.surface = {surface}"
+        );
+        // The snow patch has its surface menu under its name, the bare one its slider.
+        assert!(
+            harness.query_by_label_contains("patch 1").is_some(),
+            "terrain.surface = {surface}"
+        );
+        let patch_sliders = harness
+            .query_all_by_role(Role::Slider)
+            .filter(|n| {
+                n.accesskit_node()
+                    .label()
+                    .is_some_and(|l| l.contains("μ patch"))
+            })
+            .count();
+        assert_eq!(patch_sliders, 1, "one bare-μ patch");
+    }
 }

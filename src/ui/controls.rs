@@ -131,8 +131,22 @@ fn table_controls(
                 }
             }
             (Some(toml::Value::Float(v)), Some(range)) => {
-                if let Some(new) = slider(ui, label, *v, range.lo..=range.hi, unit, &tip, range.log)
-                {
+                // A named ground surface brings its own μ: terrain.mu is not read then.
+                let named = p.key == "terrain.mu" && s.terrain.surface != "none";
+                let tip = if named {
+                    format!(
+                        "not read: terrain.surface = {} brings its own μ. {tip}",
+                        s.terrain.surface
+                    )
+                } else {
+                    tip
+                };
+                let new = ui
+                    .add_enabled_ui(!named, |ui| {
+                        slider(ui, label, *v, range.lo..=range.hi, unit, &tip, range.log)
+                    })
+                    .inner;
+                if let Some(new) = new {
                     edits.push(format!("{}={new}", p.key));
                 }
             }
