@@ -200,6 +200,10 @@ fn the_plant_s_structure_keys_are_the_ones_validation_refuses_on_the_ideal_plant
             "[{shape='circle',mu=0.1,center=[0,0],radius=1}]",
         ),
         ("terrain.mu_schedule", "[{t=1.0,mu=0.5}]"),
+        (
+            "terrain.surfaces",
+            "{tile={mu_peak=0.6,mu_slide=0.4,peak_slip=0.15,slip_stiffness=15.0}}",
+        ),
         ("obstacles", "[{shape='circle',center=[5,5],radius=1}]"),
         ("wheels.mode", "locked"),
         ("sensors.kind", "onboard"),

@@ -466,6 +466,11 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
             !s.terrain.mu_schedule.is_empty(),
             uses.patches,
         ),
+        (
+            "terrain.surfaces",
+            !s.terrain.surfaces.is_empty(),
+            uses.wheel_contacts,
+        ),
         ("obstacles", !s.obstacles.is_empty(), uses.obstacles),
         (
             "wheels.mode",
@@ -487,6 +492,7 @@ fn check_fit(c: &mut Checker, s: &Scenario) {
                     "the ideal plants keep the seed papers' exact measurement (sensors.kind = \
                      ideal); onboard sensors read wheel encoders"
                 }
+                "terrain.surfaces" => "the ideal plants have no wheel contacts for a surface",
                 _ => "the ideal plants have uniform ground",
             };
             c.fail(key, format!("needs plant.kind = rapier; {what}"));
