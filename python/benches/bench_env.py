@@ -39,13 +39,16 @@ def env_step_us(env, steps: int) -> float:
     return (time.perf_counter() - start) / steps * 1e6
 
 
-def run_row_us(sc: skidpad.Scenario) -> float:
+def run_row_us(sc: skidpad.Scenario, steps: int) -> float:
+    """A row of `skidpad.run` over the same first `steps` control periods [µs]."""
+    short = sc.with_set({"duration": steps * sc.control_period})
     start = time.perf_counter()
-    result = skidpad.run(sc, columns=["t"])
+    result = skidpad.run(short, columns=["t"])
     return (time.perf_counter() - start) / len(result) * 1e6
 
 
 def vector_step_us(n: int, steps: int) -> float:
+    """An environment step of a vector env of `n` on 2 threads, over its first `steps` [µs]."""
     venv = SkidpadVectorEnv(n, threads=2)
     venv.reset(seed=0)
     actions = np.full((n, 2), 0.1, dtype=np.float32)
@@ -58,16 +61,16 @@ def vector_step_us(n: int, steps: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--steps", type=int, default=2000)
     args = parser.parse_args()
     sc = skidpad.Scenario("ellipse_ice_noisy")
     median = lambda f: statistics.median(f() for _ in range(args.repeats))  # noqa: E731
     sim = median(lambda: sim_step_us(sc, args.steps))
     wrapped = median(lambda: env_step_us(gym.make("skidpad/Tracking-v0"), args.steps))
     bare = median(lambda: env_step_us(gym.make("skidpad/Tracking-v0").unwrapped, args.steps))
-    row = median(lambda: run_row_us(sc))
-    vector = median(lambda: vector_step_us(64, max(1, args.steps // 20)))
-    print(f"ellipse_ice_noisy, one control period a step (median of {args.repeats}):")
+    row = median(lambda: run_row_us(sc, args.steps))
+    vector = median(lambda: vector_step_us(64, args.steps))
+    print(f"ellipse_ice_noisy, its first {args.steps} control periods, one a step (median of {args.repeats}):")
     print(f"  Sim.step           {sim:.2f} µs")
     print(f"  env.step           {wrapped:.2f} µs ({wrapped / sim:.2f}× Sim.step; {bare:.2f} µs unwrapped, {bare / sim:.2f}×)")
     print(f"  skidpad.run        {row:.2f} µs a row")
