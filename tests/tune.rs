@@ -178,26 +178,96 @@ fn wait_for_search(
     frames
 }
 
-#[test]
-fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains() {
-    let (mut harness, session, state) = overlay("ellipse_ice_noisy", "duration=6");
+/// The window on `name` with `set`, its Tune panel open, the gain `label` ticked and a search
+/// of `budget` candidates started.
+fn panel_search(
+    name: &str,
+    set: &str,
+    label: &str,
+    budget: &str,
+) -> (
+    egui_kittest::Harness<'static>,
+    Shared<skidpad::sim::Session>,
+    Shared<skidpad::ui::UiState>,
+) {
+    let (mut harness, session, state) = overlay(name, set);
     harness.get_by_role_and_label(Role::Button, "Tune").click();
     harness.run();
-    harness.get_by_role_and_label(Role::CheckBox, "ω_o").click();
+    harness.get_by_role_and_label(Role::CheckBox, label).click();
     harness.run();
-    // 8 candidates, three noise seeds each: the default conditions of the noisy scenario.
     // The slider's value box: click to edit, select its text, type, Enter.
-    let budget = harness.get_by_role_and_label(Role::SpinButton, "budget (candidates)");
-    budget.click();
+    let field = harness.get_by_role_and_label(Role::SpinButton, "budget (candidates)");
+    field.click();
     harness.run();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
     harness
         .get_by_role_and_label(Role::SpinButton, "budget (candidates)")
-        .type_text("8");
+        .type_text(budget);
     harness.key_press(egui::Key::Enter);
     harness.run();
     harness.get_by_label("Start").click();
     harness.run();
+    (harness, session, state)
+}
+
+#[test]
+fn the_tune_panel_takes_the_new_pairs_and_finds_what_skidpad_tune_finds() {
+    // The GESO on the skid steer and the oscillator on the diff drive (docs/model.md O, B.9):
+    // the panel's search of one gain over the scenario's own conditions, against the CLI's on
+    // the same box and budget.
+    for (name, set, label, param) in [
+        (
+            "ssmr_track_ice",
+            "duration=3",
+            "ω_o",
+            "controller.omega_o=1:1000:log",
+        ),
+        ("dd_park", "duration=5", "k1", "controller.k1=0.1:20"),
+    ] {
+        // 5 candidates, the panel's least.
+        let (mut harness, _, state) = panel_search(name, set, label, "5");
+        wait_for_search(&mut harness, &state);
+        assert!(
+            harness
+                .query_by_label_contains("after 5 candidates")
+                .is_some(),
+            "{name}: the panel reports the search it ran"
+        );
+        let edits = state.borrow().tune.tuned_edits().expect("a tuned result");
+        let key = param.split('=').next().unwrap();
+        let tuned: f64 = edits[0]
+            .strip_prefix(&format!("{key}="))
+            .unwrap_or_else(|| panic!("{name}: {edits:?}"))
+            .parse()
+            .unwrap();
+        let out = temp(&format!("tune_panel_{name}.toml"));
+        let cli = skidpad(&[
+            "tune",
+            name,
+            "--set",
+            set,
+            "--param",
+            param,
+            "--budget",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(cli.status.success(), "{name}: {}", text(&cli.stderr));
+        let written = scenario::load(out.to_str().unwrap(), &[]).unwrap();
+        let value = written
+            .value(key)
+            .unwrap()
+            .and_then(|v| v.as_float())
+            .unwrap();
+        assert_eq!(value, tuned, "{name}");
+    }
+}
+
+#[test]
+fn the_tune_panel_starts_runs_in_the_background_and_applies_the_reported_gains() {
+    // 8 candidates, three noise seeds each: the default conditions of the noisy scenario.
+    let (mut harness, session, state) = panel_search("ellipse_ice_noisy", "duration=6", "ω_o", "8");
     assert!(
         state.borrow().tune.running(),
         "the search runs in the background"
