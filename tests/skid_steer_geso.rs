@@ -224,11 +224,20 @@ fn a_model_error_costs_the_geso_nothing_and_the_baseline_a_third() {
     );
 }
 
+/// The RMS position error over t ≥ 5 s of `name` with `set` [m].
+fn rms_of(name: &str, set: &[String]) -> f64 {
+    let set: Vec<&str> = set.iter().map(String::as_str).collect();
+    late_rms(&common::run(name, &set))
+}
+
 #[test]
-fn the_tuner_takes_the_skid_steer_geso_and_finds_better_gains_on_the_ice() {
-    // `skidpad tune ssmr_track_ice --param controller.omega_o=30:300:log
-    //  --param controller.lambda=5:80:log --budget 30`: measured 0.52 mm at (104, 80) from the
-    // file's 0.88 mm at (100, 20), still only 2.3× better than Kanayama + servo (1.20 mm).
+fn with_the_tuners_gains_the_geso_tracks_three_times_closer_than_both_baselines() {
+    // Issue 30's numbers, with the tuner's gains: the GESO's own ω_o, λ and ω_k tuned on the
+    // ice, the kinematic gains k = (4, 64, 8) that all three laws share left as they are.
+    // `skidpad tune ssmr_track_ice --param controller.omega_o=20:600:log --param
+    // controller.lambda=5:400:log --param controller.omega_k=1:300:log --optimiser
+    // particle-swarm --budget 80` measured 0.331 mm at (71.2, 358, 257) on 2026-12-22, from the
+    // file's 0.878 mm; Kanayama + servo 1.197 mm, computed torque 111 mm (21.8 at the tuned λ).
     let dir = std::env::temp_dir().join(format!("skidpad-ssmr-tune-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("tuned.toml");
@@ -236,11 +245,15 @@ fn the_tuner_takes_the_skid_steer_geso_and_finds_better_gains_on_the_ice() {
         "tune",
         "ssmr_track_ice",
         "--param",
-        "controller.omega_o=30:300:log",
+        "controller.omega_o=20:600:log",
         "--param",
-        "controller.lambda=5:80:log",
+        "controller.lambda=5:400:log",
+        "--param",
+        "controller.omega_k=1:300:log",
+        "--optimiser",
+        "particle-swarm",
         "--budget",
-        "30",
+        "80",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -250,27 +263,48 @@ fn the_tuner_takes_the_skid_steer_geso_and_finds_better_gains_on_the_ice() {
         String::from_utf8_lossy(&run.stderr)
     );
     let tuned = scenario::load(out.to_str().unwrap(), &[]).unwrap();
-    let rows = {
-        let mut rows = Vec::new();
-        skidpad::sim::Sim::new(&tuned)
-            .run(|r| rows.push(*r))
-            .unwrap();
-        rows
-    };
-    let (tuned_rms, start) = (late_rms(&rows), late_rms(&run_ice()));
-    assert!(
-        tuned_rms < 0.7 * start,
-        "tuned {tuned_rms} m, start {start} m"
-    );
-    let kanayama = late_rms(&common::run(
-        "ssmr_track_ice",
-        &["controller.kind=kanayama"],
-    ));
-    assert!(
-        tuned_rms < kanayama / 2.0,
-        "tuned {tuned_rms} m, Kanayama {kanayama} m"
-    );
+    let c = &tuned.controller;
+    let gains = vec![
+        format!("controller.omega_o={}", c.omega_o),
+        format!("controller.lambda=[{}, {}]", c.lambda[0], c.lambda[1]),
+        format!("controller.omega_k={}", c.omega_k),
+    ];
     std::fs::remove_dir_all(&dir).ok();
+    for name in ["ssmr_track_ice", "ssmr_track_model_error", "ssmr_track"] {
+        let geso = rms_of(name, &gains);
+        let kanayama = rms_of(name, &["controller.kind=kanayama".to_string()]);
+        // Computed torque at its own λ and at the GESO's tuned one, whichever is better.
+        let mut ct_tuned = gains.clone();
+        ct_tuned.push("controller.kind=computed_torque".to_string());
+        let ct = rms_of(name, &["controller.kind=computed_torque".to_string()])
+            .min(rms_of(name, &ct_tuned));
+        if name == "ssmr_track" {
+            // Dry: no worse than Kanayama + servo (measured 0.171 against 0.919 mm).
+            assert!(
+                geso <= kanayama,
+                "{name}: GESO {geso} m, Kanayama {kanayama} m"
+            );
+        } else {
+            // Measured 0.331 / 1.197 / 21.8 mm on the ice, 0.152 / 0.925 / 22.3 mm with the
+            // model error.
+            assert!(
+                geso <= kanayama / 3.0,
+                "{name}: GESO {geso} m, Kanayama {kanayama} m"
+            );
+            assert!(
+                geso <= ct / 3.0,
+                "{name}: GESO {geso} m, computed torque {ct} m"
+            );
+        }
+    }
+    // The tuner's gains are what wins: the file's own (ω_o, λ, ω_k) = (100, 20, 10) on the ice
+    // are 1.36× Kanayama's, short of the third.
+    let start = late_rms(&run_ice());
+    let kanayama = rms_of("ssmr_track_ice", &["controller.kind=kanayama".to_string()]);
+    assert!(
+        start > kanayama / 2.0,
+        "file's gains {start} m, Kanayama {kanayama} m"
+    );
 }
 
 fn run_ice() -> Vec<Row> {
