@@ -8,7 +8,7 @@ use super::kinematic_eso::KinematicEso;
 use super::traction::{TractionGains, TractionRule};
 use super::{Command, ControlOutput, Controller, Measurement, ReferenceSample};
 use crate::robot::DiffDriveModel;
-use crate::scenario::{ControllerConfig, Scenario};
+use crate::scenario::{RobotConfig, Scenario};
 
 /// What docs/model.md I adds to the seed's GESO, from `[controller]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,8 +32,9 @@ impl Levels {
         estimate_decay: 0.0,
     };
 
-    /// The levels a scenario's `[controller]` switches on.
-    pub fn from_config(c: &ControllerConfig) -> Self {
+    /// The levels a scenario's `[controller]` switches on, for its robot.
+    pub fn of(s: &Scenario) -> Self {
+        let c = &s.controller;
         Self {
             kinematic: c.kinematic_level.then_some(c.omega_k),
             skid_compensation: c.skid_compensation,
@@ -42,6 +43,7 @@ impl Levels {
                 slip_detect: c.slip_detect,
                 slip_hold: c.slip_hold,
                 detect_window: c.detect_window,
+                left_first: matches!(s.robot, RobotConfig::SkidSteer(_)),
             }),
             estimate_decay: c.estimate_decay,
         }
@@ -240,7 +242,7 @@ impl Controller for Geso {
     fn retune(&mut self, s: &Scenario) {
         let c = &s.controller;
         self.set_gains(KanayamaGains::from_config(c), c.lambda, c.omega_o);
-        self.set_levels(Levels::from_config(c));
+        self.set_levels(Levels::of(s));
     }
 }
 

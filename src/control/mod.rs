@@ -135,7 +135,7 @@ fn law(s: &Scenario, initial: &Measurement) -> Box<dyn Controller> {
                 c.omega_o,
                 initial,
             )
-            .with_levels(Levels::from_config(c)),
+            .with_levels(Levels::of(s)),
         ),
         ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(
             DiffDriveModel::of_scenario(s),

@@ -22,6 +22,9 @@ pub struct TractionGains {
     pub slip_hold: f64,
     /// Window of the wheel rates for (I5) [s]; 0 = one control period.
     pub detect_window: f64,
+    /// The measurement gives the wheel rates left first (the skid steer's order, docs/model.md
+    /// O.3), not right first (the diff drive's).
+    pub left_first: bool,
 }
 
 /// The rule's state: the observer, the recent wheel rates and the flag.
@@ -78,8 +81,13 @@ impl TractionRule {
         let n = self.rates.len() as f64;
         let mean = |j: usize| self.rates.iter().map(|r| r[j]).sum::<f64>() / n;
         let yaw = self.half_track * m.omega;
-        let slip_right = self.radius * mean(0) - (ground + yaw);
-        let slip_left = self.radius * mean(1) - (ground - yaw);
+        let (right, left) = if self.gains.left_first {
+            (1, 0)
+        } else {
+            (0, 1)
+        };
+        let slip_right = self.radius * mean(right) - (ground + yaw);
+        let slip_left = self.radius * mean(left) - (ground - yaw);
         // (I6)
         if slip_right.abs().max(slip_left.abs()) > self.gains.slip_detect {
             self.hold_left = self.gains.slip_hold;
@@ -103,6 +111,7 @@ mod tests {
         slip_detect: 0.15,
         slip_hold: 0.3,
         detect_window: 0.0,
+        left_first: false,
     };
 
     /// A robot driving along x at 1 m/s whose wheels turn at `rim` m/s.
@@ -140,5 +149,34 @@ mod tests {
         let after = drive(&mut rule, 1.5, 2.5, 1.0);
         let fell = after.iter().find(|(_, f)| !f).map(|(t, _)| *t).unwrap();
         assert!((fell - 1.8).abs() < 2e-3, "fell at {fell} s");
+    }
+
+    #[test]
+    fn the_rim_slip_reads_each_side_in_the_order_the_robot_measures_it() {
+        // Turning on the spot at 1 rad/s with half track 0.2 m, rolling: the right rim at
+        // +0.2 m/s, the left at −0.2 m/s. A skid steer's encoders give them left first.
+        let turning = |t: f64| Measurement {
+            t,
+            omega: 1.0,
+            wheel_rates: [-0.2 / 0.15, 0.2 / 0.15],
+            ..Measurement::default()
+        };
+        let flags = |left_first: bool| {
+            let gains = TractionGains {
+                left_first,
+                slip_detect: 0.1,
+                ..GAINS
+            };
+            let mut rule = TractionRule::new(gains, 0.15, 0.2, &turning(0.0));
+            (1..200)
+                .map(|k| rule.update(&turning(f64::from(k) * 1e-3), 1e-3))
+                .collect::<Vec<_>>()
+        };
+        assert!(
+            flags(true).iter().all(|f| !f),
+            "rolling in the skid steer's order"
+        );
+        // Read right first, the same rates look like 0.4 m/s of slip on each side.
+        assert!(flags(false).iter().all(|f| *f));
     }
 }
