@@ -118,6 +118,74 @@ fn a_patch_painted_while_paused_shows_at_once() {
 }
 
 #[test]
+fn a_drag_in_the_scene_paints_a_patch_of_the_chosen_surface() {
+    let s = scenario::load("lesson_surfaces", &[]).unwrap();
+    let session = std::rc::Rc::new(std::cell::RefCell::new(Session::new(s.clone())));
+    let state = std::rc::Rc::new(std::cell::RefCell::new(UiState::new(&s)));
+    state.borrow_mut().paint = skidpad::ui::PaintTool::Rect;
+    state.borrow_mut().paint_surface = "snow".to_string();
+    let (shared_session, shared_state) = (session.clone(), state.clone());
+    let scene = std::rc::Rc::new(std::cell::Cell::new(egui::Pos2::ZERO));
+    let centre = scene.clone();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_accessibility_check(false)
+        .build_ui(move |ui| {
+            let view = draw(
+                ui,
+                &mut shared_state.borrow_mut(),
+                &mut shared_session.borrow_mut(),
+            );
+            let ppp = f64::from(ui.ctx().pixels_per_point());
+            let (x, y) = (
+                (view.x + view.width / 2.0) / ppp,
+                (view.y + view.height / 2.0) / ppp,
+            );
+            centre.set(egui::pos2(x as f32, y as f32));
+        });
+    harness.run();
+    let (a, b) = (scene.get(), scene.get() + egui::vec2(80.0, 60.0));
+    let pointer = |pos, pressed: Option<bool>| match pressed {
+        None => egui::Event::PointerMoved(pos),
+        Some(pressed) => egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        },
+    };
+    for event in [
+        pointer(a, None),
+        pointer(a, Some(true)),
+        pointer(a + egui::vec2(20.0, 15.0), None),
+        pointer(b, None),
+        pointer(b, Some(false)),
+    ] {
+        harness.input_mut().events.push(event);
+        harness.run();
+    }
+    let patches = session.borrow().scenario.terrain.patches.clone();
+    assert_eq!(patches.len(), 1, "{patches:?}");
+    assert_eq!(patches[0].ground(), (None, Some("snow")));
+    // Painted with a bare μ instead, the patch takes the slider's μ.
+    state.borrow_mut().paint_surface = "none".to_string();
+    state.borrow_mut().paint_mu = 0.2;
+    for event in [
+        pointer(a, None),
+        pointer(a, Some(true)),
+        pointer(a + egui::vec2(20.0, 15.0), None),
+        pointer(b, None),
+        pointer(b, Some(false)),
+    ] {
+        harness.input_mut().events.push(event);
+        harness.run();
+    }
+    let patches = session.borrow().scenario.terrain.patches.clone();
+    assert_eq!(patches.len(), 2, "{patches:?}");
+    assert_eq!(patches[1].ground(), (Some(0.2), None));
+}
+
+#[test]
 fn a_status_message_fades_after_a_few_seconds() {
     let s = scenario::load("seed000_s1", &[]).unwrap();
     let mut session = Session::new(s.clone());
