@@ -154,32 +154,27 @@ fn a_drag_in_the_scene_paints_a_patch_of_the_chosen_surface() {
             modifiers: egui::Modifiers::NONE,
         },
     };
-    for event in [
-        pointer(a, None),
-        pointer(a, Some(true)),
-        pointer(a + egui::vec2(20.0, 15.0), None),
-        pointer(b, None),
-        pointer(b, Some(false)),
-    ] {
-        harness.input_mut().events.push(event);
-        harness.run();
-    }
+    // Press at a, move through to b, release: one painted rectangle.
+    let drag = |harness: &mut Harness<'_>| {
+        for event in [
+            pointer(a, None),
+            pointer(a, Some(true)),
+            pointer(a + egui::vec2(20.0, 15.0), None),
+            pointer(b, None),
+            pointer(b, Some(false)),
+        ] {
+            harness.input_mut().events.push(event);
+            harness.run();
+        }
+    };
+    drag(&mut harness);
     let patches = session.borrow().scenario.terrain.patches.clone();
     assert_eq!(patches.len(), 1, "{patches:?}");
     assert_eq!(patches[0].ground(), (None, Some("snow")));
     // Painted with a bare μ instead, the patch takes the slider's μ.
     state.borrow_mut().paint_surface = "none".to_string();
     state.borrow_mut().paint_mu = 0.2;
-    for event in [
-        pointer(a, None),
-        pointer(a, Some(true)),
-        pointer(a + egui::vec2(20.0, 15.0), None),
-        pointer(b, None),
-        pointer(b, Some(false)),
-    ] {
-        harness.input_mut().events.push(event);
-        harness.run();
-    }
+    drag(&mut harness);
     let patches = session.borrow().scenario.terrain.patches.clone();
     assert_eq!(patches.len(), 2, "{patches:?}");
     assert_eq!(patches[1].ground(), (Some(0.2), None));

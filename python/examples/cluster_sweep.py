@@ -45,8 +45,11 @@ def row(scenario: skidpad.Scenario) -> dict:
 
 
 def write(rows: list, path: pathlib.Path) -> None:
-    """The table as a CSV, in the grid's order."""
+    """The table as a CSV, in the grid's order, and a line per run on stdout."""
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+    for r in rows:
+        print(f"{KEY} = {r[KEY]}: RMS e_pos {r['rms_e_pos'] * 1000:.3f} mm")
+    print(f"wrote {path}")

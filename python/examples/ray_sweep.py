@@ -34,9 +34,6 @@ def main() -> None:
     rows = ray.get([run_one.remote(s) for s in cluster_sweep.scenarios()])
     ray.shutdown()
     cluster_sweep.write(rows, args.out)
-    for r in rows:
-        print(f"{cluster_sweep.KEY} = {r[cluster_sweep.KEY]}: RMS e_pos {r['rms_e_pos'] * 1000:.3f} mm")
-    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":
