@@ -61,7 +61,7 @@ def vector_step_us(n: int, steps: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--steps", type=int, default=10000)
     args = parser.parse_args()
     sc = skidpad.Scenario("ellipse_ice_noisy")
     median = lambda f: statistics.median(f() for _ in range(args.repeats))  # noqa: E731
