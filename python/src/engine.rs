@@ -23,8 +23,9 @@ pub struct Runner {
     diverged: Option<Divergence>,
     /// Wall time spent stepping [s].
     wall: f64,
-    /// The external law's commands so far, one per control period.
-    history: History,
+    /// The external law's commands so far, one per control period, where the run keeps them
+    /// for its snapshots ([`Runner::keeping_commands`]).
+    history: Option<History>,
 }
 
 /// The commands an external law gave, one per control period, newest first. Snapshots taken
@@ -88,7 +89,7 @@ pub struct RunnerState {
     summary: Summary,
     last_row: Option<Row>,
     diverged: Option<Divergence>,
-    history: History,
+    history: Option<History>,
 }
 
 impl RunnerState {
@@ -109,7 +110,7 @@ impl RunnerState {
 
     /// The external law's commands so far, oldest first.
     pub fn commands(&self) -> Vec<[f64; 2]> {
-        self.history.to_vec()
+        self.history.as_ref().map_or_else(Vec::new, History::to_vec)
     }
 }
 
@@ -141,8 +142,15 @@ impl Runner {
             last_row: None,
             diverged: None,
             wall: 0.0,
-            history: History::default(),
+            history: None,
         }
+    }
+
+    /// The same run, keeping its external law's commands, which a snapshot carries to another
+    /// process (a `Sim`'s; a `Batch`'s runs keep none).
+    pub fn keeping_commands(mut self) -> Self {
+        self.history = Some(History::default());
+        self
     }
 
     /// The whole state now: plant, controller, sensors and their random streams, the clock,
@@ -223,7 +231,7 @@ impl Runner {
         edits: &[(u64, String)],
         steps: u64,
     ) -> Result<Runner, String> {
-        let mut runner = Runner::new(scenario, external, selection);
+        let mut runner = Runner::new(scenario, external, selection).keeping_commands();
         let mut edits = edits.iter().peekable();
         let mut commands = commands.iter();
         loop {
@@ -298,7 +306,9 @@ impl Runner {
     pub fn step(&mut self, command: Option<[f64; 2]>) -> Result<(), Divergence> {
         if let (Some(slot), Some(command)) = (&self.slot, command) {
             slot.set(command);
-            self.history.push(command);
+            if let Some(history) = self.history.as_mut() {
+                history.push(command);
+            }
         }
         let started = Instant::now();
         let outcome = loop {

@@ -42,6 +42,7 @@ impl RunKind {
             self.external,
             self.record.then_some(&selection),
         )
+        .keeping_commands()
     }
 }
 
