@@ -74,14 +74,12 @@ impl Frames {
                 .clone()
                 .unwrap_or_else(|| RunLog::new(copy.scenario()));
             let mut session = Session::resume(copy, track);
-            let mut shooter = self.shooter.lock().unwrap_or_else(PoisonError::into_inner);
-            if shooter.is_none() {
-                *shooter = Some(py.detach(Shooter::new).map_err(|e| {
+            let mut opened = self.shooter.lock().unwrap_or_else(PoisonError::into_inner);
+            let shooter = match opened.take() {
+                Some(shooter) => opened.insert(shooter),
+                None => opened.insert(py.detach(Shooter::new).map_err(|e| {
                     PyRuntimeError::new_err(format!("render: no GPU adapter for frames: {e}"))
-                })?);
-            }
-            let Some(shooter) = shooter.as_mut() else {
-                unreachable!("opened above")
+                })?),
             };
             let image = py
                 .detach(|| shooter.render(&mut session, [width, height], plots))
