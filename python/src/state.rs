@@ -121,20 +121,13 @@ impl SimState {
         guard(|| {
             let fail = |why: String| scenario_error(format!("SimState.from_bytes: {why}"));
             let text = std::str::from_utf8(data).map_err(|e| fail(e.to_string()))?;
-            let table: toml::Table = toml::from_str(text).map_err(|e| fail(e.to_string()))?;
-            let version = table
-                .get("skidpad_sim_state")
-                .and_then(toml::Value::as_integer);
-            if version != Some(i64::from(VERSION)) {
-                return Err(fail(format!(
-                    "written by another version of skidpad (state version {}, this one reads \
-                     {VERSION}): make the state again with this version",
-                    version.map_or_else(|| "none".to_string(), |v| v.to_string())
-                )));
-            }
-            let carried: Carried = toml::Value::Table(table)
-                .try_into()
-                .map_err(|e: toml::de::Error| fail(e.to_string()))?;
+            let carried: Carried = scenario::read_versioned(
+                text,
+                "skidpad_sim_state",
+                VERSION,
+                "make the state again with this version",
+            )
+            .map_err(fail)?;
             let kind = RunKind {
                 scenario: scenario::Scenario::from_state(&carried.scenario)
                     .map_err(scenario_error)?,

@@ -26,7 +26,7 @@ pub use kinds::{
 };
 pub use overrides::Override;
 pub use schema::*;
-pub use state::STATE_VERSION;
+pub use state::{STATE_VERSION, read_versioned};
 pub use surface::{Surface, SurfaceName};
 
 /// Loads a scenario from a file path or a built-in name, applies `--set` overrides and validates it.

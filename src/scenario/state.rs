@@ -20,6 +20,28 @@ struct State {
     edits: Edits,
 }
 
+/// Reads versioned TOML text whose `key` gives its version: a text of another `version` is
+/// refused, saying what to do `instead`.
+pub fn read_versioned<T: serde::de::DeserializeOwned>(
+    text: &str,
+    key: &str,
+    version: u32,
+    instead: &str,
+) -> Result<T, String> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    let found = table.get(key).and_then(toml::Value::as_integer);
+    if found != Some(i64::from(version)) {
+        return Err(format!(
+            "written by another version of skidpad (state version {}, this one reads \
+             {version}): {instead}",
+            found.map_or_else(|| "none".to_string(), |v| v.to_string())
+        ));
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())
+}
+
 impl Scenario {
     /// This scenario as versioned TOML text: its file's keys with every edit applied, the keys
     /// the user set and what kind switches put aside. [`Scenario::from_state`] reads it back.
@@ -37,21 +59,13 @@ impl Scenario {
 
     /// The scenario that [`Scenario::to_state`] wrote, validated again.
     pub fn from_state(text: &str) -> Result<Scenario, ScenarioError> {
-        let fail = |message: String| ScenarioError::single("scenario state", "", message);
-        let table: toml::Table = toml::from_str(text).map_err(|e| fail(e.to_string()))?;
-        let version = table
-            .get("skidpad_scenario_state")
-            .and_then(toml::Value::as_integer);
-        if version != Some(i64::from(STATE_VERSION)) {
-            return Err(fail(format!(
-                "was written by another version of skidpad (state version {}, this one reads \
-                 {STATE_VERSION}): pass the scenario's TOML (Scenario.to_toml) instead",
-                version.map_or_else(|| "none".to_string(), |v| v.to_string())
-            )));
-        }
-        let state: State = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| fail(e.to_string()))?;
+        let state: State = read_versioned(
+            text,
+            "skidpad_scenario_state",
+            STATE_VERSION,
+            "pass the scenario's TOML (Scenario.to_toml) instead",
+        )
+        .map_err(|message| ScenarioError::single("scenario state", "", message))?;
         super::parse_edited(&state.name, state.source, state.edits, &[])
     }
 }
