@@ -8,6 +8,8 @@ run in Rust, exactly as ``skidpad run`` runs them.
 
 from __future__ import annotations
 
+import time
+import warnings
 from typing import Any, Optional, Union
 
 import gymnasium as gym
@@ -78,9 +80,14 @@ class SkidpadEnv(gym.Env):
       (H, W, 3) uint8 array of ``render_size`` = (W, H) pixels [px], the scene with its trail,
       and the overlay with its plots where ``render_plots``. ``metadata["render_fps"]`` is the
       control rate, real time; pass ``fps=`` to ``RecordVideo`` for a slower film.
+    - ``render_mode="human"``: skidpad's window shows the episode as it is stepped, in real
+      time (``step`` waits for the wall clock; frames at most 60 a second): the scene of
+      ``render_size``, with the overlay and its plots where ``render_plots``. The window is
+      only a view (its controls do not steer the environment); closing it leaves the episode
+      running unseen, and ``close()`` closes it. It needs X11 or Wayland (Linux) and a display.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 1000}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 1000}
 
     def __init__(
         self,
@@ -92,15 +99,15 @@ class SkidpadEnv(gym.Env):
         render_size: tuple = (640, 480),
         render_plots: bool = False,
     ) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(
-                f"render_mode: {render_mode!r} is not one of None, 'rgb_array' "
-                "(for a window on a scenario, skidpad.open(scenario, controller=...))"
-            )
+        if render_mode not in (None, "human", "rgb_array"):
+            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'human', 'rgb_array'")
         self.render_mode = render_mode
         self._render_size = (int(render_size[0]), int(render_size[1]))
         self._render_plots = bool(render_plots)
-        self._frames = _skidpad._Frames() if render_mode == "rgb_array" else None
+        self._frames = _skidpad._Frames() if render_mode is not None else None
+        # Human mode: (wall clock, simulated time) at the episode's first frame, for real time.
+        self._clock: Optional[tuple] = None
+        self._window_closed = False
         self._base = _scenario(scenario)
         # Checks that the plant takes torques, and fails here rather than in reset.
         Sim(self._base, controller="external", command="torque", record=False)
@@ -122,6 +129,9 @@ class SkidpadEnv(gym.Env):
         m = self._sim.reset()
         if self._frames is not None:
             self._frames.clear()
+        self._clock = None
+        if self.render_mode == "human":
+            self._show(now=True)
         return observe(m.array(), self._sim.reference().array()), {"sensors_seed": sensor_seed}
 
     def step(self, action: Any):
@@ -131,16 +141,44 @@ class SkidpadEnv(gym.Env):
         obs, reward, terminated, truncated, diverged = self._sim._env_step(action, self._rules)
         if self._frames is not None:
             self._frames.keep(self._sim)
+        if self.render_mode == "human":
+            self._show(now=terminated or truncated)
         return obs, reward, terminated, truncated, {} if diverged is None else {"diverged": diverged}
 
     def render(self) -> Optional[np.ndarray]:
-        """The frame now under ``render_mode="rgb_array"`` (None without a render mode)."""
+        """The frame now under ``render_mode="rgb_array"``; under ``"human"`` the window shows it
+        (``step`` does this itself) and this returns None, as it does without a render mode."""
         if self._frames is None:
             return None
         if self._sim is None:
             raise RuntimeError("render() before reset()")
+        if self.render_mode == "human":
+            self._show(now=True)
+            return None
         width, height = self._render_size
         return self._frames.render(self._sim, width, height, self._render_plots)
+
+    def _show(self, now: bool) -> None:
+        """Sends the window the run now, once the wall clock has caught up with it."""
+        if self._window_closed:
+            return
+        if self._clock is not None:
+            wall_start, sim_start = self._clock
+            ahead = (self._sim.t - sim_start) - (time.perf_counter() - wall_start)
+            if ahead > 0:
+                time.sleep(ahead)
+        width, height = self._render_size
+        if not self._frames.show(self._sim, width, height, self._render_plots, now):
+            self._window_closed = True
+            warnings.warn("the render window was closed: the episode goes on unseen", stacklevel=3)
+        if self._clock is None:
+            # The episode's clock starts once its first frame is up (the window opens slowly).
+            self._clock = (time.perf_counter(), self._sim.t)
+
+    def close(self) -> None:
+        if self._frames is not None:
+            self._frames.close_window()
+        super().close()
 
 
 class TrackingEnv(SkidpadEnv):

@@ -1,24 +1,55 @@
 //! Frames of a `Sim` as `skidpad shot` draws them, for Gymnasium's `render_mode="rgb_array"`:
-//! the same offscreen renderer and drawing code, on one GPU device opened at the first frame.
+//! the same offscreen renderer and drawing code, on one GPU device opened at the first frame;
+//! and for `render_mode="human"`, a window of its own that shows the run as it is stepped.
 
 use std::sync::{Mutex, PoisonError};
+use std::time::{Duration, Instant};
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
-use skidpad::app::Shooter;
+use skidpad::app::{Shooter, Watch};
 use skidpad::sim::{RunLog, Session};
 
 use crate::errors::{guard, scenario_error};
 use crate::sim::Sim;
 
+/// The shortest wall time between two frames sent to a window (60 a second) [s].
+const WINDOW_FRAME: Duration = Duration::from_micros(16_667);
+
 /// What a run's frames are drawn from: the rows kept of its episode (for the trail and the
-/// plots) and the renderer.
+/// plots), the renderer, and the window with when it was last sent a frame.
 #[pyclass(module = "skidpad._skidpad", name = "_Frames")]
 pub struct Frames {
     track: Mutex<Option<RunLog>>,
     shooter: Mutex<Option<Shooter>>,
+    window: Mutex<Option<(Watch, Instant)>>,
+}
+
+impl Frames {
+    /// A paused session on a copy of `sim` now, with the episode's rows kept so far.
+    fn session_of(&self, sim: &Sim) -> PyResult<Session> {
+        let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
+        let track = lock(&self.track)
+            .clone()
+            .unwrap_or_else(|| RunLog::new(copy.scenario()));
+        Ok(Session::resume(copy, track))
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Checks a frame size, naming the allowed range.
+fn check_size(width: u32, height: u32) -> PyResult<()> {
+    if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
+        return Err(scenario_error(format!(
+            "render size {width} × {height} px: allowed 16 to 8192 each"
+        )));
+    }
+    Ok(())
 }
 
 #[pymethods]
@@ -28,13 +59,14 @@ impl Frames {
         Self {
             track: Mutex::new(None),
             shooter: Mutex::new(None),
+            window: Mutex::new(None),
         }
     }
 
     /// Keeps `sim`'s latest row (a new episode when `sim` is at its first row).
     fn keep(&self, sim: &Sim) {
         let runner = sim.runner();
-        let mut track = self.track.lock().unwrap_or_else(PoisonError::into_inner);
+        let mut track = lock(&self.track);
         let scenario = runner.sim().scenario();
         let log = track.get_or_insert_with(|| RunLog::new(scenario));
         if let Some(row) = runner.last_row() {
@@ -47,7 +79,7 @@ impl Frames {
 
     /// Forgets the episode's rows.
     fn clear(&self) {
-        *self.track.lock().unwrap_or_else(PoisonError::into_inner) = None;
+        *lock(&self.track) = None;
     }
 
     /// The frame of `sim` now, `width` × `height` pixels, as an (height, width, 3) uint8 array:
@@ -61,20 +93,9 @@ impl Frames {
         plots: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
-                return Err(scenario_error(format!(
-                    "render size {width} × {height} px: allowed 16 to 8192 each"
-                )));
-            }
-            let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
-            let track = self
-                .track
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .clone()
-                .unwrap_or_else(|| RunLog::new(copy.scenario()));
-            let mut session = Session::resume(copy, track);
-            let mut opened = self.shooter.lock().unwrap_or_else(PoisonError::into_inner);
+            check_size(width, height)?;
+            let mut session = self.session_of(sim)?;
+            let mut opened = lock(&self.shooter);
             let shooter = match opened.take() {
                 Some(shooter) => opened.insert(shooter),
                 None => opened.insert(py.detach(Shooter::new).map_err(|e| {
@@ -91,5 +112,52 @@ impl Frames {
             let shape = [height as usize, width as usize, 3];
             Ok(PyArray1::from_vec(py, rgb).reshape(shape)?.into_any())
         })
+    }
+
+    /// Shows `sim` in a window of its own, opened at the first call at `width` × `height`
+    /// pixels: the scene alone, or the overlay with its plots where `plots`. A frame goes to the
+    /// window at most every 1/60 s of wall time, unless `now`. Returns false once the window's
+    /// user has closed it (nothing is shown then).
+    fn show(
+        &self,
+        py: Python<'_>,
+        sim: &Sim,
+        width: u32,
+        height: u32,
+        plots: bool,
+        now: bool,
+    ) -> PyResult<bool> {
+        guard(|| {
+            check_size(width, height)?;
+            let mut window = lock(&self.window);
+            if let Some((watch, sent)) = window.as_mut() {
+                if !watch.is_open() {
+                    return Ok(false);
+                }
+                if !now && sent.elapsed() < WINDOW_FRAME {
+                    return Ok(true);
+                }
+                *sent = Instant::now();
+                return Ok(watch.show(self.session_of(sim)?));
+            }
+            let session = self.session_of(sim)?;
+            let watch = py
+                .detach(|| Watch::open([width, height], !plots, session))
+                .map_err(|e| PyRuntimeError::new_err(format!("render_mode='human': {e}")))?;
+            *window = Some((watch, Instant::now()));
+            Ok(true)
+        })
+    }
+
+    /// Closes the window, if one is open.
+    fn close_window(&self) {
+        *lock(&self.window) = None;
+    }
+
+    /// Frames the window has drawn of the runs it was sent (0 without a window).
+    fn window_frames(&self) -> u64 {
+        lock(&self.window)
+            .as_ref()
+            .map_or(0, |(watch, _)| watch.frames())
     }
 }

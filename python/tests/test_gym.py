@@ -134,11 +134,11 @@ def test_the_env_renders_its_episode_and_refuses_other_modes():
     plain = gym.make("skidpad/Tracking-v0")
     plain.reset(seed=0)
     assert plain.render() is None
-    # (gym.make wraps an rgb_array env in its HumanRendering for "human", where pygame is.)
+    # "human" opens skidpad's window (test_window.py); an unknown mode is refused, naming all.
     from skidpad.gym import TrackingEnv
 
-    with pytest.raises(ValueError, match="'human' is not one of None, 'rgb_array'.*skidpad.open"):
-        TrackingEnv(render_mode="human")
+    with pytest.raises(ValueError, match="'ansi' is not one of None, 'human', 'rgb_array'"):
+        TrackingEnv(render_mode="ansi")
 
 
 def test_record_video_writes_every_frame_of_an_episode(tmp_path):

@@ -205,3 +205,45 @@ def test_ctrl_c_closes_the_window_and_saves_its_session(xvfb, tmp_path):
         if child.poll() is None:
             child.kill()
             child.communicate()
+
+
+def skidpad_windows(d) -> list:
+    return [w for w in d.screen().root.query_tree().children if (w.get_wm_name() or "").startswith("skidpad")]
+
+
+def test_render_mode_human_shows_the_episode_in_real_time_in_skidpads_window(xvfb, tmp_path):
+    """gym.make(..., render_mode="human"): skidpad's window opens on the episode and shows the
+    frame the offscreen renderer draws of the same run, as fast as the wall clock; closing the
+    window leaves the episode running (with a warning)."""
+    env = dict(os.environ, DISPLAY=xvfb)
+    env.setdefault("XDG_RUNTIME_DIR", str(tmp_path))
+    child = subprocess.Popen([sys.executable, str(HERE / "human_child.py"), str(tmp_path)], env=env, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        shown = wait_for("the episode's 2 s", lambda: status(tmp_path / "status.json"), timeout=90)
+        # Real time: 2 s of the episode take 2 s of wall time, not the 0.1 s they take unwatched.
+        assert shown["t"] == pytest.approx(2.0)
+        assert 1.95 <= shown["wall"] <= 3.0, shown
+        # At most 60 frames a second reach the window (the last one forced), and most do.
+        assert 60 <= shown["frames"] <= 2 * 61 + 2, shown
+        d = display.Display(xvfb)
+        (window,) = skidpad_windows(d)
+        geometry = window.get_geometry()
+        assert (geometry.width, geometry.height) == (480, 360)
+        assert "ellipse_ice_noisy" in window.get_wm_name()
+        shot = screenshot(d)[geometry.y : geometry.y + 360, geometry.x : geometry.x + 480]
+        expected = np.load(tmp_path / "expected.npy").astype(int)
+        differ = np.mean(np.any(np.abs(shot - expected) > 8, axis=2))
+        # Measured on lavapipe: the same pixels.
+        assert differ < 0.002, f"{differ:.2%} of the window's pixels differ from the offscreen frame"
+        close_window(d)
+        wait_for("the window to close", lambda: not skidpad_windows(d), timeout=20)
+        (tmp_path / "close").touch()
+        after = wait_for("the episode after the window closed", lambda: status(tmp_path / "after.json"), timeout=30)
+        assert after["t"] == pytest.approx(2.2), "the episode went on"
+        assert any("window was closed" in w for w in after["warnings"]), after
+        out, err = child.communicate(timeout=20)
+        assert child.returncode == 0, err
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()

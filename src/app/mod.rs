@@ -6,10 +6,12 @@ mod compose;
 pub mod golden;
 pub mod rescue;
 mod shot;
+mod watch;
 mod window;
 
 pub use compose::{Composer, Composition};
 pub use shot::Shooter;
+pub use watch::Watch;
 #[cfg(target_arch = "wasm32")]
 pub use window::open_in_page;
 pub use window::{Closed, Opening, WATCH, WindowError, open, open_with};

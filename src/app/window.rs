@@ -39,11 +39,21 @@ pub enum WindowError {
     Platform(String),
 }
 
-/// winit's reason without its source-file location: "neither WAYLAND_DISPLAY nor … is set".
-fn display_problem(e: &winit::error::EventLoopError) -> String {
+/// Why winit's event loop could not start: a second loop in one process (winit allows one), or
+/// no display (winit's reason without its source-file location: "neither WAYLAND_DISPLAY nor …
+/// is set").
+pub(super) fn loop_problem(e: &winit::error::EventLoopError) -> WindowError {
+    if matches!(e, winit::error::EventLoopError::RecreationAttempt) {
+        return WindowError::Platform(
+            "winit allows one event loop per process and this process has started one (a \
+             window opened before, or a Gymnasium render_mode=\"human\" window): open this one \
+             in a new process"
+                .into(),
+        );
+    }
     let text = e.to_string();
     let reason = text.rsplit(": ").next().unwrap_or(&text);
-    reason.trim_end_matches('.').to_string()
+    WindowError::NoDisplay(reason.trim_end_matches('.').to_string())
 }
 
 /// Opens the window on `scenario` and runs until it is closed.
@@ -75,7 +85,7 @@ pub fn open_with(
 ) -> Result<Closed, WindowError> {
     let event_loop = EventLoop::<GpuReady>::with_user_event()
         .build()
-        .map_err(|e| WindowError::NoDisplay(display_problem(&e)))?;
+        .map_err(|e| loop_problem(&e))?;
     let attributes = Window::default_attributes()
         .with_title(format!("skidpad · {}", scenario.name))
         .with_inner_size(PhysicalSize::new(1600, 900))
@@ -113,7 +123,9 @@ pub struct Opening {
     /// The built-in and the `key=value` edits the scenario was opened with, for Share.
     pub origin: Option<(String, Vec<String>)>,
     /// The user's own law drives the robot: pick the plots for it.
-    user_plots: bool,
+    pub(super) user_plots: bool,
+    /// Show the scene alone, fitted, without the overlay's panels (a watch window).
+    pub(super) scene_only: bool,
 }
 
 impl Opening {
@@ -125,6 +137,7 @@ impl Opening {
             message: None,
             origin: None,
             user_plots: false,
+            scene_only: false,
         }
     }
 }
@@ -223,20 +236,23 @@ fn rescued(session: &Session) -> String {
     super::rescue::describe(session, &super::rescue::rescue(session, &dir))
 }
 
-struct Running {
-    window: Arc<Window>,
+/// A window's GPU surface, overlay and session, drawn a frame at a time.
+pub(super) struct Running {
+    pub(super) window: Arc<Window>,
     gpu: Gpu,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
-    egui_winit: egui_winit::State,
+    pub(super) egui_winit: egui_winit::State,
     builder: Composer,
-    session: Session,
+    pub(super) session: Session,
     last_frame: Instant,
     /// Set by wgpu when the GPU device is lost (driver reset, GPU removed).
     device_lost: DeviceLost,
     /// The scenario the window's title names.
     titled: String,
+    /// The scene alone, fitted to the window (see [`Opening`]).
+    scene_only: bool,
 }
 
 impl App<'_> {
@@ -274,7 +290,7 @@ impl App<'_> {
     }
 }
 
-fn surface_of(
+pub(super) fn surface_of(
     instance: &wgpu::Instance,
     window: &Arc<Window>,
 ) -> Result<wgpu::Surface<'static>, WindowError> {
@@ -397,7 +413,7 @@ fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<wgpu::TextureFormat> {
 }
 
 impl Running {
-    fn new(
+    pub(super) fn new(
         window: Arc<Window>,
         gpu: Gpu,
         surface: wgpu::Surface<'static>,
@@ -440,6 +456,7 @@ impl Running {
         let device_lost = gpu.watch_device_lost();
         let renderer = Renderer::new(&gpu.device, format);
         let session = opening.session;
+        let scene_only = opening.scene_only;
         let scenario = &session.scenario;
         let mut builder = Composer::new(scenario);
         if opening.user_plots && scenario.view.plots.is_none() {
@@ -468,10 +485,11 @@ impl Running {
             last_frame: Instant::now(),
             device_lost,
             titled: String::new(),
+            scene_only,
         })
     }
 
-    fn resize(&mut self, size: PhysicalSize<u32>) {
+    pub(super) fn resize(&mut self, size: PhysicalSize<u32>) {
         // A minimised window has size 0 × 0: keep the old configuration until it comes back.
         if size.width > 0 && size.height > 0 {
             self.config.width = size.width;
@@ -480,13 +498,17 @@ impl Running {
         }
     }
 
-    fn redraw(&mut self) {
+    pub(super) fn redraw(&mut self) {
         let now = Instant::now();
         let wall = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
         self.session.advance(wall);
         let input = self.egui_winit.take_egui_input(&self.window);
-        let frame = self.builder.build(input, &mut self.session);
+        let frame = if self.scene_only {
+            self.builder.build_scene_only(input, &mut self.session)
+        } else {
+            self.builder.build(input, &mut self.session)
+        };
         // The title follows the scenario shown (a page's is the document's title).
         if self.titled != self.session.scenario.name {
             self.titled.clone_from(&self.session.scenario.name);

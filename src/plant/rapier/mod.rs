@@ -5,12 +5,14 @@
 //! between the command and the wheels: the motor envelope and its lag, rolling resistance, a
 //! placed caster and a tilted ground.
 
+mod coast;
 mod drive;
 mod friction;
 pub mod law;
 mod layout;
 
 use crate::math;
+use coast::{Clearance, coast};
 use drive::Drive;
 pub use drive::Motors;
 pub use friction::{
@@ -155,16 +157,50 @@ pub struct RapierPlant {
     v_static: f64,
     motors: Motors,
     spins: [f64; SPINS],
-    /// Unwrapped heading θ (rapier's angle is wrapped to (−π, π]).
-    heading: f64,
+    /// The chassis's heading now.
+    heading: Heading,
     /// The heading the last friction solve worked in: the frame its velocity u⁺ belongs to.
-    solve_heading: f64,
+    solve_heading: Heading,
+    /// Whether a step may move the chassis without rapier's pipeline (D.5).
+    clearance: Clearance,
+    /// Steps coast where they are clear (false: every step runs rapier's pipeline, for tests).
+    coasting: bool,
     /// The controllers' nominal model, for the lumped-disturbance truth (D8), (O3).
     nominal: Option<DiffDriveModel>,
     /// Measured z and applied torque at the previous sample, for (D8).
     previous: Option<(DVec2, DVec2)>,
     forces: Vec<WheelForce>,
     solver: SolverReport,
+}
+
+/// An unwrapped heading θ with its rotation, and rapier's wrapped angle of the same
+/// orientation: each is read several times a step, and computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Heading {
+    /// θ, unwrapped [rad].
+    angle: f64,
+    /// (cos θ, sin θ).
+    rotation: DVec2,
+    /// Rapier's angle of the body's rotation, wrapped to (−π, π] [rad].
+    wrapped: f64,
+}
+
+impl Heading {
+    fn new(angle: f64, wrapped: f64) -> Self {
+        Self {
+            angle,
+            rotation: DVec2::from_angle(angle),
+            wrapped,
+        }
+    }
+
+    /// The heading after the body turned to rapier's `wrapped` angle, by less than π.
+    fn turned_to(self, wrapped: f64) -> Self {
+        let turn = (wrapped - self.wrapped + std::f64::consts::PI)
+            .rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        Self::new(self.angle + turn, wrapped)
+    }
 }
 
 /// Rapier's world, with a copy that takes its state (bodies, colliders, islands, the broad and
@@ -253,6 +289,7 @@ impl RapierPlant {
         // first step; the first friction impulse must see the true ones.
         let w = &mut world.0;
         w.bodies[body].recompute_mass_properties_from_colliders(&w.colliders);
+        let heading = Heading::new(theta, w.bodies[body].rotation().angle());
         for obstacle in &s.obstacles {
             let collider = match obstacle {
                 ObstacleConfig::Box {
@@ -287,8 +324,10 @@ impl RapierPlant {
             v_static: s.terrain.v_static,
             motors: Motors::new(&layout, s.dt),
             spins,
-            heading: theta,
-            solve_heading: theta,
+            heading,
+            solve_heading: heading,
+            clearance: Clearance::new(&layout.outline, &s.obstacles),
+            coasting: true,
             nominal,
             previous: None,
             layout,
@@ -320,7 +359,7 @@ impl RapierPlant {
     /// Pose of the body origin (the reference point) and its rotation.
     fn pose(&self) -> (DVec2, DVec2) {
         let body = &self.world.bodies[self.body];
-        (body.translation(), DVec2::from_angle(self.heading))
+        (body.translation(), self.heading.rotation)
     }
 
     /// Body-frame [forward, lateral] velocity of the reference point and the yaw rate.
@@ -332,7 +371,7 @@ impl RapierPlant {
     fn body_velocity(&self) -> (DVec2, f64) {
         let body = &self.world.bodies[self.body];
         let (origin, _) = self.pose();
-        let rotation = DVec2::from_angle(self.solve_heading);
+        let rotation = self.solve_heading.rotation;
         let world = body.velocity_at_point(origin);
         let local = DVec2::new(world.dot(rotation), world.dot(rotation.perp()));
         (local, body.angvel())
@@ -454,6 +493,26 @@ impl RapierPlant {
         out
     }
 
+    /// Moves rapier's world one step: the chassis coasts where no obstacle is near (D.5), and
+    /// rapier's pipeline runs otherwise.
+    fn advance_world(&mut self) {
+        let body = &self.world.bodies[self.body];
+        let (origin, _) = self.pose();
+        let clear = self.coasting
+            && self.clearance.is_clear(
+                origin,
+                body.linvel().length(),
+                body.angvel(),
+                self.world.integration_parameters.dt,
+            );
+        if clear {
+            let w = &mut self.world.0;
+            coast(&mut w.bodies[self.body], &w.integration_parameters);
+        } else {
+            self.world.step();
+        }
+    }
+
     /// Applies half of each (linear, angular about the centre of mass) impulse to the chassis;
     /// the arms are those at the start of the step, so both halves add up to (D11).
     fn apply_halves(&mut self, impulses: &[(DVec2, f64)]) {
@@ -551,7 +610,7 @@ impl Plant for RapierPlant {
         let (origin, _) = self.pose();
         let (velocity, omega) = self.body_velocity();
         TrueState {
-            pose: [origin.x, origin.y, self.heading],
+            pose: [origin.x, origin.y, self.heading.angle],
             v: velocity.x,
             v_lat: velocity.y,
             omega,
@@ -656,14 +715,11 @@ impl Plant for RapierPlant {
         self.spins = spins;
         let impulses = &impulses[..=contacts.len()];
         self.apply_halves(impulses);
-        let before = self.world.bodies[self.body].rotation().angle();
-        self.world.step();
-        let after = self.world.bodies[self.body].rotation().angle();
+        self.advance_world();
         self.apply_halves(impulses);
-        let turn = (after - before + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
+        let after = self.world.bodies[self.body].rotation().angle();
         self.solve_heading = self.heading;
-        self.heading += turn;
+        self.heading = self.heading.turned_to(after);
         truth
     }
 
@@ -716,5 +772,149 @@ impl Plant for RapierPlant {
 
     fn solver_report(&self) -> SolverReport {
         self.solver
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{self, BUILTIN, PlantKind};
+
+    /// The bits of what a step leaves: rapier's pose and velocity of the body, the heading and
+    /// the spins.
+    fn bits(p: &RapierPlant) -> Vec<u64> {
+        let body = &p.world.bodies[p.body];
+        let pose = body.position();
+        [
+            pose.translation.x,
+            pose.translation.y,
+            pose.rotation.re,
+            pose.rotation.im,
+            body.linvel().x,
+            body.linvel().y,
+            body.angvel(),
+            body.center_of_mass().x,
+            body.center_of_mass().y,
+            p.heading.angle,
+            p.spins[0],
+            p.spins[1],
+        ]
+        .map(f64::to_bits)
+        .to_vec()
+    }
+
+    /// Steps `s` twice under the same torques, coasting where clear and always through rapier's
+    /// pipeline, asserts both give the same bits at every step, and returns the steps that
+    /// coasted.
+    fn coasted_steps(s: &Scenario, steps: usize, torque: impl Fn(usize) -> [f64; SPINS]) -> usize {
+        let mut coasting = RapierPlant::new(s);
+        let mut piped = RapierPlant::new(s);
+        piped.coasting = false;
+        let mut coasted = 0;
+        for n in 0..steps {
+            let t = n as f64 * s.dt;
+            let body = &coasting.world.bodies[coasting.body];
+            let clear = coasting.clearance.is_clear(
+                coasting.pose().0,
+                body.linvel().length(),
+                body.angvel(),
+                s.dt,
+            );
+            coasted += usize::from(clear);
+            let command = Command::Torque(torque(n));
+            coasting.step(t, s.dt, &command);
+            piped.step(t, s.dt, &command);
+            assert_eq!(
+                bits(&coasting),
+                bits(&piped),
+                "{}: step {n} (coasted: {clear})",
+                s.name
+            );
+        }
+        coasted
+    }
+
+    /// A torque pair that wanders over ±`amplitude` N m, the same for a given step.
+    fn wandering(amplitude: f64) -> impl Fn(usize) -> [f64; SPINS] {
+        move |n| {
+            let t = n as f64 * 1e-3;
+            [
+                amplitude * (1.3 * t).sin() + 0.3 * amplitude * (17.0 * t).cos(),
+                amplitude * (0.7 * t + 1.0).sin() - 0.2 * amplitude * (23.0 * t).sin(),
+            ]
+        }
+    }
+
+    #[test]
+    fn a_coasting_step_is_rapiers_step_bit_for_bit() {
+        let mut tried = 0;
+        for (name, _) in BUILTIN {
+            let Ok(s) = scenario::load(name, &[]) else {
+                continue;
+            };
+            if s.plant.kind != PlantKind::Rapier {
+                continue;
+            }
+            assert!(
+                s.obstacles.is_empty(),
+                "{name} has obstacles: pick another set"
+            );
+            let steps = coasted_steps(&s, 1500, wandering(2.0));
+            assert_eq!(steps, 1500, "{name}: with no obstacle every step coasts");
+            tried += 1;
+        }
+        assert!(
+            tried >= 10,
+            "only {tried} built-in scenarios are on the rapier plant"
+        );
+    }
+
+    #[test]
+    fn near_a_wall_rapiers_pipeline_runs_and_the_run_stays_at_round_off() {
+        // Full torque at a wall whose face is at x = 1.5 m, then back off: the chassis coasts,
+        // meets the wall in rapier's pipeline, and coasts again once clear. Rapier's narrow
+        // phase keeps solver bookkeeping of its own across steps, so once a contact pushes, a
+        // run that coasted before it differs from one that never did at round-off.
+        let s = scenario::load(
+            "brake_test",
+            &[
+                "wheels.mode=torque".into(),
+                "initial.v=0".into(),
+                "obstacles=[{shape = \"box\", center = [2.0, 0.0], half_extents = [0.5, 5.0]}]"
+                    .into(),
+            ],
+        )
+        .unwrap();
+        let mut coasting = RapierPlant::new(&s);
+        let mut piped = RapierPlant::new(&s);
+        piped.coasting = false;
+        let (mut coasted, mut touched, mut gap) = ([0, 0], false, 0.0f64);
+        for n in 0..5000 {
+            let t = n as f64 * s.dt;
+            let body = &coasting.world.bodies[coasting.body];
+            let (speed, yaw_rate) = (body.linvel().length(), body.angvel());
+            if coasting
+                .clearance
+                .is_clear(coasting.pose().0, speed, yaw_rate, s.dt)
+            {
+                coasted[usize::from(touched)] += 1;
+            }
+            let command = Command::Torque(if n < 2500 { [3.0, 3.0] } else { [-3.0, -2.6] });
+            coasting.step(t, s.dt, &command);
+            piped.step(t, s.dt, &command);
+            touched |= piped.state(t).pose[0] > 1.3;
+            if !touched {
+                assert_eq!(bits(&coasting), bits(&piped), "step {n}, before the wall");
+            }
+            let (a, b) = (coasting.state(t).pose, piped.state(t).pose);
+            gap = gap.max((a[0] - b[0]).abs().max((a[1] - b[1]).abs()));
+        }
+        assert!(touched, "the chassis reached the wall");
+        assert!(
+            coasted[0] > 500 && coasted[1] > 500,
+            "coasted {coasted:?} steps before and after"
+        );
+        // Measured: 3.9e-8 m.
+        assert!(gap < 2e-7, "the runs are {gap} m apart");
     }
 }
