@@ -191,7 +191,8 @@ class SimState:
         """The scenario, the live edits and the external law's commands, to replay elsewhere."""
     @staticmethod
     def from_bytes(data: bytes) -> "SimState":
-        """The state to_bytes wrote, the run replayed; another version raises ScenarioError."""
+        """The state to_bytes wrote, the run replayed; another version raises ScenarioError, and
+        a Ctrl-C stops the replay with KeyboardInterrupt (no state, nothing half made)."""
 
 class _Batch:
     def __init__(

@@ -230,6 +230,7 @@ impl Runner {
         commands: &[[f64; 2]],
         edits: &[(u64, String)],
         steps: u64,
+        keep_going: &dyn Fn() -> bool,
     ) -> Result<Runner, String> {
         let mut runner = Runner::new(scenario, external, selection).keeping_commands();
         let mut edits = edits.iter().peekable();
@@ -244,6 +245,11 @@ impl Runner {
             }
             if now >= steps || runner.done() {
                 break;
+            }
+            if !keep_going() {
+                return Err(format!(
+                    "the replay was interrupted at step {now} of {steps}"
+                ));
             }
             let command = match external {
                 Some(_) => Some(*commands.next().ok_or("the state has too few commands")?),

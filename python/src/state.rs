@@ -6,6 +6,7 @@
 //! their steps and the external law's commands, from which the other side replays the run to
 //! the same step, bit for bit.
 
+use std::sync::atomic::Ordering;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use pyo3::prelude::*;
@@ -17,6 +18,7 @@ use skidpad::sim::Selection;
 
 use crate::engine::{Runner, RunnerState};
 use crate::errors::{guard, scenario_error};
+use crate::signals::interruptible;
 use crate::sim::{signal_name, signal_named};
 
 /// The version of [`SimState::to_bytes`]; bytes of another version are refused.
@@ -115,7 +117,7 @@ impl SimState {
     }
 
     /// The state that `to_bytes` wrote, the run replayed to its step. Bytes of another skidpad
-    /// version raise `ScenarioError`.
+    /// version raise `ScenarioError`; a Ctrl-C stops the replay with `KeyboardInterrupt`.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
         guard(|| {
@@ -138,18 +140,22 @@ impl SimState {
                 record: carried.record,
             };
             let selection = Selection::default();
-            let runner = py
-                .detach(|| {
-                    Runner::replay(
-                        &kind.scenario,
-                        kind.external,
-                        kind.record.then_some(&selection),
-                        &carried.commands,
-                        &carried.edits,
-                        carried.steps,
-                    )
-                })
-                .map_err(fail)?;
+            // Off the GIL, and stopped by a Ctrl-C: the state comes whole or not at all.
+            let (replayed, signal) = interruptible(py, |stop| {
+                Runner::replay(
+                    &kind.scenario,
+                    kind.external,
+                    kind.record.then_some(&selection),
+                    &carried.commands,
+                    &carried.edits,
+                    carried.steps,
+                    &|| !stop.load(Ordering::Relaxed),
+                )
+            });
+            if let Some(e) = signal {
+                return Err(e);
+            }
+            let runner = replayed.map_err(fail)?;
             let state = runner.into_state().map_err(scenario_error)?;
             Ok(Self {
                 kind,

@@ -6,11 +6,13 @@ mod compose;
 pub mod golden;
 pub mod rescue;
 mod shot;
+#[cfg(not(target_arch = "wasm32"))]
 mod watch;
 mod window;
 
 pub use compose::{Composer, Composition};
 pub use shot::Shooter;
+#[cfg(not(target_arch = "wasm32"))]
 pub use watch::Watch;
 #[cfg(target_arch = "wasm32")]
 pub use window::open_in_page;

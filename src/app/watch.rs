@@ -86,7 +86,7 @@ fn event_loop() -> Result<EventLoopProxy<Request>, WindowError> {
     started.clone().map_err(WindowError::Platform)
 }
 
-#[cfg(all(unix, not(target_vendor = "apple"), not(target_arch = "wasm32")))]
+#[cfg(all(unix, not(target_vendor = "apple")))]
 fn build_event_loop() -> Result<EventLoop<Request>, String> {
     use winit::platform::wayland::EventLoopBuilderExtWayland;
     use winit::platform::x11::EventLoopBuilderExtX11;
@@ -99,7 +99,7 @@ fn build_event_loop() -> Result<EventLoop<Request>, String> {
     })
 }
 
-#[cfg(not(all(unix, not(target_vendor = "apple"), not(target_arch = "wasm32"))))]
+#[cfg(not(all(unix, not(target_vendor = "apple"))))]
 fn build_event_loop() -> Result<EventLoop<Request>, String> {
     Err("a window beside the thread that steps needs X11 or Wayland (Linux)".into())
 }

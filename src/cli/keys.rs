@@ -95,7 +95,7 @@ pub fn keys(args: &KeysArgs) -> Result<(), CliError> {
             pad(default, default_width),
             pad(range, range_width),
             if p.live { "live" } else { "reset" },
-            p.meaning
+            p.description()
         );
     }
     if rows.iter().any(|p| p.key == "terrain.surface") {

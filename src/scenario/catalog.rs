@@ -106,7 +106,7 @@ pub fn json(kinds: Option<Kinds>) -> serde_json::Value {
                     "allowed": format!("one of {}", names.join(", ")),
                     "unit": p.unit,
                     "live": p.live,
-                    "meaning": p.meaning,
+                    "meaning": p.description(),
                 });
             }
             serde_json::json!({
@@ -119,7 +119,7 @@ pub fn json(kinds: Option<Kinds>) -> serde_json::Value {
                 "inf_allowed": p.range.infinite,
                 "unit": p.unit,
                 "live": p.live,
-                "meaning": p.meaning,
+                "meaning": p.description(),
             })
         }))
         .collect();

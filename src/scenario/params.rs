@@ -19,6 +19,7 @@ use std::fmt::Write as _;
 use super::kinds::{Kinds, PlantUses, ReferenceKind, RobotKind};
 use super::schema::{ControllerKind, FrictionLawKind, PlantKind};
 use super::surface::SurfaceName;
+use super::{Scenario, TerrainConfig};
 
 /// A value of the table: a default, or what a slider edits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,6 +223,11 @@ pub struct Param {
     pub needs: Need,
     /// The wheel law that reads it (empty: every law).
     pub laws: &'static [FrictionLawKind],
+    /// The names a choice takes beyond its own, from the scenario (a ground surface may be one
+    /// of `terrain.surfaces`).
+    pub names_from: Option<fn(&Scenario) -> Vec<String>>,
+    /// (key, off): another key that takes this one's place while it holds anything but `off`.
+    pub set_aside_by: Option<(&'static str, &'static str)>,
 }
 
 /// Whether a row matters for a scenario.
@@ -257,6 +263,8 @@ const fn row(
         controllers: &[],
         needs: Need::Nothing,
         laws: &[],
+        names_from: None,
+        set_aside_by: None,
     }
 }
 
@@ -294,6 +302,18 @@ impl Param {
     }
     const fn under(self, laws: &'static [FrictionLawKind]) -> Self {
         Self { laws, ..self }
+    }
+    const fn names_from(self, f: fn(&Scenario) -> Vec<String>) -> Self {
+        Self {
+            names_from: Some(f),
+            ..self
+        }
+    }
+    const fn set_aside_by(self, key: &'static str, off: &'static str) -> Self {
+        Self {
+            set_aside_by: Some((key, off)),
+            ..self
+        }
     }
     const fn per(self, f: fn(Kinds) -> Value) -> Self {
         Self {
@@ -372,6 +392,39 @@ impl Param {
     pub fn names(&self) -> Option<&'static [&'static str]> {
         match self.default {
             Default::Fixed(Value::Choice(names)) => Some(names),
+            _ => None,
+        }
+    }
+
+    /// The names a choice offers in `s`: its own, or the scenario's where it takes those.
+    pub fn choices(&self, s: &Scenario) -> Vec<String> {
+        match self.names_from {
+            Some(names) => names(s),
+            None => self
+                .names()
+                .unwrap_or_default()
+                .iter()
+                .map(|n| n.to_string())
+                .collect(),
+        }
+    }
+
+    /// Its meaning, with the key that takes its place where one can.
+    pub fn description(&self) -> String {
+        match self.set_aside_by {
+            Some((key, off)) => format!("{}; not read while {key} is not {off:?}", self.meaning),
+            None => self.meaning.to_string(),
+        }
+    }
+
+    /// Why the row is not read where `values` (a scenario as a TOML tree) holds them: the key
+    /// that takes its place, with its value.
+    pub fn set_aside_in(&self, values: &toml::Table) -> Option<String> {
+        let (key, off) = self.set_aside_by?;
+        match lookup(values, key) {
+            Some(toml::Value::String(v)) if v != off => {
+                Some(format!("not read: {key} = {v} takes its place"))
+            }
             _ => None,
         }
     }
@@ -535,8 +588,8 @@ pub static PARAMS: &[Param] = &[
     row("robot.motor_lag", &["T_e"], "s", "(H2) electrical time constant of the torque; 0 for none", Number(0.0), Range::closed(0.0, 10.0)).slider(0.0, 0.2).robots(BOTH).needs(Need::WheelContacts),
     row("robot.rolling_resistance", &["C_rr"], "", "(H3) rolling-resistance coefficient of the wheels (and a placed caster)", Number(0.01), Range::closed(0.0, 0.5)).robots(BOTH).slider(0.0, 0.05).needs(Need::WheelContacts),
     // Ground.
-    row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction),
-    row("terrain.surface", &["surface"], "", "(N1) named surface of the ground outside the patches, a preset of docs/model.md N.2 or a name of terrain.surfaces, in place of terrain.mu: under peak its four numbers, under slip its C and μ_peak, under tanh its μ_peak", Choice(SurfaceName::NAMES), FLAG).live().needs(Need::WheelContacts),
+    row("terrain.mu", &["μ ground"], "", "(D2) friction coefficient of the ground outside the patches", Number(1.0), MU).slider(0.0, 2.0).live().needs(Need::Friction).set_aside_by("terrain.surface", "none"),
+    row("terrain.surface", &["surface"], "", "(N1) named surface of the ground outside the patches, a preset of docs/model.md N.2 or a name of terrain.surfaces, in place of terrain.mu: under peak its four numbers, under slip its C and μ_peak, under tanh its μ_peak", Choice(SurfaceName::NAMES), FLAG).live().needs(Need::WheelContacts).names_from(|s| TerrainConfig::surface_names(&s.terrain)),
     row("terrain.law", &["friction law"], "", "(D4) tanh of the slip velocity, (K3) the slip law in slip ratio and slip angle, or (N3) the peak law, whose force falls past a peak, for the wheel contacts", Choice(&["tanh", "slip", "peak"]), FLAG).live().needs(Need::WheelContacts),
     row("terrain.k_f", &["k_f"], "s/m", "(D4) smoothing of the friction law tanh(k_f s); not read under terrain.law = slip", Number(100.0), Range::closed(1e-3, 10_000.0)).per(default_k_f).log_slider(1.0, 1000.0).live().needs(Need::Friction).under(&[FrictionLawKind::Tanh]),
     row("terrain.slip_stiffness", &["C"], "1/rad", "(K3) slip stiffness of a bare μ under terrain.law = slip or peak (a named surface brings its own): force per unit load per unit slip; small rubber wheels 5–20, large C tends to Coulomb", Number(10.0), Range::closed(0.5, 1000.0)).log_slider(0.5, 1000.0).live().needs(Need::WheelContacts).under(SLIP_LAWS),
@@ -875,6 +928,41 @@ mod tests {
             controller,
             reference: ReferenceKind::Ellipse,
         }
+    }
+
+    #[test]
+    fn a_named_surface_sets_the_ground_mu_aside_and_offers_the_scenarios_own_names() {
+        let row = |key| PARAMS.iter().find(|p| p.key == key).unwrap();
+        let (mu, surface) = (row("terrain.mu"), row("terrain.surface"));
+        let s = crate::scenario::load(
+            "ellipse_ice",
+            &[
+                "terrain.law=peak".into(),
+                "terrain.surfaces.gravel={mu_peak=0.6, mu_slide=0.5, peak_slip=0.2, slip_stiffness=8}"
+                    .into(),
+            ],
+        )
+        .unwrap();
+        let values = |s: &Scenario| toml::Table::try_from(s).unwrap();
+        assert_eq!(mu.set_aside_in(&values(&s)), None, "no surface: μ is read");
+        assert!(surface.choices(&s).contains(&"gravel".to_string()));
+        assert!(surface.choices(&s).contains(&"ice".to_string()));
+        assert_eq!(
+            mu.choices(&s),
+            Vec::<String>::new(),
+            "μ is a number, not a choice"
+        );
+        let named = s
+            .with_overrides(&["terrain.surface=gravel".into()])
+            .unwrap();
+        assert_eq!(
+            mu.set_aside_in(&values(&named)).as_deref(),
+            Some("not read: terrain.surface = gravel takes its place")
+        );
+        assert!(
+            mu.description()
+                .ends_with("not read while terrain.surface is not \"none\"")
+        );
     }
 
     #[test]

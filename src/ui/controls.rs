@@ -95,16 +95,7 @@ fn table_controls(
         };
         match (params::lookup(values, p.key), p.slider) {
             (Some(toml::Value::String(current)), _) => {
-                // The ground's surface may also be one the scenario defines.
-                let names: Vec<String> = match p.key {
-                    "terrain.surface" => s.terrain.surface_names(),
-                    _ => p
-                        .names()
-                        .unwrap_or_default()
-                        .iter()
-                        .map(|n| n.to_string())
-                        .collect(),
-                };
+                let names = p.choices(s);
                 ui.horizontal(|ui| {
                     ui.label(label).on_hover_text(&tip);
                     let mut pick = |ui: &mut Ui, name: &str| {
@@ -131,18 +122,14 @@ fn table_controls(
                 }
             }
             (Some(toml::Value::Float(v)), Some(range)) => {
-                // A named ground surface brings its own μ: terrain.mu is not read then.
-                let named = p.key == "terrain.mu" && s.terrain.surface != "none";
-                let tip = if named {
-                    format!(
-                        "not read: terrain.surface = {} brings its own μ. {tip}",
-                        s.terrain.surface
-                    )
-                } else {
-                    tip
+                // Greyed while another key takes its place (a named surface brings its own μ).
+                let set_aside = p.set_aside_in(values);
+                let tip = match &set_aside {
+                    Some(why) => format!("{why}. {tip}"),
+                    None => tip,
                 };
                 let new = ui
-                    .add_enabled_ui(!named, |ui| {
+                    .add_enabled_ui(set_aside.is_none(), |ui| {
                         slider(ui, label, *v, range.lo..=range.hi, unit, &tip, range.log)
                     })
                     .inner;
