@@ -1,4 +1,5 @@
-"""Shared helpers: the `skidpad` CLI that the Python front must agree with, and CSV reading."""
+"""Shared helpers: the `skidpad` CLI that the Python front must agree with, CSV reading, and a
+child process to send a Ctrl-C to."""
 
 from __future__ import annotations
 
@@ -6,7 +7,10 @@ import csv
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -46,3 +50,26 @@ def assert_bit_identical(a: np.ndarray, b: np.ndarray, what: str) -> None:
     if not same.all():
         first = int(np.flatnonzero(~same)[0])
         pytest.fail(f"{what}: row {first} differs: {a[first]!r} against {b[first]!r} ({(~same).sum()} rows)")
+
+
+def interrupt_child(code: str, delay: float, timeout: float = 60.0) -> tuple:
+    """Runs the Python source ``code`` in a child, sends it SIGINT ``delay`` s after it prints
+    ``ready``, and returns the lines it printed before ``ready``, those after, and the seconds it
+    took to end after the signal."""
+    # A shell's background job inherits SIGINT ignored, and Python then installs no
+    # KeyboardInterrupt handler: put it back, as an interactive Python has it.
+    prelude = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+    child = subprocess.Popen([sys.executable, "-c", prelude + code], stdout=subprocess.PIPE, text=True)
+    before = []
+    for line in child.stdout:
+        if line.strip() == "ready":
+            break
+        before.append(line.strip())
+    else:
+        child.wait(timeout=timeout)
+        pytest.fail(f"the child ended without 'ready': {before}")
+    time.sleep(delay)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=timeout)
+    return before, out.splitlines(), time.monotonic() - sent

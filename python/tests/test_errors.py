@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import skidpad
-from conftest import cli
+from conftest import cli, interrupt_child
 
 # What a bad call may raise: our errors and Python's own argument errors. Never InternalError
 # (a Rust panic) or pyo3's PanicException (a BaseException, which `except Exception` misses).
@@ -202,15 +202,8 @@ def interrupted(call):
     ellipse_ice in a child, sends SIGINT a second in, and returns how long the child took to
     stop and, for each RunResult the child prints from its handler, (rows, last t, summary's
     rows)."""
-    import signal
-    import sys
-    import time
-
     child_code = (
-        # A shell's background job inherits SIGINT ignored, and Python then installs no
-        # KeyboardInterrupt handler: put it back, as an interactive Python has it.
-        "import signal, skidpad\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import skidpad\n"
         "sc = skidpad.Scenario('ellipse_ice', set={'duration': 600.0})\n"
         "def show(r):\n"
         "    print(f'stopped {len(r)} {r[\"t\"][-1]} {r.summary[\"rows\"]}', flush=True)\n"
@@ -221,17 +214,11 @@ def interrupted(call):
         "    for r in getattr(e, 'results', None) or [e.result]:\n"
         "        show(r)\n"
     )
-    child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
-    assert child.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=30)
-    waited = time.monotonic() - sent
+    _, lines, waited = interrupt_child(child_code, delay=1.0, timeout=30)
     runs = []
-    for line in out.splitlines():
+    for line in lines:
         words = line.split()
-        assert words[0] == "stopped", out
+        assert words[0] == "stopped", lines
         runs.append((int(words[1]), float(words[2]), int(words[3])))
     return waited, runs
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import skidpad
+from conftest import interrupt_child
 
 
 def _rows(sim: skidpad.Sim, since: int) -> dict:
@@ -144,21 +145,15 @@ def test_a_copy_is_independent_of_its_original():
 def test_ctrl_c_stops_the_replay_of_a_pickled_state():
     """SimState.from_bytes replays the run off the GIL; a SIGINT stops it within milliseconds
     with KeyboardInterrupt, not after the whole replay."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
     child_code = (
-        "import signal, time, skidpad\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import time, skidpad\n"
         "sim = skidpad.Sim(skidpad.Scenario('ellipse_ice', set={'duration': 900.0}), record=False)\n"
         "for _ in range(900_000):\n"
         "    sim.step()\n"
         "data = sim.snapshot().to_bytes()\n"
         "start = time.perf_counter()\n"
         "skidpad.SimState.from_bytes(data)\n"
-        "print(f'replayed {time.perf_counter() - start:.3f}', flush=True)\n"
+        "print(f'{time.perf_counter() - start:.3f}', flush=True)\n"
         "print('ready', flush=True)\n"
         "try:\n"
         "    skidpad.SimState.from_bytes(data)\n"
@@ -166,15 +161,9 @@ def test_ctrl_c_stops_the_replay_of_a_pickled_state():
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
     )
-    child = subprocess.Popen([sys.executable, "-c", child_code], stdout=subprocess.PIPE, text=True)
-    replay = float(child.stdout.readline().split()[1])
-    assert child.stdout.readline().strip() == "ready"
-    time.sleep(0.2)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=60)
-    waited = time.monotonic() - sent
-    assert out.strip() == "interrupted", out
+    (replay,), after, waited = interrupt_child(child_code, delay=0.2)
+    replay = float(replay)
+    assert after == ["interrupted"], after
     assert replay > 1.0, f"the replay took {replay:.2f} s: too short to interrupt"
     # Measured: 0.04 s after the signal (the child's exit included), of a 2.5 s replay.
     assert waited < 0.5, f"it stopped {waited:.2f} s after the signal; a replay takes {replay:.2f} s"
