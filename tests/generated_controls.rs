@@ -275,3 +275,33 @@ fn a_named_surface_greys_the_ground_mu_and_a_surface_patch_has_a_menu_for_its_sl
         assert_eq!(patch_sliders, 1, "one bare-μ patch");
     }
 }
+
+#[test]
+fn a_view_only_overlay_shows_the_plots_and_no_control() {
+    // A watch window (Gymnasium's render_mode="human" with plots): the run is stepped elsewhere.
+    // (sliders, a Play button, the error plot) of ellipse_ice's overlay at 1100 × 650 points.
+    let drawn = |view_only: bool| {
+        let s = scenario::load("ellipse_ice", &[]).unwrap();
+        let mut session = Session::new(s.clone());
+        let mut state = UiState::new(&s);
+        state.view_only = view_only;
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(1100.0, 650.0))
+            .with_accessibility_check(false)
+            .build_ui(move |ui| {
+                draw(ui, &mut state, &mut session);
+            });
+        harness.run();
+        (
+            harness.query_all_by_role(Role::Slider).count(),
+            harness.query_by_label("Play").is_some(),
+            harness.query_by_label_contains("tracking error").is_some(),
+        )
+    };
+    let (sliders, play, plots) = drawn(false);
+    assert!(
+        sliders > 5 && play && plots,
+        "the window: {sliders} sliders, Play, plots"
+    );
+    assert_eq!(drawn(true), (0, false, true), "view only: the plots alone");
+}

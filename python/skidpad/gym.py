@@ -82,9 +82,9 @@ class SkidpadEnv(gym.Env):
       control rate, real time; pass ``fps=`` to ``RecordVideo`` for a slower film.
     - ``render_mode="human"``: skidpad's window shows the episode as it is stepped, in real
       time (``step`` waits for the wall clock; frames at most 60 a second): the scene of
-      ``render_size``, with the overlay and its plots where ``render_plots``. The window is
-      only a view (its controls do not steer the environment); closing it leaves the episode
-      running unseen, and ``close()`` closes it. It needs X11 or Wayland (Linux) and a display.
+      ``render_size``, with the plots beside it where ``render_plots``. The window only shows
+      (it has no controls; the scene pans and zooms, and fits again when the robot leaves
+      it); closing it leaves the episode running unseen, and ``close()`` closes it. It needs X11 or Wayland (Linux) and a display.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 1000}

@@ -96,6 +96,9 @@ impl Composer {
             height: 1.0,
         });
         self.handle_requests(session, &viewport);
+        if self.ui.view_only && viewport.width > 1.0 {
+            self.ui.camera.keep_in_view(session, &viewport);
+        }
         self.ui.camera.follow(session);
         self.paint_scene(session, &viewport);
         let pixels_per_point = output.pixels_per_point;

@@ -106,8 +106,8 @@ fn build_event_loop() -> Result<EventLoop<Request>, String> {
 
 impl Watch {
     /// Opens a window of `size` pixels on `session`, titled after its scenario: the scene alone
-    /// where `scene_only`, or the window's overlay with its plots. Waits until it is up or
-    /// failed.
+    /// where `scene_only`, or with the plots beside it (no controls: the window only shows).
+    /// Waits until it is up or failed.
     pub fn open(size: [u32; 2], scene_only: bool, session: Session) -> Result<Self, WindowError> {
         let proxy = event_loop()?;
         let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
@@ -209,6 +209,7 @@ impl WatchApp {
         let gpu = Gpu::new(instance, Some(&surface))?;
         let opening = Opening {
             scene_only,
+            view_only: true,
             ..Opening::new(session)
         };
         Running::new(window, gpu, surface, opening)

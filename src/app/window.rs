@@ -126,6 +126,8 @@ pub struct Opening {
     pub(super) user_plots: bool,
     /// Show the scene alone, fitted, without the overlay's panels (a watch window).
     pub(super) scene_only: bool,
+    /// Only show the session (a watch window): no controls (see [`crate::ui::UiState`]).
+    pub(super) view_only: bool,
 }
 
 impl Opening {
@@ -138,6 +140,7 @@ impl Opening {
             origin: None,
             user_plots: false,
             scene_only: false,
+            view_only: false,
         }
     }
 }
@@ -463,6 +466,7 @@ impl Running {
             builder.ui.plots = crate::ui::user_law_plots(scenario);
         }
         builder.ui.host = opening.host;
+        builder.ui.view_only = opening.view_only;
         builder.ui.message = opening.message;
         builder.ui.origin = opening.origin;
         let egui_winit = egui_winit::State::new(

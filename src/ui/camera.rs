@@ -79,6 +79,21 @@ impl SceneCamera {
         }
     }
 
+    /// Fits the view again (as [`Self::fit`]) once the robot has left it: for a window nobody
+    /// steers, which shows a run another thread steps.
+    pub fn keep_in_view(&mut self, session: &Session, view: &Viewport) {
+        let pose = session.view().robot.pose;
+        if !(pose[0].is_finite() && pose[1].is_finite()) || self.follow {
+            return;
+        }
+        let at = self.camera.to_screen([pose[0], pose[1]], view);
+        let inside = (view.x..=view.x + view.width).contains(&at.x)
+            && (view.y..=view.y + view.height).contains(&at.y);
+        if !inside {
+            self.fit(session, view);
+        }
+    }
+
     /// Keeps the robot centred while `follow` is on.
     pub fn follow(&mut self, session: &Session) {
         if self.follow
@@ -125,5 +140,34 @@ mod tests {
         let mut camera = SceneCamera::default();
         camera.open(&level, &VIEW);
         assert!(!camera.follow);
+    }
+
+    /// A view nobody steers fits again once the robot has left it, and only then.
+    #[test]
+    fn keeping_the_robot_in_view_refits_only_when_it_left() {
+        let session = Session::new(scenario::load("ellipse_ice", &[]).unwrap());
+        let mut camera = SceneCamera::default();
+        camera.open(&session, &VIEW);
+        let opened = camera.camera;
+        camera.keep_in_view(&session, &VIEW);
+        assert_eq!(camera.camera, opened, "the robot is in view: nothing moves");
+        // The same scene with the robot 40 m away, out of the view opened on the first.
+        let away = Session::new(
+            scenario::load("ellipse_ice", &["initial.pose=[40.0, 30.0, 0.0]".into()]).unwrap(),
+        );
+        let in_view = |c: &SceneCamera| {
+            let at = c.camera.to_screen([40.0, 30.0], &VIEW);
+            (0.0..=VIEW.width).contains(&at.x) && (0.0..=VIEW.height).contains(&at.y)
+        };
+        assert!(
+            !in_view(&camera),
+            "the robot is out of the view opened on the first"
+        );
+        camera.keep_in_view(&away, &VIEW);
+        assert!(in_view(&camera), "and back in it");
+        assert!(
+            camera.camera.scale < opened.scale,
+            "a wider view, reference and robot both"
+        );
     }
 }

@@ -52,6 +52,9 @@ pub enum TimeWindow {
 pub struct UiState {
     /// Show the side panels (H hides them for presenting).
     pub panels: bool,
+    /// Only show a run that another thread steps (a watch window): no top bar, controls,
+    /// shortcuts or tuner, and the plots wherever the window is wide enough for them.
+    pub view_only: bool,
     /// Help window open (F1).
     pub help: bool,
     /// Optional scene layers.
@@ -109,6 +112,7 @@ impl UiState {
     pub fn new(scenario: &Scenario) -> Self {
         Self {
             panels: true,
+            view_only: false,
             help: false,
             layers: scenario
                 .view
@@ -234,23 +238,33 @@ pub fn default_compare(s: &Scenario) -> String {
 
 /// Window widths below which the controls and the plots panel collapse [points].
 const PANELS_MIN_WIDTH: [f32; 2] = [760.0, 1000.0];
+/// A view-only window's width below which its plots collapse [points].
+const VIEW_ONLY_PLOTS_MIN_WIDTH: f32 = 600.0;
 
 /// Builds the overlay for one frame and returns the scene's viewport in physical pixels.
 pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Viewport {
     let ctx = ui.ctx().clone();
-    shortcuts(&ctx, state, session);
-    egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session, &mut state.tune.open));
+    let controls = !state.view_only;
+    if controls {
+        shortcuts(&ctx, state, session);
+        egui::Panel::top("top bar").show(ui, |ui| top_bar::show(ui, session, &mut state.tune.open));
+    }
     // In a small window the panels give way first, so that the scene stays visible: the plots
     // below 1000 points of width, the controls below 760.
     let width = ctx.content_rect().width();
-    if state.panels && width >= PANELS_MIN_WIDTH[0] {
+    let plots_width = if controls {
+        PANELS_MIN_WIDTH[1]
+    } else {
+        VIEW_ONLY_PLOTS_MIN_WIDTH
+    };
+    if state.panels && controls && width >= PANELS_MIN_WIDTH[0] {
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(300.0)
             .max_size(width * 0.3)
             .show(ui, |ui| controls::show(ui, state, session));
     }
-    if state.panels && width >= PANELS_MIN_WIDTH[1] {
+    if state.panels && width >= plots_width {
         egui::Panel::right("plots")
             .resizable(true)
             .default_size(460.0)
@@ -272,8 +286,10 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState, session: &mut Session) -> Vi
             Err(e) => state.message = Some(e),
         }
     }
-    tune_panel::show(&ctx, &mut state.tune, session);
-    hud::help(&ctx, &mut state.help);
+    if controls {
+        tune_panel::show(&ctx, &mut state.tune, session);
+        hud::help(&ctx, &mut state.help);
+    }
     viewport_of(rect, ctx.pixels_per_point())
 }
 
