@@ -143,7 +143,12 @@ impl Frames {
             let session = self.session_of(sim)?;
             let watch = py
                 .detach(|| Watch::open([width, height], !plots, session))
-                .map_err(|e| PyRuntimeError::new_err(format!("render_mode='human': {e}")))?;
+                .map_err(|e| {
+                    PyRuntimeError::new_err(format!(
+                        "render_mode='human': {e} (without a display, render_mode='rgb_array' \
+                         gives the frames as arrays)"
+                    ))
+                })?;
             *window = Some((watch, Instant::now()));
             Ok(true)
         })

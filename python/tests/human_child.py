@@ -3,12 +3,12 @@ window (render_mode="human").
 
 It steps 2 s of Tracking-v0 with zero torques, saves the frame that the offscreen renderer
 draws of the same run (expected.npy) and a status file, waits for the flag file "close" (the
-test closes the window meanwhile, as its user would), steps on, and writes what happened."""
+test closes the window meanwhile, as its user would), steps on, tries skidpad.open, and writes what happened."""
 
 import json, os, pathlib, sys, time, warnings
 import gymnasium as gym
 import numpy as np
-import skidpad  # noqa: F401 (registers the environments)
+import skidpad
 
 out = pathlib.Path(sys.argv[1])
 size = (480, 360)
@@ -32,4 +32,8 @@ with warnings.catch_warnings(record=True) as caught:
         env.step(action)
 after = {"t": inner._sim.t, "warnings": [str(w.message) for w in caught]}
 env.close()
+try:  # winit allows one event loop per process, and the watch window has it
+    skidpad.open("ellipse_ice")
+except RuntimeError as e:
+    after["open"] = str(e)
 (out / "after.json").write_text(json.dumps(after))

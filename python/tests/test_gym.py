@@ -238,3 +238,24 @@ def test_the_vector_env_gives_each_run_the_single_rules_and_autoresets_with_new_
             assert (terminated[i], truncated[i]) == want[2:]
         ended = terminated | truncated
     assert resets >= 3, "every run ended and came back at least once"
+
+
+def test_render_mode_human_without_a_display_says_so():
+    """Without X11 or Wayland, reset() of a "human" env raises RuntimeError that names the mode,
+    the reason and the way out."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET")}
+    code = (
+        "import gymnasium as gym, skidpad\n"
+        "env = gym.make('skidpad/Tracking-v0', render_mode='human')\n"
+        "try:\n"
+        "    env.reset(seed=0)\n"
+        "except RuntimeError as e:\n"
+        "    print(e)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120).stdout
+    assert "render_mode='human'" in out and "DISPLAY" in out and "rgb_array" in out, out
+

@@ -241,6 +241,7 @@ def test_render_mode_human_shows_the_episode_in_real_time_in_skidpads_window(xvf
         after = wait_for("the episode after the window closed", lambda: status(tmp_path / "after.json"), timeout=30)
         assert after["t"] == pytest.approx(2.2), "the episode went on"
         assert any("window was closed" in w for w in after["warnings"]), after
+        assert "one event loop per process" in after.get("open", ""), after
         out, err = child.communicate(timeout=20)
         assert child.returncode == 0, err
     finally:

@@ -83,7 +83,7 @@ fn event_loop() -> Result<EventLoopProxy<Request>, WindowError> {
             Err(e) => Err(format!("cannot start the window thread: {e}")),
         }
     });
-    started.clone().map_err(WindowError::Platform)
+    started.clone().map_err(WindowError::Unavailable)
 }
 
 #[cfg(all(unix, not(target_vendor = "apple")))]

@@ -37,6 +37,10 @@ pub enum WindowError {
     /// The windowing system failed.
     #[error("the window system failed: {0}")]
     Platform(String),
+    /// A window beside the thread that steps cannot start: no display, a second event loop in
+    /// the process, or a platform without X11 or Wayland.
+    #[error("{0}")]
+    Unavailable(String),
 }
 
 /// Why winit's event loop could not start: a second loop in one process (winit allows one), or
@@ -44,7 +48,7 @@ pub enum WindowError {
 /// is set").
 pub(super) fn loop_problem(e: &winit::error::EventLoopError) -> WindowError {
     if matches!(e, winit::error::EventLoopError::RecreationAttempt) {
-        return WindowError::Platform(
+        return WindowError::Unavailable(
             "winit allows one event loop per process and this process has started one (a \
              window opened before, or a Gymnasium render_mode=\"human\" window): open this one \
              in a new process"
