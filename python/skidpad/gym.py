@@ -107,6 +107,7 @@ class SkidpadEnv(gym.Env):
         self._frames = _skidpad._Frames() if render_mode is not None else None
         # Human mode: (wall clock, simulated time) at the episode's first frame, for real time.
         self._clock: Optional[tuple] = None
+        self._ended = False
         self._window_closed = False
         self._base = _scenario(scenario)
         # Checks that the plant takes torques, and fails here rather than in reset.
@@ -130,6 +131,7 @@ class SkidpadEnv(gym.Env):
         if self._frames is not None:
             self._frames.clear()
         self._clock = None
+        self._ended = False
         if self.render_mode == "human":
             self._show(now=True)
         return observe(m.array(), self._sim.reference().array()), {"sensors_seed": sensor_seed}
@@ -142,7 +144,10 @@ class SkidpadEnv(gym.Env):
         if self._frames is not None:
             self._frames.keep(self._sim)
         if self.render_mode == "human":
-            self._show(now=terminated or truncated)
+            # The episode's last frame goes at once (once: steps past the end are the caller's).
+            ended = bool(terminated or truncated)
+            self._show(now=ended and not self._ended)
+            self._ended = ended
         return obs, reward, terminated, truncated, {} if diverged is None else {"diverged": diverged}
 
     def render(self) -> Optional[np.ndarray]:

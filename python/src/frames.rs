@@ -10,7 +10,7 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
 use skidpad::app::{Shooter, Watch};
-use skidpad::sim::{RunLog, Session};
+use skidpad::sim::{Row, RunLog, Session};
 
 use crate::errors::{guard, scenario_error};
 use crate::sim::Sim;
@@ -19,12 +19,20 @@ use crate::sim::Sim;
 const WINDOW_FRAME: Duration = Duration::from_micros(16_667);
 
 /// What a run's frames are drawn from: the rows kept of its episode (for the trail and the
-/// plots), the renderer, and the window with when it was last sent a frame.
+/// plots) with the episode's number, the renderer, and the window.
 #[pyclass(module = "skidpad._skidpad", name = "_Frames")]
 pub struct Frames {
-    track: Mutex<Option<RunLog>>,
+    track: Mutex<(u64, Option<RunLog>)>,
     shooter: Mutex<Option<Shooter>>,
-    window: Mutex<Option<(Watch, Instant)>>,
+    window: Mutex<Option<Shown>>,
+}
+
+/// A window and what it was last sent: when, of which episode, and how many of its rows.
+struct Shown {
+    watch: Watch,
+    sent: Instant,
+    episode: u64,
+    rows: usize,
 }
 
 impl Frames {
@@ -32,9 +40,25 @@ impl Frames {
     fn session_of(&self, sim: &Sim) -> PyResult<Session> {
         let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
         let track = lock(&self.track)
+            .1
             .clone()
             .unwrap_or_else(|| RunLog::new(copy.scenario()));
         Ok(Session::resume(copy, track))
+    }
+
+    /// The episode kept now: its number and how many rows it has.
+    fn episode(&self) -> (u64, usize) {
+        let track = lock(&self.track);
+        (track.0, track.1.as_ref().map_or(0, |t| t.history().len()))
+    }
+
+    /// The rows of the episode kept from row `from` on.
+    fn rows_from(&self, from: usize) -> Vec<Row> {
+        let track = lock(&self.track);
+        track.1.as_ref().map_or_else(Vec::new, |t| {
+            let history = t.history();
+            (from..history.len()).map(|i| history.row(i)).collect()
+        })
     }
 }
 
@@ -57,7 +81,7 @@ impl Frames {
     #[new]
     fn new() -> Self {
         Self {
-            track: Mutex::new(None),
+            track: Mutex::new((0, None)),
             shooter: Mutex::new(None),
             window: Mutex::new(None),
         }
@@ -67,19 +91,22 @@ impl Frames {
     fn keep(&self, sim: &Sim) {
         let runner = sim.runner();
         let mut track = lock(&self.track);
+        let (episode, kept) = &mut *track;
         let scenario = runner.sim().scenario();
-        let log = track.get_or_insert_with(|| RunLog::new(scenario));
+        let log = kept.get_or_insert_with(|| RunLog::new(scenario));
         if let Some(row) = runner.last_row() {
             if log.history().last().is_some_and(|last| last.t >= row.t) {
                 *log = RunLog::new(scenario);
+                *episode += 1;
             }
             log.keep(*row);
         }
     }
 
-    /// Forgets the episode's rows.
+    /// Forgets the episode's rows: a new episode.
     fn clear(&self) {
-        *lock(&self.track) = None;
+        let mut track = lock(&self.track);
+        *track = (track.0 + 1, None);
     }
 
     /// The frame of `sim` now, `width` × `height` pixels, as an (height, width, 3) uint8 array:
@@ -130,15 +157,24 @@ impl Frames {
         guard(|| {
             check_size(width, height)?;
             let mut window = lock(&self.window);
-            if let Some((watch, sent)) = window.as_mut() {
-                if !watch.is_open() {
+            let (episode, rows) = self.episode();
+            if let Some(shown) = window.as_mut() {
+                if !shown.watch.is_open() {
                     return Ok(false);
                 }
-                if !now && sent.elapsed() < WINDOW_FRAME {
+                if !now && shown.sent.elapsed() < WINDOW_FRAME {
                     return Ok(true);
                 }
-                *sent = Instant::now();
-                return Ok(watch.show(self.session_of(sim)?));
+                shown.sent = Instant::now();
+                // A new episode goes whole; the same one sends only its rows since the last frame.
+                let showing = if shown.episode == episode {
+                    let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
+                    shown.watch.catch_up(copy, &self.rows_from(shown.rows))
+                } else {
+                    shown.watch.show(self.session_of(sim)?)
+                };
+                (shown.episode, shown.rows) = (episode, rows);
+                return Ok(showing);
             }
             let session = self.session_of(sim)?;
             let watch = py
@@ -149,7 +185,12 @@ impl Frames {
                          gives the frames as arrays)"
                     ))
                 })?;
-            *window = Some((watch, Instant::now()));
+            *window = Some(Shown {
+                watch,
+                sent: Instant::now(),
+                episode,
+                rows,
+            });
             Ok(true)
         })
     }
@@ -163,6 +204,6 @@ impl Frames {
     fn window_frames(&self) -> u64 {
         lock(&self.window)
             .as_ref()
-            .map_or(0, |(watch, _)| watch.frames())
+            .map_or(0, |shown| shown.watch.frames())
     }
 }

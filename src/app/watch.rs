@@ -16,13 +16,21 @@ use winit::window::{Window, WindowId};
 use super::Opening;
 use super::window::{Running, WindowError, loop_problem, surface_of};
 use crate::render::Gpu;
-use crate::sim::Session;
+use crate::sim::{Row, Session, Sim};
+
+/// What the window's next frame takes: a session to show in place of the last (a new
+/// episode), and where the run shown has gone since (its simulation now, the rows since).
+#[derive(Default)]
+struct Pending {
+    session: Option<Session>,
+    run: Option<(Sim, Vec<Row>)>,
+}
 
 /// What a watch window and the thread that feeds it share.
 #[derive(Default)]
 struct Shared {
-    /// The session to show next, taken by the window's next frame.
-    latest: Mutex<Option<Session>>,
+    /// What the next frame shows.
+    latest: Mutex<Pending>,
     /// The window is up: false before it opens, after it was closed, or if it failed.
     open: AtomicBool,
     /// Why it could not open, once it tried.
@@ -138,13 +146,35 @@ impl Watch {
         Ok(watch)
     }
 
-    /// Shows `session` in place of the last one (at the window's next frame). Returns false
-    /// once the window is closed (by its user).
+    /// Shows `session` in place of the last one (at the window's next frame): a new run.
+    /// Returns false once the window is closed (by its user).
     pub fn show(&self, session: Session) -> bool {
         if !self.is_open() {
             return false;
         }
-        *lock(&self.shared.latest) = Some(session);
+        *lock(&self.shared.latest) = Pending {
+            session: Some(session),
+            run: None,
+        };
+        self.proxy.send_event(Request::Show(self.id)).is_ok()
+    }
+
+    /// Shows the run of the last session shown where it is now: `sim`, with the `rows` it
+    /// logged since the last call (so a frame copies what is new, not the whole episode).
+    /// Returns false once the window is closed.
+    pub fn catch_up(&self, sim: Sim, rows: &[Row]) -> bool {
+        if !self.is_open() {
+            return false;
+        }
+        let mut pending = lock(&self.shared.latest);
+        match &mut pending.run {
+            Some((latest, kept)) => {
+                *latest = sim;
+                kept.extend_from_slice(rows);
+            }
+            None => pending.run = Some((sim, rows.to_vec())),
+        }
+        drop(pending);
         self.proxy.send_event(Request::Show(self.id)).is_ok()
     }
 
@@ -276,9 +306,15 @@ impl ApplicationHandler<Request> for WatchApp {
             }
             WindowEvent::Resized(size) => running.resize(size),
             WindowEvent::RedrawRequested => {
-                let fresh = lock(&viewer.shared.latest).take();
-                if let Some(session) = fresh {
+                let Pending { session, run } = std::mem::take(&mut *lock(&viewer.shared.latest));
+                let fresh = session.is_some() || run.is_some();
+                if let Some(session) = session {
                     running.session = session;
+                }
+                if let Some((sim, rows)) = run {
+                    running.session.catch_up(sim, &rows);
+                }
+                if fresh {
                     viewer.shared.frames.fetch_add(1, Ordering::Relaxed);
                 }
                 running.redraw();

@@ -7,7 +7,7 @@ use web_time::Instant;
 
 use super::record::{RecordedEdit, SessionRecord};
 use super::run_log::RunLog;
-use super::{EditEffect, History, SceneView, Sim, SlopeView, Summary};
+use super::{EditEffect, History, Row, SceneView, Sim, SlopeView, Summary};
 use crate::control::{self, Knob, UserLaw};
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -118,6 +118,20 @@ impl Session {
             session.status = Status::Finished;
         }
         session
+    }
+
+    /// Moves a session made by [`Self::resume`] on to where the run it shows is now: `sim`,
+    /// with the rows that run logged since (a watch window's next frame, which so copies only
+    /// what is new).
+    pub fn catch_up(&mut self, sim: Sim, rows: &[Row]) {
+        for row in rows {
+            self.track.keep(*row);
+        }
+        self.sim = sim;
+        self.horizon = self.sim.time();
+        if self.sim.is_finished() {
+            self.status = Status::Finished;
+        }
     }
 
     fn assemble(
@@ -635,6 +649,36 @@ fn make_sim(scenario: &Scenario, user: Option<&dyn UserLaw>) -> Sim {
 mod tests {
     use super::*;
     use crate::scenario;
+
+    /// A session resumed early and caught up with the rows since shows what one resumed late
+    /// with the whole episode shows: the same rows, trail, summary and state.
+    #[test]
+    fn a_session_caught_up_shows_what_one_resumed_now_shows() {
+        let s = scenario::load("ellipse_ice", &[]).unwrap();
+        let mut sim = Sim::new(&s);
+        let mut track = RunLog::new(&s);
+        let mut rows = Vec::new();
+        for _ in 0..300 {
+            let row = sim.step().unwrap();
+            track.keep(row);
+            rows.push(row);
+        }
+        let mut early = Session::resume(sim.try_clone().unwrap(), track.clone());
+        for _ in 0..700 {
+            let row = sim.step().unwrap();
+            track.keep(row);
+            rows.push(row);
+        }
+        early.catch_up(sim.try_clone().unwrap(), &rows[300..]);
+        let late = Session::resume(sim, track);
+        assert_eq!(early.history().len(), 1000);
+        let all = |s: &Session| s.history().rows().collect::<Vec<_>>();
+        assert_eq!(all(&early), all(&late));
+        assert_eq!(early.trail(), late.trail());
+        assert_eq!(early.time(), late.time());
+        assert_eq!(early.view().robot.pose, late.view().robot.pose);
+        assert_eq!(early.horizon(), late.horizon());
+    }
 
     fn open_loop() -> Session {
         let s = scenario::load(
