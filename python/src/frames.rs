@@ -24,7 +24,16 @@ const WINDOW_FRAME: Duration = Duration::from_micros(16_667);
 pub struct Frames {
     track: Mutex<(u64, Option<RunLog>)>,
     shooter: Mutex<Option<Shooter>>,
+    drawn: Mutex<Option<Drawn>>,
     window: Mutex<Option<Shown>>,
+}
+
+/// The session the last `render` drew, of which episode and how many of its rows: the next
+/// frame of the same episode catches it up with the rows since, rather than copying them all.
+struct Drawn {
+    session: Session,
+    episode: u64,
+    rows: usize,
 }
 
 /// A window and what it was last sent: when, of which episode, and how many of its rows.
@@ -83,6 +92,7 @@ impl Frames {
         Self {
             track: Mutex::new((0, None)),
             shooter: Mutex::new(None),
+            drawn: Mutex::new(None),
             window: Mutex::new(None),
         }
     }
@@ -121,7 +131,21 @@ impl Frames {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             check_size(width, height)?;
-            let mut session = self.session_of(sim)?;
+            let (episode, rows) = self.episode();
+            let mut drawn = lock(&self.drawn);
+            let drawn = match drawn.take() {
+                Some(mut last) if last.episode == episode && last.rows <= rows => {
+                    let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
+                    last.session.catch_up(copy, &self.rows_from(last.rows));
+                    last.rows = rows;
+                    drawn.insert(last)
+                }
+                _ => drawn.insert(Drawn {
+                    session: self.session_of(sim)?,
+                    episode,
+                    rows,
+                }),
+            };
             let mut opened = lock(&self.shooter);
             let shooter = match opened.take() {
                 Some(shooter) => opened.insert(shooter),
@@ -130,7 +154,7 @@ impl Frames {
                 })?),
             };
             let image = py
-                .detach(|| shooter.render(&mut session, [width, height], plots))
+                .detach(|| shooter.render(&mut drawn.session, [width, height], plots))
                 .map_err(|e| PyRuntimeError::new_err(format!("render: {e}")))?;
             let rgb: Vec<u8> = image
                 .pixels()

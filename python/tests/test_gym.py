@@ -95,8 +95,9 @@ def test_the_vector_env_steps_a_batch_and_resets_what_ended():
 
 
 def test_rgb_array_frames_are_what_skidpad_shot_draws(tmp_path):
-    # The same run drawn both ways: the scenario's own GESO stepped from Python to the row at
-    # t = 2 s, against `skidpad shot --at 2`, compared as the screenshot tests compare.
+    # The same run drawn both ways: the scenario's own GESO stepped from Python to the rows at
+    # t = 1 s and 2 s, against `skidpad shot --at 1` and `--at 2`, compared as the screenshot
+    # tests compare. The second frame catches up the session the first drew, with the rows since.
     import subprocess
 
     from PIL import Image
@@ -106,17 +107,18 @@ def test_rgb_array_frames_are_what_skidpad_shot_draws(tmp_path):
 
     sim = skidpad.Sim(skidpad.Scenario("ellipse_ice"))
     frames = _skidpad._Frames()
-    while sim.row() is None or sim.row()["t"] < 2.0 - 1e-9:
-        sim.step()
-        frames.keep(sim)
-    for plots, flag in ((False, ["--no-ui"]), (True, [])):
-        frame = frames.render(sim, 640, 480, plots)
-        assert frame.shape == (480, 640, 3) and frame.dtype == np.uint8
-        Image.fromarray(frame).save(tmp_path / "python.png")
-        shot = [cli(), "shot", "ellipse_ice", "--at", "2", "--size", "640x480", "--out", str(tmp_path / "cli.png"), *flag]
-        subprocess.run(shot, check=True, capture_output=True)
-        compared = subprocess.run([cli(), "compare", str(tmp_path / "python.png"), "--expect", str(tmp_path / "cli.png")], capture_output=True, text=True)
-        assert compared.returncode == 0, compared.stdout + compared.stderr
+    for at in (1, 2):
+        while sim.row() is None or sim.row()["t"] < at - 1e-9:
+            sim.step()
+            frames.keep(sim)
+        for plots, flag in ((False, ["--no-ui"]), (True, [])):
+            frame = frames.render(sim, 640, 480, plots)
+            assert frame.shape == (480, 640, 3) and frame.dtype == np.uint8
+            Image.fromarray(frame).save(tmp_path / "python.png")
+            shot = [cli(), "shot", "ellipse_ice", "--at", str(at), "--size", "640x480", "--out", str(tmp_path / "cli.png"), *flag]
+            subprocess.run(shot, check=True, capture_output=True)
+            compared = subprocess.run([cli(), "compare", str(tmp_path / "python.png"), "--expect", str(tmp_path / "cli.png")], capture_output=True, text=True)
+            assert compared.returncode == 0, f"t = {at} s, plots {plots}: " + compared.stdout + compared.stderr
 
 
 def test_the_env_renders_its_episode_and_refuses_other_modes():

@@ -163,7 +163,9 @@ pub struct RapierPlant {
     solve_heading: Heading,
     /// Whether a step may move the chassis without rapier's pipeline (D.5).
     clearance: Clearance,
-    /// Steps coast where they are clear (false: every step runs rapier's pipeline, for tests).
+    /// Steps coast where they are clear; the tests turn it off to compare against rapier's
+    /// pipeline.
+    #[cfg(test)]
     coasting: bool,
     /// The controllers' nominal model, for the lumped-disturbance truth (D8), (O3).
     nominal: Option<DiffDriveModel>,
@@ -327,6 +329,7 @@ impl RapierPlant {
             heading,
             solve_heading: heading,
             clearance: Clearance::new(&layout.outline, &s.obstacles),
+            #[cfg(test)]
             coasting: true,
             nominal,
             previous: None,
@@ -498,7 +501,11 @@ impl RapierPlant {
     fn advance_world(&mut self) {
         let body = &self.world.bodies[self.body];
         let (origin, _) = self.pose();
-        let clear = self.coasting
+        #[cfg(test)]
+        let may_coast = self.coasting;
+        #[cfg(not(test))]
+        let may_coast = true;
+        let clear = may_coast
             && self.clearance.is_clear(
                 origin,
                 body.linvel().length(),
