@@ -19,7 +19,7 @@ use crate::sim::Sim;
 const WINDOW_FRAME: Duration = Duration::from_micros(16_667);
 
 /// What a run's frames are drawn from: the rows kept of its episode (for the trail and the
-/// plots) with the episode's number, the renderer, and the window.
+/// plots) with the episode's number, the renderer with the session it last drew, and the window.
 #[pyclass(module = "skidpad._skidpad", name = "_Frames")]
 pub struct Frames {
     track: Mutex<(u64, Option<RunLog>)>,
@@ -28,26 +28,31 @@ pub struct Frames {
     window: Mutex<Option<Shown>>,
 }
 
-/// The session the last `render` drew, of which episode and how many of its rows: the next
-/// frame of the same episode catches it up with the rows since, rather than copying them all.
-struct Drawn {
-    session: Session,
+/// What a frame was drawn from: the episode's number and how many of its rows. The next frame
+/// of the same episode takes on only the rows since, rather than a copy of them all.
+#[derive(Clone, Copy)]
+struct Sent {
     episode: u64,
     rows: usize,
 }
 
-/// A window and what it was last sent: when, of which episode, and how many of its rows.
+/// The session the last `render` drew, and what it held.
+struct Drawn {
+    session: Session,
+    sent: Sent,
+}
+
+/// A window, when it was last sent a frame, and what that frame held.
 struct Shown {
     watch: Watch,
-    sent: Instant,
-    episode: u64,
-    rows: usize,
+    at: Instant,
+    sent: Sent,
 }
 
 impl Frames {
     /// A paused session on a copy of `sim` now, with the episode's rows kept so far.
     fn session_of(&self, sim: &Sim) -> PyResult<Session> {
-        let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
+        let copy = copy_of(sim)?;
         let track = lock(&self.track)
             .1
             .clone()
@@ -56,19 +61,36 @@ impl Frames {
     }
 
     /// The episode kept now: its number and how many rows it has.
-    fn episode(&self) -> (u64, usize) {
+    fn now(&self) -> Sent {
         let track = lock(&self.track);
-        (track.0, track.1.as_ref().map_or(0, |t| t.history().len()))
+        Sent {
+            episode: track.0,
+            rows: track.1.as_ref().map_or(0, |t| t.history().len()),
+        }
     }
 
-    /// The rows of the episode kept from row `from` on.
-    fn rows_from(&self, from: usize) -> Vec<Row> {
+    /// The rows kept since a frame that held `sent`, or `None` where that frame was of another
+    /// episode; `sent` becomes what the episode holds now.
+    fn rows_since(&self, sent: &mut Sent) -> Option<Vec<Row>> {
         let track = lock(&self.track);
-        track.1.as_ref().map_or_else(Vec::new, |t| {
-            let history = t.history();
-            (from..history.len()).map(|i| history.row(i)).collect()
-        })
+        let history = track.1.as_ref().map(|t| t.history());
+        let now = Sent {
+            episode: track.0,
+            rows: history.map_or(0, |h| h.len()),
+        };
+        let rows = (sent.episode == now.episode && sent.rows <= now.rows).then(|| {
+            history.map_or_else(Vec::new, |h| {
+                (sent.rows..now.rows).map(|i| h.row(i)).collect()
+            })
+        });
+        *sent = now;
+        rows
     }
+}
+
+/// A copy of `sim`'s simulation now, for a frame.
+fn copy_of(sim: &Sim) -> PyResult<skidpad::sim::Sim> {
+    sim.runner().sim().try_clone().map_err(scenario_error)
 }
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -131,19 +153,21 @@ impl Frames {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             check_size(width, height)?;
-            let (episode, rows) = self.episode();
             let mut drawn = lock(&self.drawn);
             let drawn = match drawn.take() {
-                Some(mut last) if last.episode == episode && last.rows <= rows => {
-                    let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
-                    last.session.catch_up(copy, &self.rows_from(last.rows));
-                    last.rows = rows;
-                    drawn.insert(last)
-                }
-                _ => drawn.insert(Drawn {
+                Some(mut last) => match self.rows_since(&mut last.sent) {
+                    Some(rows) => {
+                        last.session.catch_up(copy_of(sim)?, &rows);
+                        drawn.insert(last)
+                    }
+                    None => drawn.insert(Drawn {
+                        session: self.session_of(sim)?,
+                        sent: last.sent,
+                    }),
+                },
+                None => drawn.insert(Drawn {
                     session: self.session_of(sim)?,
-                    episode,
-                    rows,
+                    sent: self.now(),
                 }),
             };
             let mut opened = lock(&self.shooter);
@@ -181,25 +205,21 @@ impl Frames {
         guard(|| {
             check_size(width, height)?;
             let mut window = lock(&self.window);
-            let (episode, rows) = self.episode();
             if let Some(shown) = window.as_mut() {
                 if !shown.watch.is_open() {
                     return Ok(false);
                 }
-                if !now && shown.sent.elapsed() < WINDOW_FRAME {
+                if !now && shown.at.elapsed() < WINDOW_FRAME {
                     return Ok(true);
                 }
-                shown.sent = Instant::now();
+                shown.at = Instant::now();
                 // A new episode goes whole; the same one sends only its rows since the last frame.
-                let showing = if shown.episode == episode {
-                    let copy = sim.runner().sim().try_clone().map_err(scenario_error)?;
-                    shown.watch.catch_up(copy, &self.rows_from(shown.rows))
-                } else {
-                    shown.watch.show(self.session_of(sim)?)
+                return match self.rows_since(&mut shown.sent) {
+                    Some(rows) => Ok(shown.watch.catch_up(copy_of(sim)?, &rows)),
+                    None => Ok(shown.watch.show(self.session_of(sim)?)),
                 };
-                (shown.episode, shown.rows) = (episode, rows);
-                return Ok(showing);
             }
+            let sent = self.now();
             let session = self.session_of(sim)?;
             let watch = py
                 .detach(|| Watch::open([width, height], !plots, session))
@@ -211,9 +231,8 @@ impl Frames {
                 })?;
             *window = Some(Shown {
                 watch,
-                sent: Instant::now(),
-                episode,
-                rows,
+                at: Instant::now(),
+                sent,
             });
             Ok(true)
         })
